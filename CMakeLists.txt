@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.22)
+project(gnbench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_package(Protobuf REQUIRED)
+
+include(CTest)
+enable_testing()
+
+# ---- proto/: the schema shared by server and clients
+add_library(gnbench_proto proto/gnbench.proto)
+protobuf_generate(TARGET gnbench_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_BINARY_DIR})
+target_include_directories(gnbench_proto PUBLIC ${CMAKE_BINARY_DIR})
+target_link_libraries(gnbench_proto PUBLIC protobuf::libprotobuf)
+
+# ---- server/area: map bundles, TopoMap, planner, tasks, drawing
+add_library(gnbench_area
+  server/area/area.cc
+  server/area/area_proto.cc
+  server/area/bundle.cc
+  server/area/draw.cc
+  server/area/image_io.cc
+  server/area/planner.cc
+  server/area/tasks.cc
+  server/area/topo_map.cc)
+target_include_directories(gnbench_area PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gnbench_area PUBLIC Eigen3::Eigen gnbench_proto
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::MATIO)
+
+add_executable(gnbench-maps server/cli/gnbench_maps.cc)
+target_link_libraries(gnbench-maps PRIVATE gnbench_area CLI11::CLI11)
+
+# ---- maps/: the generator of the project's own demo area
+add_executable(gnbench-make-demo-area maps/make_demo_area.cc)
+target_link_libraries(gnbench-make-demo-area PRIVATE gnbench_area CLI11::CLI11
+  nlohmann_json::nlohmann_json PkgConfig::MATIO yaml-cpp)
+
+# ---- tests
+set(GNBENCH_TEST_ENV
+  "GNBENCH_SOURCE_DIR=${CMAKE_SOURCE_DIR};GNBENCH_BINARY_DIR=${CMAKE_BINARY_DIR}")
+function(gnbench_test name)
+  add_executable(${name} tests/${name}.cc tests/test_support.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
+endfunction()
+
+gnbench_test(area_test gnbench_area nlohmann_json::nlohmann_json)
+gnbench_test(area_bad_input_test gnbench_area nlohmann_json::nlohmann_json PkgConfig::MATIO)
+gnbench_test(planner_test gnbench_area)
+gnbench_test(demo_area_test gnbench_area)
+gnbench_test(maps_cli_test gnbench_area nlohmann_json::nlohmann_json)
+add_dependencies(maps_cli_test gnbench-maps)
+add_dependencies(demo_area_test gnbench-make-demo-area)

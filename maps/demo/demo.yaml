@@ -1,0 +1,10 @@
+image: demo.png
+resolution: 0.050000
+origin: [0.000000, 0.000000, 0.000000]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mat_filepath: demo.mat
+graph_filepath: demo_graph_v1.json
+node_sizes:
+    conferenceRoom_1: 1.2

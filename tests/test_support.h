@@ -1,0 +1,55 @@
+#pragma once
+// Helpers shared by the test suites: where the data is, temporary folders, running binaries.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gnbench::testing {
+
+// The project root (GNBENCH_SOURCE_DIR, set by CTest).
+std::filesystem::path SourceDir();
+// The build folder (GNBENCH_BINARY_DIR, set by CTest).
+std::filesystem::path BinaryDir();
+// ../shared/graphnav-maps seen from the project root, or GNBENCH_MAPS_DIR when set.
+std::filesystem::path SharedMapsDir();
+bool HaveSharedMaps();
+// The yaml of a shared area ("area_3").
+std::string SharedYaml(const std::string& area);
+std::string SharedTasks(const std::string& area);
+// maps/demo/demo.yaml of the project.
+std::string DemoYaml();
+std::string DemoTasks();
+
+// The four shared areas.
+inline const std::vector<std::string> kSharedAreas = {"area_1", "area_3", "area_5b", "area_6"};
+
+// A fresh empty folder under the system temp dir, removed by the destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+CommandResult RunCommand(const std::string& command);
+
+}  // namespace gnbench::testing
+
+// Skips the test, with the reason, when ../shared/graphnav-maps is absent.
+#define GNBENCH_REQUIRE_SHARED_MAPS()                                                        \
+  do {                                                                                      \
+    if (!::gnbench::testing::HaveSharedMaps()) {                                            \
+      GTEST_SKIP() << "shared GraphNav maps not found at "                                  \
+                   << ::gnbench::testing::SharedMapsDir()                                   \
+                   << " (set GNBENCH_MAPS_DIR to the folder holding area_X.yaml)";           \
+    }                                                                                       \
+  } while (0)
