@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329).
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -18,6 +20,15 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(Protobuf REQUIRED)
+# Debian's mujoco CMake package names a qhull include folder that no package installs; use the
+# library and header directly.
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(gnbench_mujoco INTERFACE)
+target_link_libraries(gnbench_mujoco INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(gnbench_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Threads REQUIRED)
 
 include(CTest)
 enable_testing()
@@ -46,6 +57,26 @@ target_link_libraries(gnbench_area PUBLIC Eigen3::Eigen gnbench_proto
 add_executable(gnbench-maps server/cli/gnbench_maps.cc)
 target_link_libraries(gnbench-maps PRIVATE gnbench_area CLI11::CLI11)
 
+# ---- server/sim: MuJoCo scenes, the robot, stepping, depth rendering
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/turtlebot_mjcf.cc
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/models/turtlebot.xml
+          -DOUT=${CMAKE_BINARY_DIR}/turtlebot_mjcf.cc -DFUNC=TurtlebotMjcf -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/models/turtlebot.xml ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
+add_library(gnbench_sim
+  server/sim/depth_image.cc
+  server/sim/osmesa_renderer.cc
+  server/sim/raycast_renderer.cc
+  server/sim/scene.cc
+  server/sim/sim.cc
+  ${CMAKE_BINARY_DIR}/turtlebot_mjcf.cc)
+target_link_libraries(gnbench_sim PUBLIC gnbench_area gnbench_mujoco PRIVATE PkgConfig::OSMESA)
+
+add_executable(gnbench-render server/cli/gnbench_render.cc)
+target_link_libraries(gnbench-render PRIVATE gnbench_sim CLI11::CLI11)
+
+add_executable(bench_render server/cli/bench_render.cc)
+target_link_libraries(bench_render PRIVATE gnbench_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 # ---- maps/: the generator of the project's own demo area
 add_executable(gnbench-make-demo-area maps/make_demo_area.cc)
 target_link_libraries(gnbench-make-demo-area PRIVATE gnbench_area CLI11::CLI11
@@ -67,4 +98,8 @@ gnbench_test(planner_test gnbench_area)
 gnbench_test(demo_area_test gnbench_area)
 gnbench_test(maps_cli_test gnbench_area nlohmann_json::nlohmann_json)
 add_dependencies(maps_cli_test gnbench-maps)
+gnbench_test(sim_test gnbench_sim Threads::Threads)
+gnbench_test(render_test gnbench_sim Threads::Threads)
+gnbench_test(render_cli_test gnbench_sim)
+add_dependencies(render_cli_test gnbench-render)
 add_dependencies(demo_area_test gnbench-make-demo-area)

@@ -101,6 +101,40 @@ Grid<uint8_t> ReadPngGray(const std::string& path) {
   return image;
 }
 
+Grid<uint16_t> ReadPngGray16(const std::string& path) {
+  FilePtr file(std::fopen(path.c_str(), "rb"));
+  if (!file) throw BundleError(path, "image", "file not found or unreadable");
+  std::string error;
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler,
+                                           PngWarningHandler);
+  png_infop info = png_create_info_struct(png);
+  Grid<uint16_t> image;
+  std::vector<png_bytep> row_ptrs;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw BundleError(path, "image", "corrupt PNG: " + error);
+  }
+  png_init_io(png, file.get());
+  png_read_info(png, info);
+  if (png_get_color_type(png, info) != PNG_COLOR_TYPE_GRAY) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw BundleError(path, "image", "not a grey PNG");
+  }
+  if (png_get_bit_depth(png, info) < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if (png_get_bit_depth(png, info) == 8) png_set_expand_16(png);
+  png_set_swap(png);  // little-endian samples in memory
+  png_read_update_info(png, info);
+  const int rows = static_cast<int>(png_get_image_height(png, info));
+  const int cols = static_cast<int>(png_get_image_width(png, info));
+  image = Grid<uint16_t>(rows, cols);
+  row_ptrs.resize(rows);
+  for (int r = 0; r < rows; ++r) row_ptrs[r] = reinterpret_cast<png_bytep>(&image.at(r, 0));
+  png_read_image(png, row_ptrs.data());
+  png_read_end(png, nullptr);
+  png_destroy_read_struct(&png, &info, nullptr);
+  return image;
+}
+
 void WritePngGray(const std::string& path, const Grid<uint8_t>& image) {
   WritePng(path, image.rows, image.cols, PNG_COLOR_TYPE_GRAY, 8, image.data.data(),
            static_cast<size_t>(image.cols));

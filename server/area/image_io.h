@@ -15,6 +15,9 @@ using RgbImage = Grid<Rgb>;
 // expanded, as ROS map_server reads occupancy images). Throws BundleError naming the path.
 Grid<uint8_t> ReadPngGray(const std::string& path);
 
+// Reads a 16-bit grey PNG exactly (8-bit images are widened). Throws BundleError naming the path.
+Grid<uint16_t> ReadPngGray16(const std::string& path);
+
 void WritePngGray(const std::string& path, const Grid<uint8_t>& image);
 void WritePngGray16(const std::string& path, const Grid<uint16_t>& image);
 void WritePngRgb(const std::string& path, const RgbImage& image);

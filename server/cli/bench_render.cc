@@ -1,0 +1,177 @@
+// bench_render: per-frame cost of the naive MuJoCo/OSMesa path and of the fast path, their ratio,
+// the fast path's agreement with the OSMesa reference, and the cost of Sim::Step, at fixed seeded
+// poses. Everything is measured in one invocation, on one core (single thread).
+//
+//   bench_render --yaml ../shared/graphnav-maps/area_5b.yaml --yaml ../shared/graphnav-maps/area_1.yaml
+//   bench_render ... --json      # one JSON object per area
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "server/area/bundle.h"
+#include "server/sim/depth_renderer.h"
+#include "server/sim/robot.h"
+#include "server/sim/sim.h"
+
+namespace {
+using namespace gnbench;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::floor(p * (v.size() - 1) + 0.5)));
+  return v[i];
+}
+
+// Seeded poses where the robot fits: free cells at least a robot radius from any obstacle.
+std::vector<Pose2> SamplePoses(const Area& area, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> row(0, area.rows - 1), col(0, area.cols - 1);
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
+  std::vector<Pose2> out;
+  while (static_cast<int>(out.size()) < n) {
+    const int r = row(rng), c = col(rng);
+    const double y = yaw(rng);
+    if (area.clearance.at(r, c) < RobotSpec::kRadius + 0.05) continue;
+    const Eigen::Vector2d w = area.PixelToWorld(r, c);
+    out.push_back({w.x(), w.y(), y});
+  }
+  return out;
+}
+
+template <typename Fn>
+std::vector<double> TimeEach(const std::vector<Pose2>& poses, Fn fn) {
+  std::vector<double> ms;
+  for (const Pose2& p : poses) {
+    const auto t0 = Clock::now();
+    fn(p);
+    ms.push_back(Ms(Clock::now() - t0));
+  }
+  return ms;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_render: naive vs fast depth rendering, and physics stepping"};
+  std::vector<std::string> yamls;
+  int n = 200;
+  unsigned seed = 1;
+  bool json = false;
+  app.add_option("--yaml", yamls, "area_X.yaml (repeatable)")->required();
+  app.add_option("--poses", n, "seeded poses per area")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "pose seed");
+  app.add_flag("--json", json, "one JSON object per area instead of the table");
+  CLI11_PARSE(app, argc, argv);
+  if (!json) {
+    std::printf("%-8s %6s %8s | %10s %10s | %10s %10s %8s | %9s | %10s %10s %8s\n", "area", "poses", "boxes",
+                "naive_med", "naive_p95", "fast_med", "fast_p95", "ratio", "agree1cm", "nstep_med", "step_med",
+                "s_ratio");
+  }
+  for (const std::string& yaml : yamls) {
+    try {
+      const Area area = LoadArea(yaml);
+      const CameraSpec camera;
+      SceneOptions naive_options;
+      naive_options.merge = SceneOptions::Merge::kRowRuns;
+      const auto naive_scene = CompiledScene::Compile(area, naive_options, camera);
+      const auto scene = CompiledScene::Compile(area, {}, camera);
+      const std::vector<Pose2> poses = SamplePoses(area, n, seed);
+      DepthImage img, ref;
+      OsmesaRenderer naive(naive_scene, camera, /*multisample=*/true);
+      const auto naive_ms = TimeEach(poses, [&](const Pose2& p) { naive.Render(p, img); });
+      RayCastRenderer fast(scene, camera);
+      const auto fast_ms = TimeEach(poses, [&](const Pose2& p) { fast.Render(p, img); });
+      // Agreement with the reference (MuJoCo's renderer on the same merged scene, no multisampling).
+      OsmesaRenderer reference(scene, camera, /*multisample=*/false);
+      size_t agree = 0, total = 0;
+      for (const Pose2& p : poses) {
+        fast.Render(p, img);
+        reference.Render(p, ref);
+        for (size_t i = 0; i < img.depth.size(); ++i) agree += std::abs(img.depth[i] - ref.depth[i]) <= 0.01f;
+        total += img.depth.size();
+      }
+      // Physics: from each pose, five 0.2 s steps of a gentle arc (stopping at a collision).
+      Sim sim(scene);
+      std::vector<double> step_ms;
+      for (const Pose2& p : poses) {
+        sim.Reset(p);
+        for (int k = 0; k < 5; ++k) {
+          const auto t0 = Clock::now();
+          const StepResult r = sim.Step(0.3, 0.4);
+          step_ms.push_back(Ms(Clock::now() - t0));
+          if (r.collided) break;
+        }
+      }
+      // Baseline physics: mj_step on the full scene, every obstacle box in contact with the robot
+      // (what Sim avoids with its proxies), the same commands from the same poses.
+      mjModel* full = mj_copyModel(nullptr, scene->model());
+      mjData* fd = mj_makeData(full);
+      std::vector<double> naive_step_ms;
+      const int substeps = static_cast<int>(std::lround(RobotSpec::kControlPeriod / full->opt.timestep));
+      for (const Pose2& p : poses) {
+        mj_resetData(full, fd);
+        fd->qpos[scene->joint_x()] = p.x;
+        fd->qpos[scene->joint_y()] = p.y;
+        fd->qpos[scene->joint_yaw()] = p.yaw;
+        for (int k = 0; k < 5; ++k) {
+          const auto t0 = Clock::now();
+          bool hit = false;
+          for (int i = 0; i < substeps && !hit; ++i) {
+            const double yaw = fd->qpos[scene->joint_yaw()];
+            fd->qvel[0] = 0.3 * std::cos(yaw);
+            fd->qvel[1] = 0.3 * std::sin(yaw);
+            fd->qvel[2] = 0.4;
+            mj_step(full, fd);
+            hit = fd->ncon > 0;
+          }
+          naive_step_ms.push_back(Ms(Clock::now() - t0));
+          if (hit) break;
+        }
+      }
+      mj_deleteData(fd);
+      mj_deleteModel(full);
+      const double naive_med = Percentile(naive_ms, 0.5), fast_med = Percentile(fast_ms, 0.5);
+      const double step_med = Percentile(step_ms, 0.5), naive_step_med = Percentile(naive_step_ms, 0.5);
+      const double agreement = static_cast<double>(agree) / total;
+      if (json) {
+        nlohmann::ordered_json j = {{"area", area.name},
+                                    {"poses", n},
+                                    {"boxes", scene->geometry().boxes.size()},
+                                    {"naive_boxes", naive_scene->geometry().boxes.size()},
+                                    {"naive_ms_median", naive_med},
+                                    {"naive_ms_p95", Percentile(naive_ms, 0.95)},
+                                    {"fast_ms_median", fast_med},
+                                    {"fast_ms_p95", Percentile(fast_ms, 0.95)},
+                                    {"ratio", naive_med / fast_med},
+                                    {"pixel_agreement", agreement},
+                                    {"step_ms_median", step_med},
+                                    {"step_ms_p95", Percentile(step_ms, 0.95)},
+                                    {"naive_step_ms_median", naive_step_med},
+                                    {"step_ratio", naive_step_med / step_med}};
+        std::printf("%s\n", j.dump().c_str());
+      } else {
+        std::printf("%-8s %6d %8zu | %10.2f %10.2f | %10.3f %10.3f %8.1f | %8.3f%% | %10.3f %10.4f %8.1f\n",
+                    area.name.c_str(), n, scene->geometry().boxes.size(), naive_med, Percentile(naive_ms, 0.95),
+                    fast_med, Percentile(fast_ms, 0.95), naive_med / fast_med, 100 * agreement, naive_step_med,
+                    step_med, naive_step_med / step_med);
+      }
+      std::fflush(stdout);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_render: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (!json) {
+    std::printf("ms per 320x240 frame (naive: row-run boxes, all geoms to mjr_render, 4x MSAA; fast: ray caster),\n"
+                "agree1cm: fast pixels within 1 cm of MuJoCo's OSMesa render of the same scene; ms per 0.2 s step:\n"
+                "nstep = mj_step on the full scene (every box in contact), step = Sim::Step (proxy boxes).\n");
+  }
+  return 0;
+}
