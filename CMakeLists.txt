@@ -77,6 +77,21 @@ target_link_libraries(gnbench-render PRIVATE gnbench_sim CLI11::CLI11)
 add_executable(bench_render server/cli/bench_render.cc)
 target_link_libraries(bench_render PRIVATE gnbench_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# ---- server/eval: tasks, annotation, agents, episodes, metrics, reports
+find_package(Ceres REQUIRED)
+add_library(gnbench_eval
+  server/eval/annotator.cc
+  server/eval/episode.cc
+  server/eval/expert.cc
+  server/eval/report.cc
+  server/eval/suite.cc
+  server/eval/task.cc)
+target_link_libraries(gnbench_eval PUBLIC gnbench_sim PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(gnbench-eval server/cli/gnbench_eval.cc)
+target_link_libraries(gnbench-eval PRIVATE gnbench_eval CLI11::CLI11)
+target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
+
 # ---- maps/: the generator of the project's own demo area
 add_executable(gnbench-make-demo-area maps/make_demo_area.cc)
 target_link_libraries(gnbench-make-demo-area PRIVATE gnbench_area CLI11::CLI11

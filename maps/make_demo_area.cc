@@ -439,6 +439,14 @@ int main(int argc, char** argv) {
       << "graph_filepath: " << graph_name << "\n"
       << "node_sizes:\n"
       << "    conferenceRoom_1: 1.2\n";
+    // Doors with a straight edge across a corridor: larger, so that the robot crossing the
+    // corridor stays nearer its door than the corridor nodes beside it (as the authors size
+    // their nodes).
+    std::set<std::string> straight_doors;
+    for (const auto& e : g.edges) {
+      if (e.label == "s") straight_doors.insert(g.nodes[e.s].name);
+    }
+    for (const auto& d : straight_doors) y << "    " << d << ": 1.6\n";
   }
   // ---- the standard suite: 24 room-to-room tasks in the authors' tasks json format, starting at
   // the room node facing the plan's first edge with a fixed offset within 20 degrees.

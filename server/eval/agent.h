@@ -1,0 +1,57 @@
+#pragma once
+// What an agent is to the episode runner: it declares what it consumes, is reset with the area,
+// the plan and the start pose, and answers each step's observation with (v, w).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server/area/area.h"
+#include "server/area/planner.h"
+#include "server/sim/depth_image.h"
+
+namespace gnbench {
+
+class NodeAnnotator;
+
+struct AgentNeeds {
+  bool depth = false;  // the depth image of each step
+  bool pose = false;   // the ground-truth pose (privileged)
+  bool node = false;   // the ground-truth node from the annotator (privileged)
+};
+
+struct EpisodeContext {
+  const Area* area = nullptr;
+  const Plan* plan = nullptr;
+  Pose2 start_pose;
+  int start_node = -1;
+  // Privileged: set only for agents whose needs include pose or node.
+  const NodeAnnotator* annotator = nullptr;
+  unsigned seed = 0;  // per-episode seed for agents that draw random numbers
+};
+
+struct Observation {
+  int step = 0;
+  const DepthImage* depth = nullptr;  // null unless needs().depth
+  std::optional<Pose2> pose;          // unless needs().pose: empty
+  int node = -1;                      // unless needs().node: -1
+};
+
+struct Action {
+  double v = 0.0;
+  double w = 0.0;
+  int behavior = -1;  // the behaviour the agent selected (a Behavior), -1 when it has none
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual std::string name() const = 0;
+  virtual AgentNeeds needs() const = 0;
+  virtual void Reset(const EpisodeContext& context) = 0;
+  virtual Action Act(const Observation& observation) = 0;
+  // Free-form facts about the last Reset that go into the episode's record (e.g. the expert's
+  // "plan-consistent path exists"); empty by default.
+  virtual std::optional<bool> consistent_path_exists() const { return std::nullopt; }
+};
+
+}  // namespace gnbench

@@ -1,0 +1,80 @@
+#pragma once
+// One navigation episode at 5 Hz: render, ask the agent, step, annotate, record; and what an
+// episode's record holds.
+#include <string>
+#include <vector>
+
+#include "server/eval/agent.h"
+#include "server/eval/annotator.h"
+#include "server/eval/task.h"
+#include "server/sim/depth_renderer.h"
+#include "server/sim/sim.h"
+
+namespace gnbench {
+
+enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoPlan, kInvalid };
+const char* OutcomeName(Outcome o);
+
+struct StepRecord {
+  int step = 0;
+  Pose2 pose;            // before the action
+  double v = 0, w = 0;   // the command the agent gave
+  int node = -1;         // ground-truth node at `pose` (-1: none)
+  int plan_index = -1;   // index of the last valid node in the plan so far
+  int agent_behavior = -1;
+  int true_behavior = -1;  // the behaviour the ground-truth node implies on the plan
+};
+
+struct EdgeOutcome {
+  int edge = -1;
+  Behavior behavior = Behavior::kCorridorFollow;
+  bool attempted = false;
+  bool succeeded = false;
+};
+
+struct EpisodeRecord {
+  int task_id = 0;
+  std::string area, agent;
+  Outcome outcome = Outcome::kInvalid;
+  std::string reason;          // e.g. "deviated at node hallway_2-3l", "collision with wall"
+  int plan_nodes = 0;
+  Difficulty difficulty = Difficulty::kI;
+  int last_valid_index = 0;
+  int max_index = 0;
+  double plan_completion = 0;  // (last valid index + 1) / plan nodes
+  std::vector<EdgeOutcome> edges;
+  int steps = 0;
+  double path_length = 0;      // metres driven
+  double sim_time = 0;         // seconds
+  double wall_time = 0;        // seconds (not part of deterministic reports)
+  std::optional<bool> consistent_path;  // the expert's protocol-ceiling finding
+  std::vector<StepRecord> trace;
+};
+
+struct RunnerOptions {
+  // Step limit: a fixed allowance plus a multiple of the time the plan takes at full speed:
+  // 150 + 4 * (plan length / 0.5 m/s) * 5 Hz steps.
+  int base_steps = 150;
+  double steps_per_metre = 40.0;
+  int max_steps = 0;           // when > 0, overrides the rule above
+  int stuck_window = 50;       // steps (10 s)
+  double stuck_distance = 0.5; // metres driven within the window
+  double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
+  bool keep_trace = true;
+};
+
+// Runs one episode. The runner hands the agent only what it declared it needs.
+class EpisodeRunner {
+ public:
+  EpisodeRunner(std::shared_ptr<const CompiledScene> scene, const Area& area, const RunnerOptions& options = {});
+  EpisodeRecord Run(const NavTask& task, Agent& agent, unsigned seed);
+
+ private:
+  const Area& area_;
+  RunnerOptions options_;
+  NodeAnnotator annotator_;
+  Sim sim_;
+  RayCastRenderer renderer_;
+};
+
+}  // namespace gnbench

@@ -1,0 +1,381 @@
+#include "server/eval/expert.h"
+
+#include <ceres/ceres.h>
+#include <ceres/cubic_interpolation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "server/area/tasks.h"
+#include "server/sim/robot.h"
+
+namespace gnbench {
+namespace {
+
+// 16 lattice moves (row, col), counter-clockwise from +x (col up is -row).
+constexpr int kMoves[16][2] = {{0, 1},  {-1, 2}, {-1, 1}, {-2, 1}, {-1, 0}, {-2, -1}, {-1, -1}, {-1, -2},
+                               {0, -1}, {1, -2}, {1, -1}, {2, -1}, {1, 0},  {2, 1},   {1, 1},   {1, 2}};
+
+int NearestHeading(double yaw) {
+  int best = 0;
+  double best_d = 1e9;
+  for (int k = 0; k < 16; ++k) {
+    const double d = std::abs(WrapAngle(yaw - PlanConsistentSearch::HeadingOf(k)));
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double PlanConsistentSearch::HeadingOf(int k) { return std::atan2(-kMoves[k][0], kMoves[k][1]); }
+
+PlanConsistentSearch::PlanConsistentSearch(const Area& area, const NodeAnnotator& annotator,
+                                           const PathSearchOptions& options)
+    : area_(area), annotator_(annotator), options_(options) {
+  const int s = options.lattice_step;
+  rows_ = (area.rows + s - 1) / s;
+  cols_ = (area.cols + s - 1) / s;
+  free_.assign(static_cast<size_t>(rows_) * cols_, 0);
+  clearance_.assign(free_.size(), 0.f);
+  for (int a = 0; a < rows_; ++a) {
+    for (int b = 0; b < cols_; ++b) {
+      const float c = area.clearance.at(a * s, b * s);
+      clearance_[static_cast<size_t>(a) * cols_ + b] = c;
+      free_[static_cast<size_t>(a) * cols_ + b] = c >= options.clearance;
+    }
+  }
+  annotation_.assign(free_.size() * 16, -3);
+  margin_lo_.assign(free_.size() * 16, -3);
+  margin_hi_.assign(free_.size() * 16, -3);
+  midpoint_.assign(free_.size() * 16, {-3, -3, -3});
+}
+
+std::pair<int, int> PlanConsistentSearch::MarginAnnotations(int lattice, int k) {
+  const size_t i = static_cast<size_t>(lattice) * 16 + k;
+  if (margin_lo_[i] == -3) {
+    const int s = options_.lattice_step;
+    const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
+    margin_lo_[i] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), HeadingOf(k) - options_.heading_margin}));
+    margin_hi_[i] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), HeadingOf(k) + options_.heading_margin}));
+  }
+  return {margin_lo_[i], margin_hi_[i]};
+}
+
+PathSearchResult PlanConsistentSearch::Find(const Plan& plan, const Pose2& start) {
+  PathSearchResult r = FindWithMargin(plan, start, true);
+  if (r.found) {
+    r.robust = true;
+    return r;
+  }
+  const int first = r.expansions;
+  r = FindWithMargin(plan, start, false);
+  r.expansions += first;
+  return r;
+}
+
+int PlanConsistentSearch::Annotation(int lattice, int k) {
+  int16_t& a = annotation_[static_cast<size_t>(lattice) * 16 + k];
+  if (a == -3) {
+    const int s = options_.lattice_step;
+    const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
+    a = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), HeadingOf(k)}));
+  }
+  return a;
+}
+
+PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Pose2& start, bool margin) {
+  PathSearchResult result;
+  std::vector<int> plan_index(area_.topo.nodes.size(), -1);
+  for (size_t i = 0; i < plan.nodes.size(); ++i) plan_index[plan.nodes[i]] = static_cast<int>(i);
+  const int goal = plan.nodes.back();
+  const Eigen::Vector2d goal_pos = area_.topo.nodes[goal].world;
+  const int s = options_.lattice_step;
+  auto on_plan = [&](int n) { return n < 0 || plan_index[n] >= 0; };
+  auto allowed = [&](int lattice, int k) {
+    if (!on_plan(Annotation(lattice, k))) return false;
+    if (!margin) return true;
+    const auto [lo, hi] = MarginAnnotations(lattice, k);
+    return on_plan(lo) && on_plan(hi);
+  };
+  // Start: the free lattice point nearest the start pose.
+  const Pixel sp = area_.WorldToPixel({start.x, start.y});
+  int start_lattice = -1;
+  double best = 1e9;
+  for (int da = -3; da <= 3; ++da) {
+    for (int db = -3; db <= 3; ++db) {
+      const int a = sp.row / s + da, b = sp.col / s + db;
+      if (a < 0 || b < 0 || a >= rows_ || b >= cols_ || !free_[static_cast<size_t>(a) * cols_ + b]) continue;
+      const Eigen::Vector2d w = area_.PixelToWorld(a * s, b * s);
+      const double d = (w - Eigen::Vector2d(start.x, start.y)).norm();
+      if (d < best) {
+        best = d;
+        start_lattice = a * cols_ + b;
+      }
+    }
+  }
+  if (start_lattice < 0) return result;
+  const int start_k = NearestHeading(start.yaw);
+  const size_t n_states = free_.size() * 16;
+  std::vector<float> cost(n_states, std::numeric_limits<float>::infinity());
+  std::vector<int> parent(n_states, -1);
+  using Item = std::pair<float, int>;  // f, state
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  auto heuristic = [&](int lattice) {
+    const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
+    return static_cast<float>((w - goal_pos).norm());
+  };
+  const int start_state = start_lattice * 16 + start_k;
+  if (!allowed(start_lattice, start_k)) return result;
+  cost[start_state] = 0;
+  open.push({heuristic(start_lattice), start_state});
+  const double step_m = s * area_.resolution();
+  int found = -1;
+  while (!open.empty()) {
+    const auto [f, state] = open.top();
+    open.pop();
+    const int lattice = state / 16, k = state % 16;
+    const float g = cost[state];
+    if (f - heuristic(lattice) > g + 1e-4f) continue;  // stale
+    if (++result.expansions > options_.max_expansions) break;
+    if (Annotation(lattice, k) == goal) {
+      found = state;
+      break;
+    }
+    const int a = lattice / cols_, b = lattice % cols_;
+    auto relax = [&](int next, float c) {
+      if (c < cost[next]) {
+        cost[next] = c;
+        parent[next] = state;
+        open.push({c + heuristic(next / 16), next});
+      }
+    };
+    // Turn in place by one heading step.
+    for (int dk : {1, 15}) {
+      const int k2 = (k + dk) % 16;
+      if (allowed(lattice, k2)) relax(lattice * 16 + k2, g + static_cast<float>(options_.turn_cost));
+    }
+    // Move forward.
+    const int na = a + kMoves[k][0], nb = b + kMoves[k][1];
+    if (na < 0 || nb < 0 || na >= rows_ || nb >= cols_) continue;
+    const int next_lattice = na * cols_ + nb;
+    if (!free_[next_lattice]) continue;
+    // Knight moves pass between lattice points: the two points they pass must be free too.
+    if (std::abs(kMoves[k][0]) + std::abs(kMoves[k][1]) == 3) {
+      const int ha = a + kMoves[k][0] / 2, hb = b + kMoves[k][1] / 2;
+      const int ia = a + (kMoves[k][0] - kMoves[k][0] / 2), ib = b + (kMoves[k][1] - kMoves[k][1] / 2);
+      if (!free_[static_cast<size_t>(ha) * cols_ + hb] || !free_[static_cast<size_t>(ia) * cols_ + ib]) continue;
+    } else if (kMoves[k][0] != 0 && kMoves[k][1] != 0) {
+      if (!free_[static_cast<size_t>(a) * cols_ + nb] || !free_[static_cast<size_t>(na) * cols_ + b]) continue;
+    }
+    if (!allowed(next_lattice, k)) continue;
+    // The move's midpoint too (the robot passes it on its way).
+    std::array<int16_t, 3>& mid = midpoint_[static_cast<size_t>(lattice) * 16 + k];
+    if (mid[0] == -3) {
+      const Eigen::Vector2d w = area_.PixelToWorld((a + 0.5 * kMoves[k][0]) * s, (b + 0.5 * kMoves[k][1]) * s);
+      const double h = HeadingOf(k);
+      mid[0] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h}));
+      mid[1] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h - options_.heading_margin}));
+      mid[2] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h + options_.heading_margin}));
+    }
+    if (!on_plan(mid[0]) || (margin && (!on_plan(mid[1]) || !on_plan(mid[2])))) continue;
+    const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
+    const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
+    const double penalty = clear < 0.45 ? options_.wall_cost * (0.45 - clear) / 0.25 : 0.0;
+    relax(next_lattice * 16 + k, g + static_cast<float>(len * (1.0 + penalty)));
+  }
+  if (found < 0) return result;
+  std::vector<int> states;
+  for (int st = found; st >= 0; st = parent[st]) states.push_back(st);
+  std::reverse(states.begin(), states.end());
+  // The first goal state lies on the border where the goal wins; go on a little (up to 0.3 m)
+  // while the goal holds, so that the robot stops well inside it.
+  for (int extra = 0; extra < 3; ++extra) {
+    const int st = states.back(), lattice = st / 16, k = st % 16;
+    const int na = lattice / cols_ + kMoves[k][0], nb = lattice % cols_ + kMoves[k][1];
+    if (na < 0 || nb < 0 || na >= rows_ || nb >= cols_) break;
+    const int next = na * cols_ + nb;
+    if (!free_[next] || Annotation(next, k) != goal) break;
+    states.push_back(next * 16 + k);
+  }
+  result.found = true;
+  for (int st : states) {
+    const int lattice = st / 16;
+    const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
+    if (!result.points.empty() && (result.points.back() - w).norm() < 1e-9) {
+      result.headings.back() = HeadingOf(st % 16);  // a turn in place
+      continue;
+    }
+    result.points.push_back(w);
+    result.headings.push_back(HeadingOf(st % 16));
+  }
+  return result;
+}
+
+namespace {
+
+struct SmoothnessResidual {
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* c, T* r) const {
+    r[0] = T(weight) * (a[0] - T(2) * b[0] + c[0]);
+    r[1] = T(weight) * (a[1] - T(2) * b[1] + c[1]);
+    return true;
+  }
+  double weight;
+};
+
+struct AnchorResidual {
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = T(weight) * (p[0] - T(x));
+    r[1] = T(weight) * (p[1] - T(y));
+    return true;
+  }
+  double x, y, weight;
+};
+
+struct ClearanceResidual {
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    // Grid coordinates of the clearance map: row down, col right.
+    const T col = (p[0] - T(origin_x)) / T(res);
+    const T row = T(rows - 1) - (p[1] - T(origin_y)) / T(res);
+    T c;
+    interp->Evaluate(row, col, &c);
+    r[0] = c < T(safe) ? T(weight) * (T(safe) - c) : T(0);
+    return true;
+  }
+  const ceres::BiCubicInterpolator<ceres::Grid2D<float, 1>>* interp;
+  double origin_x, origin_y, res;
+  int rows;
+  double safe, weight;
+};
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eigen::Vector2d>& points,
+                                        double anchor_weight) {
+  if (points.size() < 3) return points;
+  // Resample densely (every 0.1 m) so the band can bend.
+  std::vector<Eigen::Vector2d> band{points[0]};
+  for (size_t i = 1; i < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i] - points[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / 0.1)));
+    for (int k = 1; k <= n; ++k) band.push_back(points[i - 1] + d * (static_cast<double>(k) / n));
+  }
+  const ceres::Grid2D<float, 1> grid(area.clearance.data.data(), 0, area.rows, 0, area.cols);
+  const ceres::BiCubicInterpolator<ceres::Grid2D<float, 1>> interp(grid);
+  std::vector<Eigen::Vector2d> orig = band;
+  ceres::Problem problem;
+  for (size_t i = 0; i < band.size(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AnchorResidual, 2, 2>(
+                                 new AnchorResidual{orig[i].x(), orig[i].y(), anchor_weight}),
+                             nullptr, band[i].data());
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ClearanceResidual, 1, 2>(new ClearanceResidual{
+                                 &interp, area.meta.origin_x, area.meta.origin_y, area.resolution(), area.rows, 0.45, 4.0}),
+                             nullptr, band[i].data());
+    if (i > 0 && i + 1 < band.size()) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessResidual, 2, 2, 2, 2>(new SmoothnessResidual{3.0}),
+                               nullptr, band[i - 1].data(), band[i].data(), band[i + 1].data());
+    }
+  }
+  problem.SetParameterBlockConstant(band.front().data());
+  problem.SetParameterBlockConstant(band.back().data());
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = 30;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  return band;
+}
+
+ExpertAgent::ExpertAgent(const PathSearchOptions& options, bool smooth) : options_(options), smooth_(smooth) {}
+
+void ExpertAgent::Reset(const EpisodeContext& ctx) {
+  if (!ctx.annotator) throw std::logic_error("expert: needs the annotator");
+  if (area_ != ctx.area || !search_) {
+    area_ = ctx.area;
+    search_ = std::make_unique<PlanConsistentSearch>(*ctx.area, *ctx.annotator, options_);
+  }
+  const PathSearchResult r = search_->Find(*ctx.plan, ctx.start_pose);
+  found_ = r.found;
+  smoothed_ = false;
+  path_.clear();
+  target_ = 0;
+  if (!r.found) return;
+  path_ = r.points;
+  final_heading_ = r.headings.back();
+  if (smooth_) {
+    // Keep the smoothed band only where the annotator still puts every sample on the plan and it
+    // keeps its clearance; else track the lattice path as it is.
+    std::vector<int> plan_index(ctx.area->topo.nodes.size(), -1);
+    for (size_t i = 0; i < ctx.plan->nodes.size(); ++i) plan_index[ctx.plan->nodes[i]] = static_cast<int>(i);
+    for (double anchor : {0.3, 1.0}) {
+      const std::vector<Eigen::Vector2d> band = SmoothPath(*ctx.area, r.points, anchor);
+      bool ok = true;
+      for (size_t i = 0; i + 1 < band.size() && ok; ++i) {
+        const Eigen::Vector2d d = band[i + 1] - band[i];
+        if (d.norm() < 1e-9) continue;
+        const double yaw = std::atan2(d.y(), d.x());
+        for (double t : {0.0, 0.5}) {
+          const Eigen::Vector2d p = band[i] + t * d;
+          if (ctx.area->ClearanceAt(p) < options_.clearance) ok = false;
+          for (double dy : {-options_.heading_margin, 0.0, options_.heading_margin}) {
+            const int n = ctx.annotator->Annotate({p.x(), p.y(), yaw + dy});
+            if (n >= 0 && plan_index[n] < 0) ok = false;
+          }
+        }
+      }
+      if (ok) {
+        path_ = band;
+        smoothed_ = true;
+        break;
+      }
+    }
+  }
+}
+
+Action ExpertAgent::Act(const Observation& obs) {
+  Action a;
+  if (path_.empty() || !obs.pose) return a;  // no plan-consistent path: stay put (the episode fails)
+  const Pose2& p = *obs.pose;
+  const Eigen::Vector2d pos(p.x, p.y);
+  // Advance the target past points already reached.
+  while (target_ + 1 < path_.size() && (path_[target_] - pos).norm() < 0.06) ++target_;
+  const bool last = target_ + 1 == path_.size();
+  // Aim at the target point; look a little further along straight stretches.
+  Eigen::Vector2d aim = path_[target_];
+  const double remaining = (aim - pos).norm();
+  const double T = RobotSpec::kControlPeriod;
+  if (last && remaining < 0.005) {  // at the end: face the final heading
+    a.w = std::clamp(WrapAngle(final_heading_ - p.yaw) / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+    return a;
+  }
+  const double heading = std::atan2(aim.y() - pos.y(), aim.x() - pos.x());
+  const double err = WrapAngle(heading - p.yaw);
+  if (std::abs(err) > 12.0 * M_PI / 180.0 && !(last && remaining < 0.06)) {  // turn in place first
+    a.w = std::clamp(err / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+    return a;
+  }
+  // Distance we may drive this period without overshooting the target point, continuing to the
+  // next points when they lie straight ahead.
+  double reach = remaining;
+  for (size_t i = target_ + 1; i < path_.size() && reach < RobotSpec::kMaxLinear * T; ++i) {
+    const Eigen::Vector2d d = path_[i] - path_[i - 1];
+    if (d.norm() < 1e-9) continue;
+    const double turn = std::abs(WrapAngle(std::atan2(d.y(), d.x()) - heading));
+    if (turn > 12.0 * M_PI / 180.0) break;
+    reach += d.norm();
+  }
+  a.v = std::min(RobotSpec::kMaxLinear, reach / T);
+  a.w = std::clamp(err / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+  return a;
+}
+
+}  // namespace gnbench
