@@ -14,6 +14,8 @@
 namespace gnbench {
 namespace {
 
+constexpr int16_t kMixed = -4;
+
 // 16 lattice moves (row, col), counter-clockwise from +x (col up is -row).
 constexpr int kMoves[16][2] = {{0, 1},  {-1, 2}, {-1, 1}, {-2, 1}, {-1, 0}, {-2, -1}, {-1, -1}, {-1, -2},
                                {0, -1}, {1, -2}, {1, -1}, {2, -1}, {1, 0},  {2, 1},   {1, 1},   {1, 2}};
@@ -53,7 +55,7 @@ PlanConsistentSearch::PlanConsistentSearch(const Area& area, const NodeAnnotator
   annotation_.assign(free_.size() * 16, -3);
   margin_lo_.assign(free_.size() * 16, -3);
   margin_hi_.assign(free_.size() * 16, -3);
-  midpoint_.assign(free_.size() * 16, {-3, -3, -3});
+  moves_.assign(free_.size() * 16, MoveNodes{});
 }
 
 std::pair<int, int> PlanConsistentSearch::MarginAnnotations(int lattice, int k) {
@@ -175,15 +177,42 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     }
     if (!allowed(next_lattice, k)) continue;
     // The move's midpoint too (the robot passes it on its way).
-    std::array<int16_t, 3>& mid = midpoint_[static_cast<size_t>(lattice) * 16 + k];
-    if (mid[0] == -3) {
-      const Eigen::Vector2d w = area_.PixelToWorld((a + 0.5 * kMoves[k][0]) * s, (b + 0.5 * kMoves[k][1]) * s);
+    MoveNodes& mv = moves_[static_cast<size_t>(lattice) * 16 + k];
+    if (!mv.computed) {
+      mv.computed = true;
       const double h = HeadingOf(k);
-      mid[0] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h}));
-      mid[1] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h - options_.heading_margin}));
-      mid[2] = static_cast<int16_t>(annotator_.Annotate({w.x(), w.y(), h + options_.heading_margin}));
+      const Eigen::Vector2d normal(-std::sin(h), std::cos(h));
+      auto add = [](std::array<int16_t, 4>& set, int n) {
+        for (int16_t& x : set) {
+          if (x == n) return;
+          if (x == -3) {
+            x = static_cast<int16_t>(n);
+            return;
+          }
+        }
+        set[3] = kMixed;
+      };
+      for (double t : {0.25, 0.5, 0.75}) {
+        const Eigen::Vector2d w = area_.PixelToWorld((a + t * kMoves[k][0]) * s, (b + t * kMoves[k][1]) * s);
+        const int n = annotator_.Annotate({w.x(), w.y(), h});
+        add(mv.plain, n);
+        add(mv.robust, n);
+        for (double dh : {-options_.heading_margin, options_.heading_margin}) {
+          add(mv.robust, annotator_.Annotate({w.x(), w.y(), h + dh}));
+        }
+        for (double off : {-0.03, 0.03}) {
+          const Eigen::Vector2d q = w + off * normal;
+          add(mv.robust, annotator_.Annotate({q.x(), q.y(), h}));
+        }
+      }
     }
-    if (!on_plan(mid[0]) || (margin && (!on_plan(mid[1]) || !on_plan(mid[2])))) continue;
+    auto set_ok = [&](const std::array<int16_t, 4>& set) {
+      for (int16_t n : set) {
+        if (n == kMixed || (n != -3 && !on_plan(n))) return false;
+      }
+      return true;
+    };
+    if (!set_ok(margin ? mv.robust : mv.plain)) continue;
     const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
     const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
     const double penalty = clear < 0.45 ? options_.wall_cost * (0.45 - clear) / 0.25 : 0.0;
@@ -311,70 +340,112 @@ void ExpertAgent::Reset(const EpisodeContext& ctx) {
   if (!r.found) return;
   path_ = r.points;
   final_heading_ = r.headings.back();
+  std::vector<int> plan_index(ctx.area->topo.nodes.size(), -1);
+  for (size_t i = 0; i < ctx.plan->nodes.size(); ++i) plan_index[ctx.plan->nodes[i]] = static_cast<int>(i);
+  auto use = [&](const std::vector<Eigen::Vector2d>& points) {
+    path_ = points;
+    // The first segment runs from where the robot stands to the search's start point.
+    path_.insert(path_.begin(), Eigen::Vector2d(ctx.start_pose.x, ctx.start_pose.y));
+    target_ = 1;
+  };
+  // Prefer the Ceres-smoothed band when a dry run of the controller along it keeps the plan;
+  // else the lattice path as it is.
   if (smooth_) {
-    // Keep the smoothed band only where the annotator still puts every sample on the plan and it
-    // keeps its clearance; else track the lattice path as it is.
-    std::vector<int> plan_index(ctx.area->topo.nodes.size(), -1);
-    for (size_t i = 0; i < ctx.plan->nodes.size(); ++i) plan_index[ctx.plan->nodes[i]] = static_cast<int>(i);
     for (double anchor : {0.3, 1.0}) {
-      const std::vector<Eigen::Vector2d> band = SmoothPath(*ctx.area, r.points, anchor);
-      bool ok = true;
-      for (size_t i = 0; i + 1 < band.size() && ok; ++i) {
-        const Eigen::Vector2d d = band[i + 1] - band[i];
-        if (d.norm() < 1e-9) continue;
-        const double yaw = std::atan2(d.y(), d.x());
-        for (double t : {0.0, 0.5}) {
-          const Eigen::Vector2d p = band[i] + t * d;
-          if (ctx.area->ClearanceAt(p) < options_.clearance) ok = false;
-          for (double dy : {-options_.heading_margin, 0.0, options_.heading_margin}) {
-            const int n = ctx.annotator->Annotate({p.x(), p.y(), yaw + dy});
-            if (n >= 0 && plan_index[n] < 0) ok = false;
-          }
-        }
-      }
-      if (ok) {
-        path_ = band;
+      use(SmoothPath(*ctx.area, r.points, anchor));
+      if (DryRun(ctx, plan_index)) {
         smoothed_ = true;
         break;
       }
     }
   }
+  if (!smoothed_) use(r.points);
 }
 
+bool ExpertAgent::DryRun(const EpisodeContext& ctx, const std::vector<int>& plan_index) {
+  const size_t saved_target = target_;
+  Pose2 p = ctx.start_pose;
+  const int goal = ctx.plan->nodes.back();
+  const double dt = 0.02;
+  bool ok = false;
+  for (int step = 0; step < 4000; ++step) {
+    const Action a = Track(p);
+    const double v = std::clamp(a.v, -RobotSpec::kMaxLinear, RobotSpec::kMaxLinear);
+    const double w = std::clamp(a.w, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+    for (int i = 0; i < 10; ++i) {
+      p.x += dt * v * std::cos(p.yaw);
+      p.y += dt * v * std::sin(p.yaw);
+      p.yaw += dt * w;
+    }
+    if (ctx.area->ClearanceAt({p.x, p.y}) < RobotSpec::kRadius + 0.03) break;
+    const int n = ctx.annotator->Annotate(p);
+    if (n >= 0 && plan_index[n] < 0) break;
+    if (n == goal) {
+      ok = true;
+      break;
+    }
+    if (a.v == 0 && a.w == 0) break;  // finished without reaching the goal
+  }
+  target_ = saved_target;
+  return ok;
+}
+
+
 Action ExpertAgent::Act(const Observation& obs) {
+  if (path_.size() < 2 || !obs.pose) return {};  // no plan-consistent path: stay put (the episode fails)
+  return Track(*obs.pose);
+}
+
+Action ExpertAgent::Track(const Pose2& p) {
   Action a;
-  if (path_.empty() || !obs.pose) return a;  // no plan-consistent path: stay put (the episode fails)
-  const Pose2& p = *obs.pose;
   const Eigen::Vector2d pos(p.x, p.y);
-  // Advance the target past points already reached.
-  while (target_ + 1 < path_.size() && (path_[target_] - pos).norm() < 0.06) ++target_;
-  const bool last = target_ + 1 == path_.size();
-  // Aim at the target point; look a little further along straight stretches.
-  Eigen::Vector2d aim = path_[target_];
-  const double remaining = (aim - pos).norm();
   const double T = RobotSpec::kControlPeriod;
-  if (last && remaining < 0.005) {  // at the end: face the final heading
-    a.w = std::clamp(WrapAngle(final_heading_ - p.yaw) / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+  const double kTurnInPlace = 12.0 * M_PI / 180.0;
+  auto clamp_w = [&](double w) { return std::clamp(w, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular); };
+  // Segment following: path_[target_ - 1] -> path_[target_]; a segment is done within 1 cm of
+  // its end (or past it).
+  Eigen::Vector2d u;
+  double remaining = 0, cross = 0;
+  for (;;) {
+    if (target_ >= path_.size()) {  // at the end: face the final heading
+      a.w = clamp_w(WrapAngle(final_heading_ - p.yaw) / T);
+      return a;
+    }
+    const Eigen::Vector2d s0 = path_[target_ - 1], s1 = path_[target_];
+    const double len = (s1 - s0).norm();
+    if (len < 1e-9) {
+      ++target_;
+      continue;
+    }
+    u = (s1 - s0) / len;
+    const double along = (pos - s0).dot(u);
+    remaining = len - along;
+    cross = u.x() * (pos - s0).y() - u.y() * (pos - s0).x();  // > 0: left of the segment
+    if (remaining < 0.01) {
+      ++target_;
+      continue;
+    }
+    break;
+  }
+  const double seg_heading = std::atan2(u.y(), u.x());
+  // Steer back onto the segment, by at most 8 degrees.
+  const double desired = seg_heading - std::clamp(std::atan2(cross, 0.25), -0.14, 0.14);
+  const double err = WrapAngle(desired - p.yaw);
+  if (std::abs(err) > kTurnInPlace) {
+    a.w = clamp_w(err / T);
     return a;
   }
-  const double heading = std::atan2(aim.y() - pos.y(), aim.x() - pos.x());
-  const double err = WrapAngle(heading - p.yaw);
-  if (std::abs(err) > 12.0 * M_PI / 180.0 && !(last && remaining < 0.06)) {  // turn in place first
-    a.w = std::clamp(err / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
-    return a;
-  }
-  // Distance we may drive this period without overshooting the target point, continuing to the
-  // next points when they lie straight ahead.
+  // Drive no further this period than the end of the straight run ahead (segments within the
+  // in-place turning threshold of this one), so that turns happen where the path turns.
   double reach = remaining;
   for (size_t i = target_ + 1; i < path_.size() && reach < RobotSpec::kMaxLinear * T; ++i) {
     const Eigen::Vector2d d = path_[i] - path_[i - 1];
     if (d.norm() < 1e-9) continue;
-    const double turn = std::abs(WrapAngle(std::atan2(d.y(), d.x()) - heading));
-    if (turn > 12.0 * M_PI / 180.0) break;
+    if (std::abs(WrapAngle(std::atan2(d.y(), d.x()) - seg_heading)) > kTurnInPlace) break;
     reach += d.norm();
   }
   a.v = std::min(RobotSpec::kMaxLinear, reach / T);
-  a.w = std::clamp(err / T, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+  a.w = clamp_w(err / T);
   return a;
 }
 

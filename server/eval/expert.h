@@ -22,7 +22,9 @@ struct PathSearchOptions {
   // A state is entered only when the annotator keeps the plan also for headings this far to
   // either side, so that tracking errors do not flip the node; when no such path exists the search
   // is repeated without the margin (the protocol ceiling is decided by that plain search).
-  double heading_margin = 10.0 * 3.14159265358979323846 / 180.0;
+  // 14 degrees: together the margins of neighbouring headings (up to 26.6 degrees apart) cover
+  // every heading an in-place turn passes.
+  double heading_margin = 14.0 * 3.14159265358979323846 / 180.0;
 };
 
 struct PathSearchResult {
@@ -58,9 +60,15 @@ class PlanConsistentSearch {
   std::vector<float> clearance_;
   std::vector<int16_t> annotation_;  // per state, -3 = not computed
   std::vector<int16_t> margin_lo_, margin_hi_;
-  // Per (lattice point, heading): the annotator's nodes at the midpoint of the forward move, at
-  // the heading and at heading -/+ margin (-3 not computed).
-  std::vector<std::array<int16_t, 3>> midpoint_;
+  // Per (lattice point, heading): the distinct annotator nodes met along the forward move, at
+  // its heading (plain) and also with the heading margin and 3 cm to either side (robust);
+  // kMixed when more than four differ, -3 when not computed.
+  struct MoveNodes {
+    std::array<int16_t, 4> plain{-3, -3, -3, -3};
+    std::array<int16_t, 4> robust{-3, -3, -3, -3};
+    bool computed = false;
+  };
+  std::vector<MoveNodes> moves_;
 };
 
 // Least-squares elastic band (Ceres): smoothness of second differences, clearance from the
@@ -82,6 +90,11 @@ class ExpertAgent : public Agent {
   bool smoothed() const { return smoothed_; }
 
  private:
+  // The controller: (v, w) for the robot at `pose` along path_, advancing target_.
+  Action Track(const Pose2& pose);
+  // Drives the controller on the robot's kinematics (what Sim::Step integrates) from `start`
+  // until the annotator says goal: true when every step stays on the plan with clearance.
+  bool DryRun(const EpisodeContext& ctx, const std::vector<int>& plan_index);
   PathSearchOptions options_;
   bool smooth_;
   const Area* area_ = nullptr;

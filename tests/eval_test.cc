@@ -1,0 +1,300 @@
+// The evaluation suite: tasks, the annotator, episode semantics, metrics and reports, the expert.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "server/area/bundle.h"
+#include "server/eval/annotator.h"
+#include "server/eval/episode.h"
+#include "server/eval/expert.h"
+#include "server/eval/report.h"
+#include "server/eval/suite.h"
+#include "server/eval/task.h"
+#include "tests/test_support.h"
+
+namespace gnbench {
+namespace {
+
+// A scripted agent for the semantics tests: a fixed command, and nothing privileged.
+class ConstantAgent : public Agent {
+ public:
+  ConstantAgent(double v, double w) : v_(v), w_(w) {}
+  std::string name() const override { return "constant"; }
+  AgentNeeds needs() const override { return {}; }
+  void Reset(const EpisodeContext&) override {}
+  Action Act(const Observation& o) override {
+    EXPECT_EQ(o.depth, nullptr);  // it asked for nothing and gets nothing
+    EXPECT_FALSE(o.pose.has_value());
+    EXPECT_EQ(o.node, -1);
+    return {v_, w_, -1};
+  }
+
+ private:
+  double v_, w_;
+};
+
+class DemoEval : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    area_ = LoadArea(testing::DemoYaml());
+    scene_ = CompiledScene::Compile(area_);
+  }
+  int N(const char* name) const { return area_.topo.FindNode(name); }
+  std::string Name(int n) const { return n >= 0 ? area_.topo.nodes[n].name : std::string("none"); }
+  NavTask Task(std::vector<std::string> plan, Pose2 start) const {
+    NavTask t;
+    t.area = area_.name;
+    t.start = start;
+    t.start_node = plan.front();
+    t.goal_node = plan.back();
+    t.plan = plan;
+    return t;
+  }
+  Area area_;
+  std::shared_ptr<const CompiledScene> scene_;
+};
+
+TEST_F(DemoEval, AnnotatorPlacesHandPlacedPoses) {
+  NodeAnnotator a(area_);
+  // In hallway_1 facing east, then west: the eastbound and westbound nodes.
+  EXPECT_EQ(Name(a.Annotate({7.0, 6.9, 0.0})), "hallway_1-3r");
+  EXPECT_EQ(Name(a.Annotate({7.0, 7.1, M_PI})), "hallway_1-3l");
+  // Inside office_2 facing away from its door: no node there matches south, so the room's node.
+  EXPECT_EQ(Name(a.Annotate({8.5, 3.0, -M_PI / 2})), "office_2");
+  // At the door, facing out of the room.
+  EXPECT_EQ(Name(a.Annotate({8.5, 5.5, M_PI / 2})), "office_2_door");
+  // Inside a room, a corridor node never wins even when nearer and heading-compatible.
+  EXPECT_EQ(Name(a.Annotate({8.5, 5.7, 0.0})), "office_2");
+  // Outside every room of the semantic map: no node.
+  EXPECT_EQ(a.Annotate({0.3, 0.3, 0.0}), NodeAnnotator::kNone);
+  // The dataset rule: office_1 cannot be followed by a far corridor node.
+  EXPECT_EQ(a.AnnotateWithNeighbourRule({7.0, 6.9, 0.0}, N("office_1")), NodeAnnotator::kUnlabelled);
+  EXPECT_EQ(Name(a.AnnotateWithNeighbourRule({7.0, 6.9, 0.0}, N("hallway_1-2r"))), "hallway_1-3r");
+}
+
+TEST(Annotator, HandPlacedPosesOnArea3) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  const Area area = LoadArea(testing::SharedYaml("area_3"));
+  NodeAnnotator a(area);
+  const TopoMap& t = area.topo;
+  int checked = 0;
+  for (const Node& n : t.nodes) {
+    // A corridor node, standing on it and facing along its corridor (its cf edge): itself.
+    if (n.kind == NodeKind::kCorridor) {
+      for (int e : t.out_edges[n.index]) {
+        if (t.edges[e].behavior != Behavior::kCorridorFollow) continue;
+        EXPECT_EQ(a.Annotate({n.world.x(), n.world.y(), t.edges[e].heading}), n.index) << n.name;
+        ++checked;
+        break;
+      }
+    }
+    // A door node, facing out along its exits' mean heading: itself or its room's node.
+    if (n.kind == NodeKind::kDoor && area.RoomAt(n.world) && area.RoomAt(n.world)->enclosed) {
+      const int fd = t.in_edges[n.index].empty() ? -1 : t.in_edges[n.index][0];
+      if (fd >= 0) {
+        EXPECT_EQ(a.Annotate({n.world.x(), n.world.y(), t.edges[fd].heading}), n.index) << n.name;
+        ++checked;
+      }
+    }
+  }
+  // Inside office_1 facing away from its door: office_1.
+  const Node& office = t.nodes[t.FindNode("office_1")];
+  const Node& door = t.nodes[t.FindNode("office_1_door")];
+  const Eigen::Vector2d away = office.world - door.world;
+  EXPECT_EQ(a.Annotate({office.world.x(), office.world.y(), std::atan2(away.y(), away.x())}), office.index);
+  EXPECT_GT(checked, 40);
+}
+
+TEST_F(DemoEval, EdgesOfANodeSequence) {
+  const int a = N("office_1"), b = N("office_1_door"), c = N("hallway_1-2r");
+  const std::vector<int> edges = EdgesOfNodeSequence(area_.topo, {a, a, -2, b, b, -1, c});
+  EXPECT_EQ(edges[0], area_.topo.FindEdge(a, b));
+  EXPECT_EQ(edges[1], area_.topo.FindEdge(a, b));
+  EXPECT_EQ(edges[2], -1);
+  EXPECT_EQ(edges[3], area_.topo.FindEdge(b, c));
+  EXPECT_EQ(edges[6], -1);  // no next node
+}
+
+TEST_F(DemoEval, ReachingTheGoalIsSuccess) {
+  EpisodeRunner runner(scene_, area_);
+  ConstantAgent north(0.5, 0.0);
+  const EpisodeRecord r = runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, M_PI / 2}), north, 1);
+  EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.reason;
+  EXPECT_DOUBLE_EQ(r.plan_completion, 1.0);
+  ASSERT_EQ(r.edges.size(), 1u);
+  EXPECT_TRUE(r.edges[0].attempted && r.edges[0].succeeded);
+}
+
+TEST_F(DemoEval, AnOffPlanNodeIsDeviation) {
+  EpisodeRunner runner(scene_, area_);
+  ConstantAgent north(0.5, 0.0);
+  // Straight north out of office_1, across hallway_1: the plan wanted a right turn.
+  const EpisodeRecord r =
+      runner.Run(Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, M_PI / 2}), north, 1);
+  EXPECT_EQ(r.outcome, Outcome::kDeviation);
+  EXPECT_EQ(r.reason.rfind("deviated at node ", 0), 0u) << r.reason;
+  EXPECT_NEAR(r.plan_completion, 2.0 / 4.0, 1e-12);
+  EXPECT_TRUE(r.edges[0].succeeded);
+  EXPECT_TRUE(r.edges[1].attempted);
+  EXPECT_FALSE(r.edges[1].succeeded);
+  EXPECT_FALSE(r.edges[2].attempted);
+}
+
+TEST_F(DemoEval, CollisionStuckAndStepLimitEndEpisodes) {
+  EpisodeRunner runner(scene_, area_);
+  ConstantAgent west(0.5, 0.0);
+  EpisodeRecord r = runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, M_PI}), west, 1);
+  EXPECT_EQ(r.outcome, Outcome::kCollision);
+  EXPECT_EQ(r.reason, "collision with wall");
+  ConstantAgent still(0.0, 0.0);
+  r = runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, 0}), still, 1);
+  EXPECT_EQ(r.outcome, Outcome::kStuck);
+  EXPECT_EQ(r.steps, 50);
+  RunnerOptions o;
+  o.max_steps = 30;
+  EpisodeRunner short_runner(scene_, area_, o);
+  ConstantAgent spin(0.0, 1.0);  // spinning in place passes the door node's heading, not the goal
+  r = short_runner.Run(Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, 0}), spin, 1);
+  EXPECT_EQ(r.outcome, Outcome::kStepLimit);
+  EXPECT_EQ(r.steps, 30);
+  o.max_steps = -1;
+  EXPECT_THROW(EpisodeRunner(scene_, area_, o), std::invalid_argument);
+}
+
+TEST_F(DemoEval, BadTasksAreReportedAndTheRestRun) {
+  std::vector<NavTask> tasks = AuthorsTasks(area_, testing::DemoTasks());
+  tasks.resize(4);
+  tasks[1].start = {1.0, 7.0, 0};  // in the west wall
+  tasks[2].plan = {"office_1", "office_99"};
+  tasks[2].goal_node = "office_99";
+  tasks[3].plan.clear();  // no plan
+  for (size_t i = 0; i < tasks.size(); ++i) tasks[i].id = static_cast<int>(i);
+  SuiteOptions opt;
+  const auto records = RunSuite(area_, scene_, tasks, "expert", opt);
+  EXPECT_EQ(records[0].outcome, Outcome::kSuccess) << records[0].reason;
+  EXPECT_EQ(records[1].outcome, Outcome::kInvalid);
+  EXPECT_NE(records[1].reason.find("collision with wall"), std::string::npos) << records[1].reason;
+  EXPECT_EQ(records[2].outcome, Outcome::kInvalid);
+  EXPECT_NE(records[2].reason.find("unknown node 'office_99'"), std::string::npos) << records[2].reason;
+  EXPECT_EQ(records[3].outcome, Outcome::kNoPlan);
+  const RunSummary s = Summarize(area_, tasks, records);
+  EXPECT_EQ(s.episodes, 1);
+  EXPECT_EQ(s.not_run, 3);
+  EXPECT_THROW(RunSuite(area_, scene_, tasks, "nobody", opt), std::invalid_argument);
+}
+
+TEST_F(DemoEval, MetricsOfSyntheticEpisodes) {
+  // Three hand-made records: a success (I), a deviation after two of four edges (I), and a task
+  // without a plan. Hand-computed Table I cells follow.
+  std::vector<NavTask> tasks(3);
+  std::vector<EpisodeRecord> recs(3);
+  const TopoMap& t = area_.topo;
+  auto edge = [&](const char* a, const char* b) { return t.FindEdge(N(a), N(b)); };
+  recs[0].outcome = Outcome::kSuccess;
+  recs[0].plan_completion = 1.0;
+  recs[0].difficulty = Difficulty::kI;
+  recs[0].edges = {{edge("office_1", "office_1_door"), Behavior::kFindDoor, true, true},
+                   {edge("office_1_door", "hallway_1-2r"), Behavior::kTurnRight, true, true}};
+  recs[0].trace = {{0, {}, 0, 0, -1, 0, 1, 1}, {1, {}, 0, 0, -1, 1, 0, 3}};  // fd right, tr wrong
+  recs[1].outcome = Outcome::kDeviation;
+  recs[1].plan_completion = 0.6;
+  recs[1].difficulty = Difficulty::kI;
+  recs[1].edges = {{edge("office_2", "office_2_door"), Behavior::kFindDoor, true, true},
+                   {edge("office_2_door", "hallway_1-4r"), Behavior::kTurnRight, true, true},
+                   {edge("hallway_1-4r", "hallway_1-5r"), Behavior::kCorridorFollow, true, false},
+                   {edge("hallway_1-5r", "hallway_2-1u"), Behavior::kTurnLeft, false, false}};
+  recs[2].outcome = Outcome::kNoPlan;
+  for (auto& r : recs) r.agent = "synthetic";
+  const RunSummary s = Summarize(area_, tasks, recs);
+  EXPECT_EQ(s.episodes, 2);
+  EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kFindDoor)]), "100.0 (2)");
+  EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kTurnRight)]), "100.0 (2)");
+  EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kCorridorFollow)]), "0.0 (1)");
+  EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kTurnLeft)]), "- (0)");
+  EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kStraight)]), "- (0)");
+  EXPECT_NEAR(*s.success.value(), 0.5, 1e-12);
+  EXPECT_NEAR(*s.plan_completion(), 0.8, 1e-12);
+  EXPECT_NEAR(*s.per_difficulty[0].completion(), 0.8, 1e-12);
+  EXPECT_FALSE(s.per_difficulty[1].success.value().has_value());
+  EXPECT_EQ(RateCell(s.prediction[static_cast<int>(Behavior::kFindDoor)]), "100.0 (1)");
+  EXPECT_EQ(RateCell(s.prediction[static_cast<int>(Behavior::kTurnRight)]), "0.0 (1)");
+  EXPECT_EQ(RateCell(s.turns_out_of_rooms), "100.0 (2)");
+  const std::string md = MarkdownReport(s, tasks, recs);
+  EXPECT_NE(md.find("| demo | synthetic | 0.0 (1) | 100.0 (2) | 100.0 (2) | - (0) | - (0) | 50.0 / 80.0 | - / - | - / - | 50.0 / 80.0 |"),
+            std::string::npos) << md;
+  const auto j = nlohmann::json::parse(JsonReport(s, tasks, recs, 7, "synthetic"));
+  EXPECT_DOUBLE_EQ(j["summary"]["success_rate"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["summary"]["plan_completion"].get<double>(), 0.8);
+  EXPECT_TRUE(j["summary"]["protocol_ceiling"].is_null());
+  EXPECT_EQ(j["summary"]["episodes"], 2);
+  EXPECT_TRUE(j["per_behavior"]["tl"]["rate"].is_null());
+}
+
+TEST_F(DemoEval, ExpertSolvesTheStandardSuiteDeterministically) {
+  const std::vector<NavTask> tasks = AuthorsTasks(area_, testing::DemoTasks());
+  SuiteOptions one;
+  one.seed = 3;
+  const auto a = RunSuite(area_, scene_, tasks, "expert", one);
+  SuiteOptions two = one;
+  two.workers = 2;
+  const auto b = RunSuite(area_, scene_, tasks, "expert", two);
+  const RunSummary sa = Summarize(area_, tasks, a), sb = Summarize(area_, tasks, b);
+  EXPECT_EQ(JsonReport(sa, tasks, a, 3, "authors"), JsonReport(sb, tasks, b, 3, "authors"));
+  EXPECT_EQ(CsvReport(tasks, a), CsvReport(tasks, b));
+  EXPECT_EQ(sa.ceiling.successes, 24);
+  for (const EpisodeRecord& r : a) EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.task_id << ": " << r.reason;
+}
+
+TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  const Area area = LoadArea(testing::SharedYaml("area_3"));
+  const auto scene = CompiledScene::Compile(area);
+  const std::vector<NavTask> tasks = AuthorsTasks(area, testing::SharedTasks("area_3"));
+  SuiteOptions opt;
+  opt.workers = 2;
+  const auto records = RunSuite(area, scene, tasks, "expert", opt);
+  const RunSummary s = Summarize(area, tasks, records);
+  std::printf("area_3 expert: success %d/%d, ceiling %d/%d, success within ceiling %s\n", s.success.successes,
+              s.episodes, s.ceiling.successes, s.ceiling.attempts, RateCell(s.success_within_ceiling).c_str());
+  for (const EpisodeRecord& r : records) {
+    if (r.outcome != Outcome::kSuccess) std::printf("  task %d: %s\n", r.task_id, r.reason.c_str());
+  }
+  ASSERT_GT(s.success_within_ceiling.attempts, 0);
+  EXPECT_GE(*s.success_within_ceiling.value(), 0.98);
+}
+
+TEST_F(DemoEval, RandomTasksAreSeededFilteredAndReplayable) {
+  const auto a = RandomTasks(area_, 12, 5);
+  const auto b = RandomTasks(area_, 12, 5);
+  const auto c = RandomTasks(area_, 12, 6);
+  EXPECT_EQ(TasksToJson(a), TasksToJson(b));
+  EXPECT_NE(TasksToJson(a), TasksToJson(c));
+  for (const NavTask& t : a) {
+    const ResolvedTask r = ResolveTask(area_, t);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(area_.topo.nodes[r.start_node].kind, NodeKind::kRoom);
+    EXPECT_EQ(area_.topo.nodes[r.goal_node].kind, NodeKind::kRoom);
+    EXPECT_EQ(PlanPath(area_.topo, r.start_node, r.goal_node)->nodes.size(), t.plan.size());
+    const double d = std::abs(std::remainder(t.start.yaw - area_.topo.edges[r.plan.edges[0]].heading, 2 * M_PI));
+    EXPECT_LE(d, 20 * M_PI / 180 + 1e-9);
+  }
+  // Replay: the JSON reads back into the same tasks, bit for bit.
+  const auto back = TasksFromJson(TasksToJson(a), "round trip");
+  EXPECT_EQ(TasksToJson(back), TasksToJson(a));
+  RandomTaskFilter f;
+  f.difficulty = Difficulty::kII;
+  EXPECT_THROW(RandomTasks(area_, 3, 1, f), std::invalid_argument);  // the demo has no 11-node plans
+  f = {};
+  f.min_plan_nodes = 7;
+  for (const NavTask& t : RandomTasks(area_, 5, 1, f)) EXPECT_GE(t.plan.size(), 7u);
+  EXPECT_THROW(TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1}}]}", "bad.json"), std::invalid_argument);
+  try {
+    TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1, \"y\": 2, \"yaw\": 0}, \"start_node\": 3}]}", "bad.json");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: tasks[0].start_node"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gnbench
