@@ -81,6 +81,8 @@ target_link_libraries(bench_render PRIVATE gnbench_sim CLI11::CLI11 nlohmann_jso
 find_package(Ceres REQUIRED)
 add_library(gnbench_eval
   server/eval/annotator.cc
+  server/eval/behavior_annotator.cc
+  server/eval/noise.cc
   server/eval/episode.cc
   server/eval/expert.cc
   server/eval/report.cc

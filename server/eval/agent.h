@@ -40,6 +40,9 @@ struct Action {
   double v = 0.0;
   double w = 0.0;
   int behavior = -1;  // the behaviour the agent selected (a Behavior), -1 when it has none
+  // Data collection: the noise-free command this action was derived from (see NoisyAgent).
+  bool has_label = false;
+  double label_v = 0.0, label_w = 0.0;
 };
 
 class Agent {

@@ -116,7 +116,8 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
       break;
     }
     if (options_.keep_trace) {
-      rec.trace.push_back({step, pose, a.v, a.w, node, last_valid, a.behavior, true_behavior(last_valid)});
+      rec.trace.push_back({step, pose, a.v, a.w, node, last_valid, a.behavior, true_behavior(last_valid),
+                           a.has_label ? a.label_v : a.v, a.has_label ? a.label_w : a.w});
     }
     const StepResult r = sim_.Step(a.v, a.w);
     const double d = std::hypot(r.pose.x - pose.x, r.pose.y - pose.y);

@@ -23,6 +23,7 @@ struct StepRecord {
   int plan_index = -1;   // index of the last valid node in the plan so far
   int agent_behavior = -1;
   int true_behavior = -1;  // the behaviour the ground-truth node implies on the plan
+  double label_v = 0, label_w = 0;  // the noise-free command, when the agent gave one
 };
 
 struct EdgeOutcome {
