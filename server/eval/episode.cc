@@ -93,7 +93,12 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     }
     return true;
   };
-  bool running = classify(node);
+  // The start pose is not judged: the robot is told its start node, and the authors' start
+  // headings (the first edge's plus up to 20 degrees, or more where the start node is not the
+  // room's) can face an off-plan node before the first command. From the first step on, every
+  // pose is.
+  bool running = true;
+  if (node >= 0 && plan_index[node] >= 0) running = classify(node);
   int step = 0;
   for (; running; ++step) {
     if (step >= limit) {

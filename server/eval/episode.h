@@ -1,6 +1,9 @@
 #pragma once
 // One navigation episode at 5 Hz: render, ask the agent, step, annotate, record; and what an
-// episode's record holds.
+// episode's record holds. Outcomes as the design notes define them: success when the annotator
+// puts the robot on the goal node; deviation when it puts it on a node off the plan (judged after
+// every step; the start pose itself is not judged); collision; stuck (over the last 50 steps less
+// than 0.5 m driven and less than 20 degrees turned); and the step limit.
 #include <string>
 #include <vector>
 

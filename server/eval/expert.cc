@@ -122,20 +122,48 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     }
   }
   if (start_lattice < 0) return result;
-  const int start_k = NearestHeading(start.yaw);
-  const size_t n_states = free_.size() * 16;
-  std::vector<float> cost(n_states, std::numeric_limits<float>::infinity());
-  std::vector<int> parent(n_states, -1);
+  std::vector<float> cost(free_.size() * 16, std::numeric_limits<float>::infinity());
+  std::vector<int> parent(cost.size(), -1);
   using Item = std::pair<float, int>;  // f, state
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   auto heuristic = [&](int lattice) {
     const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
     return static_cast<float>((w - goal_pos).norm());
   };
-  const int start_state = start_lattice * 16 + start_k;
-  if (!allowed(start_lattice, start_k)) return result;
-  cost[start_state] = 0;
-  open.push({heuristic(start_lattice), start_state});
+  // The robot first turns in place where it stands (not at the lattice point): sweep both ways
+  // from its heading in 3-degree steps while the annotator keeps the plan there, and start from
+  // every heading the sweep reaches, remembering which way it turned.
+  int start_turn[16] = {};
+  auto start_ok = [&](double yaw) {
+    if (!on_plan(annotator_.Annotate({start.x, start.y, yaw}))) return false;
+    if (!margin) return true;
+    return on_plan(annotator_.Annotate({start.x, start.y, yaw - options_.heading_margin})) &&
+           on_plan(annotator_.Annotate({start.x, start.y, yaw + options_.heading_margin}));
+  };
+  const double step_angle = 3.0 * M_PI / 180.0;
+  for (int dir : {1, -1}) {
+    for (int i = 0; i * step_angle <= 2 * M_PI; ++i) {
+      const double yaw = start.yaw + dir * i * step_angle;
+      if (i > 0 && !start_ok(yaw)) break;
+      const int k = NearestHeading(yaw);
+      if (std::abs(WrapAngle(yaw - HeadingOf(k))) > step_angle / 2 + 1e-9 && i > 0) continue;
+      const int state = start_lattice * 16 + k;
+      const float c = static_cast<float>(options_.turn_cost * (i * step_angle) / (M_PI / 8));
+      if (c < cost[state]) {
+        cost[state] = c;
+        start_turn[k] = dir * std::max(1, static_cast<int>(std::lround(i * step_angle / (M_PI / 8))));
+        open.push({c + heuristic(start_lattice), state});
+      }
+    }
+  }
+  {  // the nearest heading is always a start (the robot is not judged at its start pose)
+    const int k = NearestHeading(start.yaw);
+    const int state = start_lattice * 16 + k;
+    if (!std::isfinite(cost[state])) {
+      cost[state] = 0;
+      open.push({heuristic(start_lattice), state});
+    }
+  }
   const double step_m = s * area_.resolution();
   int found = -1;
   while (!open.empty()) {
@@ -157,8 +185,10 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
         open.push({c + heuristic(next / 16), next});
       }
     };
-    // Turn in place by one heading step.
+    // Turn in place by one heading step (not at the start point: the robot turns where it stands,
+    // which the start sweep above covers).
     for (int dk : {1, 15}) {
+      if (lattice == start_lattice) break;
       const int k2 = (k + dk) % 16;
       if (allowed(lattice, k2)) relax(lattice * 16 + k2, g + static_cast<float>(options_.turn_cost));
     }
@@ -233,15 +263,20 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     states.push_back(next * 16 + k);
   }
   result.found = true;
+  int prev_k = -1;
   for (int st : states) {
     const int lattice = st / 16;
     const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
     if (!result.points.empty() && (result.points.back() - w).norm() < 1e-9) {
       result.headings.back() = HeadingOf(st % 16);  // a turn in place
+      result.turns.back() += ((st % 16) - prev_k + 16) % 16 == 1 ? 1 : -1;
+      prev_k = st % 16;
       continue;
     }
     result.points.push_back(w);
     result.headings.push_back(HeadingOf(st % 16));
+    result.turns.push_back(result.points.size() == 1 ? start_turn[st % 16] : 0);
+    prev_k = st % 16;
   }
   return result;
 }
@@ -342,24 +377,25 @@ void ExpertAgent::Reset(const EpisodeContext& ctx) {
   final_heading_ = r.headings.back();
   std::vector<int> plan_index(ctx.area->topo.nodes.size(), -1);
   for (size_t i = 0; i < ctx.plan->nodes.size(); ++i) plan_index[ctx.plan->nodes[i]] = static_cast<int>(i);
-  auto use = [&](const std::vector<Eigen::Vector2d>& points) {
+  auto use = [&](const std::vector<Eigen::Vector2d>& points, bool raw) {
     path_ = points;
-    // The first segment runs from where the robot stands to the search's start point.
-    path_.insert(path_.begin(), Eigen::Vector2d(ctx.start_pose.x, ctx.start_pose.y));
+    turns_.assign(path_.size(), 0);
+    turns_[0] = r.turns[0];  // the first turn, from the start heading
+    if (raw) turns_ = r.turns;
     target_ = 1;
   };
   // Prefer the Ceres-smoothed band when a dry run of the controller along it keeps the plan;
   // else the lattice path as it is.
   if (smooth_) {
     for (double anchor : {0.3, 1.0}) {
-      use(SmoothPath(*ctx.area, r.points, anchor));
+      use(SmoothPath(*ctx.area, r.points, anchor), false);
       if (DryRun(ctx, plan_index)) {
         smoothed_ = true;
         break;
       }
     }
   }
-  if (!smoothed_) use(r.points);
+  if (!smoothed_) use(r.points, true);
 }
 
 bool ExpertAgent::DryRun(const EpisodeContext& ctx, const std::vector<int>& plan_index) {
@@ -430,8 +466,12 @@ Action ExpertAgent::Track(const Pose2& p) {
   const double seg_heading = std::atan2(u.y(), u.x());
   // Steer back onto the segment, by at most 8 degrees.
   const double desired = seg_heading - std::clamp(std::atan2(cross, 0.25), -0.14, 0.14);
-  const double err = WrapAngle(desired - p.yaw);
+  double err = WrapAngle(desired - p.yaw);
   if (std::abs(err) > kTurnInPlace) {
+    // Turn the way the search turned at this point (it may have gone the long way round to keep
+    // the plan).
+    const int hint = turns_[target_ - 1];
+    if (hint != 0 && (err > 0) != (hint > 0) && std::abs(err) > M_PI / 2) err += hint > 0 ? 2 * M_PI : -2 * M_PI;
     a.w = clamp_w(err / T);
     return a;
   }

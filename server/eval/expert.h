@@ -32,6 +32,7 @@ struct PathSearchResult {
   bool robust = false;                  // found with the heading margin
   std::vector<Eigen::Vector2d> points;  // lattice points, start ... goal
   std::vector<double> headings;         // heading at each point (the direction of travel into it)
+  std::vector<int> turns;               // in-place turn at each point: steps of the 16 headings, signed
   int expansions = 0;
 };
 
@@ -102,6 +103,7 @@ class ExpertAgent : public Agent {
   std::optional<bool> found_;
   bool smoothed_ = false;
   std::vector<Eigen::Vector2d> path_;
+  std::vector<int> turns_;    // per path point: the direction the search turned in place there
   double final_heading_ = 0;  // the search's last state may be a turn in place at the end
   size_t target_ = 0;         // index of the path point being driven to
 };
