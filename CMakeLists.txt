@@ -83,6 +83,7 @@ add_library(gnbench_eval
   server/eval/annotator.cc
   server/eval/behavior_annotator.cc
   server/eval/noise.cc
+  server/eval/plots.cc
   server/eval/episode.cc
   server/eval/expert.cc
   server/eval/report.cc
@@ -93,6 +94,9 @@ target_link_libraries(gnbench_eval PUBLIC gnbench_sim PRIVATE Ceres::ceres nlohm
 add_executable(gnbench-eval server/cli/gnbench_eval.cc)
 target_link_libraries(gnbench-eval PRIVATE gnbench_eval CLI11::CLI11)
 target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
+
+add_executable(bench_episode server/cli/bench_episode.cc)
+target_link_libraries(bench_episode PRIVATE gnbench_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # ---- maps/: the generator of the project's own demo area
 add_executable(gnbench-make-demo-area maps/make_demo_area.cc)

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "server/area/bundle.h"
+#include "server/eval/plots.h"
 #include "server/eval/report.h"
 #include "server/eval/suite.h"
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
   std::string area_name = "demo", agent = "expert", tasks_spec = "authors", out_dir, difficulty;
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
+  bool no_pictures = false;
   app.add_option("--maps", maps_dirs, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
   app.add_option("--agent", agent, "agent: expert");
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)")->check(CLI::PositiveNumber);
   app.add_option("--out", out_dir, "output folder for report.json, report.md, episodes.csv")->required();
+  app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   CLI11_PARSE(app, argc, argv);
   try {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
@@ -124,6 +127,18 @@ int main(int argc, char** argv) {
     Write(fs::path(out_dir) / "episodes.csv", CsvReport(tasks, records));
     Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
     Write(fs::path(out_dir) / "timings.json", TimingsJson(records));
+    if (!no_pictures) {
+      const EpisodePainter painter(area);
+      std::vector<RgbImage> pictures;
+      fs::create_directories(fs::path(out_dir) / "pictures");
+      for (size_t i = 0; i < tasks.size(); ++i) {
+        if (records[i].outcome == Outcome::kNoPlan || records[i].outcome == Outcome::kInvalid) continue;
+        pictures.push_back(painter.Paint(tasks[i], records[i]));
+        WritePngRgb((fs::path(out_dir) / "pictures" / ("episode_" + std::to_string(tasks[i].id) + ".png")).string(),
+                    pictures.back());
+      }
+      WritePngRgb((fs::path(out_dir) / "episodes.png").string(), PictureGrid(pictures));
+    }
     const auto sr = summary.success.value();
     const auto ceiling = summary.ceiling.value();
     std::printf("%s on %s: %d episodes, success %s, plan completion %s, protocol ceiling %s\n", agent.c_str(),

@@ -60,7 +60,11 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
   ctx.start_node = rt.start_node;
   ctx.annotator = (needs.pose || needs.node) ? &annotator_ : nullptr;
   ctx.seed = seed;
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto t_phase = Clock::now();
   agent.Reset(ctx);
+  rec.time_agent += since(t_phase);
   rec.consistent_path = agent.consistent_path_exists();
 
   const int limit = options_.max_steps > 0
@@ -108,13 +112,17 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     }
     Observation obs;
     obs.step = step;
-    if (needs.depth) {
+    if (needs.depth || options_.always_render) {
+      t_phase = Clock::now();
       renderer_.Render(pose, depth);
-      obs.depth = &depth;
+      rec.time_render += since(t_phase);
+      if (needs.depth) obs.depth = &depth;
     }
     if (needs.pose) obs.pose = pose;
     if (needs.node) obs.node = node;
+    t_phase = Clock::now();
     const Action a = agent.Act(obs);
+    rec.time_agent += since(t_phase);
     if (!std::isfinite(a.v) || !std::isfinite(a.w)) {
       rec.outcome = Outcome::kInvalid;
       rec.reason = "agent returned a non-finite command";
@@ -124,7 +132,9 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
       rec.trace.push_back({step, pose, a.v, a.w, node, last_valid, a.behavior, true_behavior(last_valid),
                            a.has_label ? a.label_v : a.v, a.has_label ? a.label_w : a.w});
     }
+    t_phase = Clock::now();
     const StepResult r = sim_.Step(a.v, a.w);
+    rec.time_physics += since(t_phase);
     const double d = std::hypot(r.pose.x - pose.x, r.pose.y - pose.y);
     const double turn = std::abs(WrapAngle(r.pose.yaw - pose.yaw));
     rec.path_length += d;
@@ -136,7 +146,9 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
       ++step;
       break;
     }
+    t_phase = Clock::now();
     node = annotator_.Annotate(pose);
+    rec.time_annotate += since(t_phase);
     if (!classify(node)) {
       ++step;
       break;

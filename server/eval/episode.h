@@ -51,6 +51,9 @@ struct EpisodeRecord {
   double path_length = 0;      // metres driven
   double sim_time = 0;         // seconds
   double wall_time = 0;        // seconds (not part of deterministic reports)
+  // Wall seconds per phase (not part of deterministic reports): depth rendering, the agent
+  // (its Reset included), Sim::Step, the annotator.
+  double time_render = 0, time_agent = 0, time_physics = 0, time_annotate = 0;
   std::optional<bool> consistent_path;  // the expert's protocol-ceiling finding
   std::vector<StepRecord> trace;
 };
@@ -65,6 +68,7 @@ struct RunnerOptions {
   double stuck_distance = 0.5; // metres driven within the window
   double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
   bool keep_trace = true;
+  bool always_render = false;  // render every step even for agents that take no depth (benchmarks)
 };
 
 // Runs one episode. The runner hands the agent only what it declared it needs.
