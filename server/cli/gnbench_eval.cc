@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
   bool no_pictures = false;
+  std::string protocol = "authors";
   app.add_option("--maps", maps_dirs, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
   app.add_option("--agent", agent, "agent: expert");
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)")->check(CLI::PositiveNumber);
   app.add_option("--out", out_dir, "output folder for report.json, report.md, episodes.csv")->required();
+  app.add_option("--protocol", protocol,
+                 "authors (the paper's evaluation) or neighbour (adds the dataset annotator's neighbour rule)")
+      ->check(CLI::IsMember({"authors", "neighbour"}));
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -105,6 +109,7 @@ int main(int argc, char** argv) {
     options.workers = workers;
     options.seed = seed;
     options.runner.max_steps = max_steps;
+    if (protocol == "neighbour") options.runner.protocol = RunnerOptions::Protocol::kNeighbour;
     const bool tty = isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
     options.progress = [&](int done, int total, const EpisodeRecord& e) {
@@ -122,7 +127,7 @@ int main(int argc, char** argv) {
     const std::vector<EpisodeRecord> records = RunSuite(area, scene, tasks, agent, options);
     const RunSummary summary = Summarize(area, tasks, records);
     fs::create_directories(out_dir);
-    Write(fs::path(out_dir) / "report.json", JsonReport(summary, tasks, records, seed, tasks_spec));
+    Write(fs::path(out_dir) / "report.json", JsonReport(summary, tasks, records, seed, tasks_spec, protocol));
     Write(fs::path(out_dir) / "report.md", MarkdownReport(summary, tasks, records));
     Write(fs::path(out_dir) / "episodes.csv", CsvReport(tasks, records));
     Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
@@ -141,8 +146,8 @@ int main(int argc, char** argv) {
     }
     const auto sr = summary.success.value();
     const auto ceiling = summary.ceiling.value();
-    std::printf("%s on %s: %d episodes, success %s, plan completion %s, protocol ceiling %s\n", agent.c_str(),
-                area.name.c_str(), summary.episodes, sr ? (std::to_string(100 * *sr).substr(0, 5) + "%").c_str() : "-",
+    std::printf("%s on %s (%s protocol): %d episodes, success %s, plan completion %s, protocol ceiling %s\n", agent.c_str(),
+                area.name.c_str(), protocol.c_str(), summary.episodes, sr ? (std::to_string(100 * *sr).substr(0, 5) + "%").c_str() : "-",
                 summary.plan_completion() ? (std::to_string(100 * *summary.plan_completion()).substr(0, 5) + "%").c_str() : "-",
                 ceiling ? (std::to_string(100 * *ceiling).substr(0, 5) + "%").c_str() : "-");
     std::printf("reports in %s\n", out_dir.c_str());

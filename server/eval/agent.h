@@ -27,6 +27,7 @@ struct EpisodeContext {
   // Privileged: set only for agents whose needs include pose or node.
   const NodeAnnotator* annotator = nullptr;
   unsigned seed = 0;  // per-episode seed for agents that draw random numbers
+  bool neighbour_protocol = false;  // episodes judged with the dataset annotator's neighbour rule
 };
 
 struct Observation {

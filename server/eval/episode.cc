@@ -16,10 +16,15 @@ const char* OutcomeName(Outcome o) {
     case Outcome::kCollision: return "collision";
     case Outcome::kStuck: return "stuck";
     case Outcome::kStepLimit: return "step limit";
+    case Outcome::kNoConsistentPath: return "no plan-consistent path";
     case Outcome::kNoPlan: return "no plan";
     case Outcome::kInvalid: return "invalid task";
   }
   return "?";
+}
+
+const char* ProtocolName(RunnerOptions::Protocol p) {
+  return p == RunnerOptions::Protocol::kNeighbour ? "neighbour" : "authors";
 }
 
 EpisodeRunner::EpisodeRunner(std::shared_ptr<const CompiledScene> scene, const Area& area, const RunnerOptions& options)
@@ -60,6 +65,8 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
   ctx.start_node = rt.start_node;
   ctx.annotator = (needs.pose || needs.node) ? &annotator_ : nullptr;
   ctx.seed = seed;
+  const bool neighbour = options_.protocol == RunnerOptions::Protocol::kNeighbour;
+  ctx.neighbour_protocol = neighbour;
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   auto t_phase = Clock::now();
@@ -73,7 +80,15 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
   int last_valid = 0;
   int max_index = 0;
   Pose2 pose = task.start;
-  int node = annotator_.Annotate(pose);
+  int labelled = rt.start_node;  // neighbour protocol: the robot starts labelled at its start node
+  auto annotate = [&](const Pose2& p) {
+    if (!neighbour) return annotator_.Annotate(p);
+    const int n = annotator_.AnnotateWithNeighbourRule(p, labelled);
+    if (n == NodeAnnotator::kUnlabelled) return static_cast<int>(NodeAnnotator::kNone);
+    if (n >= 0) labelled = n;
+    return n;
+  };
+  int node = annotate(pose);
   std::deque<std::pair<double, double>> window;  // per step: distance, |turn|
   double window_dist = 0, window_turn = 0;
   DepthImage depth;
@@ -103,6 +118,11 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
   // pose is.
   bool running = true;
   if (node >= 0 && plan_index[node] >= 0) running = classify(node);
+  if (running && rec.consistent_path == false) {  // the agent knows it cannot keep the plan
+    rec.outcome = Outcome::kNoConsistentPath;
+    rec.reason = "no path keeps the annotator on the plan (" + agent.name() + ")";
+    running = false;
+  }
   int step = 0;
   for (; running; ++step) {
     if (step >= limit) {
@@ -147,7 +167,7 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
       break;
     }
     t_phase = Clock::now();
-    node = annotator_.Annotate(pose);
+    node = annotate(pose);
     rec.time_annotate += since(t_phase);
     if (!classify(node)) {
       ++step;

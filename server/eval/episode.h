@@ -15,7 +15,7 @@
 
 namespace gnbench {
 
-enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoPlan, kInvalid };
+enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoConsistentPath, kNoPlan, kInvalid };
 const char* OutcomeName(Outcome o);
 
 struct StepRecord {
@@ -69,7 +69,12 @@ struct RunnerOptions {
   double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
   bool keep_trace = true;
   bool always_render = false;  // render every step even for agents that take no depth (benchmarks)
+  // The protocol: the authors' (each step's node from the evaluation annotator) or "neighbour",
+  // which adds the dataset annotator's neighbour rule: a node that is neither the last labelled
+  // node nor one of its neighbours leaves the step unlabelled (no verdict).
+  enum class Protocol { kAuthors, kNeighbour } protocol = Protocol::kAuthors;
 };
+const char* ProtocolName(RunnerOptions::Protocol p);
 
 // Runs one episode. The runner hands the agent only what it declared it needs.
 class EpisodeRunner {

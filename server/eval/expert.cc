@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <unordered_map>
 
 #include "server/area/tasks.h"
 #include "server/sim/robot.h"
@@ -91,19 +92,73 @@ int PlanConsistentSearch::Annotation(int lattice, int k) {
   return a;
 }
 
+const PlanConsistentSearch::MoveNodes& PlanConsistentSearch::Move(int lattice, int k) {
+  MoveNodes& mv = moves_[static_cast<size_t>(lattice) * 16 + k];
+  if (mv.computed) return mv;
+  mv.computed = true;
+  const int s = options_.lattice_step;
+  const int a = lattice / cols_, b = lattice % cols_;
+  const double h = HeadingOf(k);
+  const Eigen::Vector2d normal(-std::sin(h), std::cos(h));
+  auto add = [](std::array<int16_t, 4>& set, int n) {
+    for (int16_t& x : set) {
+      if (x == n) return;
+      if (x == -3) {
+        x = static_cast<int16_t>(n);
+        return;
+      }
+    }
+    set[3] = kMixed;
+  };
+  for (double t : {0.25, 0.5, 0.75}) {
+    const Eigen::Vector2d w = area_.PixelToWorld((a + t * kMoves[k][0]) * s, (b + t * kMoves[k][1]) * s);
+    const int n = annotator_.Annotate({w.x(), w.y(), h});
+    add(mv.plain, n);
+    add(mv.robust, n);
+    for (double dh : {-options_.heading_margin, options_.heading_margin}) {
+      add(mv.robust, annotator_.Annotate({w.x(), w.y(), h + dh}));
+    }
+    for (double off : {-0.03, 0.03}) {
+      const Eigen::Vector2d q = w + off * normal;
+      add(mv.robust, annotator_.Annotate({q.x(), q.y(), h}));
+    }
+  }
+  return mv;
+}
+
 PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Pose2& start, bool margin) {
   PathSearchResult result;
-  std::vector<int> plan_index(area_.topo.nodes.size(), -1);
+  const TopoMap& topo = area_.topo;
+  std::vector<int> plan_index(topo.nodes.size(), -1);
   for (size_t i = 0; i < plan.nodes.size(); ++i) plan_index[plan.nodes[i]] = static_cast<int>(i);
   const int goal = plan.nodes.back();
-  const Eigen::Vector2d goal_pos = area_.topo.nodes[goal].world;
+  const Eigen::Vector2d goal_pos = topo.nodes[goal].world;
   const int s = options_.lattice_step;
-  auto on_plan = [&](int n) { return n < 0 || plan_index[n] >= 0; };
-  auto allowed = [&](int lattice, int k) {
-    if (!on_plan(Annotation(lattice, k))) return false;
-    if (!margin) return true;
+  const bool neighbour = options_.neighbour_rule;
+  const int P = neighbour ? static_cast<int>(plan.nodes.size()) : 1;  // label states
+  // The protocol as a transition on the last labelled plan index p (authors: p is unused).
+  // Returns the new p, or -1 when annotation n ends the episode as a deviation.
+  auto adjacent = [&](int a, int b) { return a == b || topo.FindEdge(a, b) >= 0 || topo.FindEdge(b, a) >= 0; };
+  auto step = [&](int p, int n) -> int {
+    if (n < 0) return p;
+    if (!neighbour) return plan_index[n] >= 0 ? 0 : -1;
+    if (!adjacent(plan.nodes[p], n)) return p;  // unlabelled under the neighbour rule
+    return plan_index[n] >= 0 ? plan_index[n] : -1;
+  };
+  auto set_ok = [&](int p, const std::array<int16_t, 4>& set) {
+    for (int16_t n : set) {
+      if (n == kMixed) return false;
+      if (n != -3 && step(p, n) < 0) return false;
+    }
+    return true;
+  };
+  // A state's annotation, with the margin when asked: the new p, or -1.
+  auto enter = [&](int p, int lattice, int k) -> int {
+    const int q = step(p, Annotation(lattice, k));
+    if (q < 0 || !margin) return q;
     const auto [lo, hi] = MarginAnnotations(lattice, k);
-    return on_plan(lo) && on_plan(hi);
+    if (step(p, lo) < 0 || step(p, hi) < 0) return -1;
+    return q;
   };
   // Start: the free lattice point nearest the start pose.
   const Pixel sp = area_.WorldToPixel({start.x, start.y});
@@ -122,9 +177,28 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     }
   }
   if (start_lattice < 0) return result;
-  std::vector<float> cost(free_.size() * 16, std::numeric_limits<float>::infinity());
-  std::vector<int> parent(cost.size(), -1);
-  using Item = std::pair<float, int>;  // f, state
+  // Costs and parents: dense for the authors' protocol, hashed over (state, p) for the neighbour
+  // rule.
+  const bool dense = P == 1;
+  std::vector<float> dense_cost(dense ? free_.size() * 16 : 0, std::numeric_limits<float>::infinity());
+  std::vector<long long> dense_parent(dense ? free_.size() * 16 : 0, -1);
+  std::unordered_map<long long, std::pair<float, long long>> sparse;
+  auto key = [&](int state, int p) { return static_cast<long long>(state) * P + p; };
+  auto cost_of = [&](long long id) {
+    if (dense) return dense_cost[id];
+    auto it = sparse.find(id);
+    return it == sparse.end() ? std::numeric_limits<float>::infinity() : it->second.first;
+  };
+  auto set_cost = [&](long long id, float c, long long parent) {
+    if (dense) {
+      dense_cost[id] = c;
+      dense_parent[id] = parent;
+    } else {
+      sparse[id] = {c, parent};
+    }
+  };
+  auto parent_of = [&](long long id) { return dense ? dense_parent[id] : sparse.at(id).second; };
+  using Item = std::pair<float, long long>;  // f, id
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   auto heuristic = [&](int lattice) {
     const Eigen::Vector2d w = area_.PixelToWorld((lattice / cols_) * s, (lattice % cols_) * s);
@@ -135,10 +209,10 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
   // every heading the sweep reaches, remembering which way it turned.
   int start_turn[16] = {};
   auto start_ok = [&](double yaw) {
-    if (!on_plan(annotator_.Annotate({start.x, start.y, yaw}))) return false;
+    if (step(0, annotator_.Annotate({start.x, start.y, yaw})) < 0) return false;
     if (!margin) return true;
-    return on_plan(annotator_.Annotate({start.x, start.y, yaw - options_.heading_margin})) &&
-           on_plan(annotator_.Annotate({start.x, start.y, yaw + options_.heading_margin}));
+    return step(0, annotator_.Annotate({start.x, start.y, yaw - options_.heading_margin})) >= 0 &&
+           step(0, annotator_.Annotate({start.x, start.y, yaw + options_.heading_margin})) >= 0;
   };
   const double step_angle = 3.0 * M_PI / 180.0;
   for (int dir : {1, -1}) {
@@ -147,50 +221,53 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
       if (i > 0 && !start_ok(yaw)) break;
       const int k = NearestHeading(yaw);
       if (std::abs(WrapAngle(yaw - HeadingOf(k))) > step_angle / 2 + 1e-9 && i > 0) continue;
-      const int state = start_lattice * 16 + k;
+      const long long id = key(start_lattice * 16 + k, 0);
       const float c = static_cast<float>(options_.turn_cost * (i * step_angle) / (M_PI / 8));
-      if (c < cost[state]) {
-        cost[state] = c;
+      if (c < cost_of(id)) {
+        set_cost(id, c, -1);
         start_turn[k] = dir * std::max(1, static_cast<int>(std::lround(i * step_angle / (M_PI / 8))));
-        open.push({c + heuristic(start_lattice), state});
+        open.push({c + heuristic(start_lattice), id});
       }
     }
   }
   {  // the nearest heading is always a start (the robot is not judged at its start pose)
-    const int k = NearestHeading(start.yaw);
-    const int state = start_lattice * 16 + k;
-    if (!std::isfinite(cost[state])) {
-      cost[state] = 0;
-      open.push({heuristic(start_lattice), state});
+    const long long id = key(start_lattice * 16 + NearestHeading(start.yaw), 0);
+    if (!std::isfinite(cost_of(id))) {
+      set_cost(id, 0, -1);
+      open.push({heuristic(start_lattice), id});
     }
   }
   const double step_m = s * area_.resolution();
-  int found = -1;
+  long long found = -1;
   while (!open.empty()) {
-    const auto [f, state] = open.top();
+    const auto [f, id] = open.top();
     open.pop();
+    const int state = static_cast<int>(id / P), p = static_cast<int>(id % P);
     const int lattice = state / 16, k = state % 16;
-    const float g = cost[state];
+    const float g = cost_of(id);
     if (f - heuristic(lattice) > g + 1e-4f) continue;  // stale
     if (++result.expansions > options_.max_expansions) break;
-    if (Annotation(lattice, k) == goal) {
-      found = state;
+    const int here = Annotation(lattice, k);
+    if (here == goal && (!neighbour || adjacent(plan.nodes[p], goal))) {
+      found = id;
       break;
     }
     const int a = lattice / cols_, b = lattice % cols_;
-    auto relax = [&](int next, float c) {
-      if (c < cost[next]) {
-        cost[next] = c;
-        parent[next] = state;
-        open.push({c + heuristic(next / 16), next});
+    auto relax = [&](int next_state, int q, float c) {
+      const long long nid = key(next_state, q);
+      if (c < cost_of(nid)) {
+        set_cost(nid, c, id);
+        open.push({c + heuristic(next_state / 16), nid});
       }
     };
     // Turn in place by one heading step (not at the start point: the robot turns where it stands,
     // which the start sweep above covers).
-    for (int dk : {1, 15}) {
-      if (lattice == start_lattice) break;
-      const int k2 = (k + dk) % 16;
-      if (allowed(lattice, k2)) relax(lattice * 16 + k2, g + static_cast<float>(options_.turn_cost));
+    if (lattice != start_lattice) {
+      for (int dk : {1, 15}) {
+        const int k2 = (k + dk) % 16;
+        const int q = enter(p, lattice, k2);
+        if (q >= 0) relax(lattice * 16 + k2, q, g + static_cast<float>(options_.turn_cost));
+      }
     }
     // Move forward.
     const int na = a + kMoves[k][0], nb = b + kMoves[k][1];
@@ -205,52 +282,19 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     } else if (kMoves[k][0] != 0 && kMoves[k][1] != 0) {
       if (!free_[static_cast<size_t>(a) * cols_ + nb] || !free_[static_cast<size_t>(na) * cols_ + b]) continue;
     }
-    if (!allowed(next_lattice, k)) continue;
-    // The move's midpoint too (the robot passes it on its way).
-    MoveNodes& mv = moves_[static_cast<size_t>(lattice) * 16 + k];
-    if (!mv.computed) {
-      mv.computed = true;
-      const double h = HeadingOf(k);
-      const Eigen::Vector2d normal(-std::sin(h), std::cos(h));
-      auto add = [](std::array<int16_t, 4>& set, int n) {
-        for (int16_t& x : set) {
-          if (x == n) return;
-          if (x == -3) {
-            x = static_cast<int16_t>(n);
-            return;
-          }
-        }
-        set[3] = kMixed;
-      };
-      for (double t : {0.25, 0.5, 0.75}) {
-        const Eigen::Vector2d w = area_.PixelToWorld((a + t * kMoves[k][0]) * s, (b + t * kMoves[k][1]) * s);
-        const int n = annotator_.Annotate({w.x(), w.y(), h});
-        add(mv.plain, n);
-        add(mv.robust, n);
-        for (double dh : {-options_.heading_margin, options_.heading_margin}) {
-          add(mv.robust, annotator_.Annotate({w.x(), w.y(), h + dh}));
-        }
-        for (double off : {-0.03, 0.03}) {
-          const Eigen::Vector2d q = w + off * normal;
-          add(mv.robust, annotator_.Annotate({q.x(), q.y(), h}));
-        }
-      }
-    }
-    auto set_ok = [&](const std::array<int16_t, 4>& set) {
-      for (int16_t n : set) {
-        if (n == kMixed || (n != -3 && !on_plan(n))) return false;
-      }
-      return true;
-    };
-    if (!set_ok(margin ? mv.robust : mv.plain)) continue;
+    // The nodes the robot meets on the way (samples along the move), then the new state.
+    const MoveNodes& mv = Move(lattice, k);
+    if (!set_ok(p, margin ? mv.robust : mv.plain)) continue;
+    const int q = enter(p, next_lattice, k);
+    if (q < 0) continue;
     const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
     const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
     const double penalty = clear < 0.45 ? options_.wall_cost * (0.45 - clear) / 0.25 : 0.0;
-    relax(next_lattice * 16 + k, g + static_cast<float>(len * (1.0 + penalty)));
+    relax(next_lattice * 16 + k, q, g + static_cast<float>(len * (1.0 + penalty)));
   }
   if (found < 0) return result;
   std::vector<int> states;
-  for (int st = found; st >= 0; st = parent[st]) states.push_back(st);
+  for (long long id = found; id >= 0; id = parent_of(id)) states.push_back(static_cast<int>(id / P));
   std::reverse(states.begin(), states.end());
   // The first goal state lies on the border where the goal wins; go on a little (up to 0.3 m)
   // while the goal holds, so that the robot stops well inside it.
@@ -367,6 +411,8 @@ void ExpertAgent::Reset(const EpisodeContext& ctx) {
     area_ = ctx.area;
     search_ = std::make_unique<PlanConsistentSearch>(*ctx.area, *ctx.annotator, options_);
   }
+  search_->set_neighbour_rule(ctx.neighbour_protocol);
+  neighbour_ = ctx.neighbour_protocol;
   const PathSearchResult r = search_->Find(*ctx.plan, ctx.start_pose);
   found_ = r.found;
   smoothed_ = false;
@@ -404,6 +450,7 @@ bool ExpertAgent::DryRun(const EpisodeContext& ctx, const std::vector<int>& plan
   const int goal = ctx.plan->nodes.back();
   const double dt = 0.02;
   bool ok = false;
+  int labelled = ctx.start_node;
   for (int step = 0; step < 4000; ++step) {
     const Action a = Track(p);
     const double v = std::clamp(a.v, -RobotSpec::kMaxLinear, RobotSpec::kMaxLinear);
@@ -414,7 +461,9 @@ bool ExpertAgent::DryRun(const EpisodeContext& ctx, const std::vector<int>& plan
       p.yaw += dt * w;
     }
     if (ctx.area->ClearanceAt({p.x, p.y}) < RobotSpec::kRadius + 0.03) break;
-    const int n = ctx.annotator->Annotate(p);
+    int n = neighbour_ ? ctx.annotator->AnnotateWithNeighbourRule(p, labelled) : ctx.annotator->Annotate(p);
+    if (n == NodeAnnotator::kUnlabelled) n = NodeAnnotator::kNone;
+    if (n >= 0) labelled = n;
     if (n >= 0 && plan_index[n] < 0) break;
     if (n == goal) {
       ok = true;

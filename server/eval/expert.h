@@ -25,6 +25,8 @@ struct PathSearchOptions {
   // 14 degrees: together the margins of neighbouring headings (up to 26.6 degrees apart) cover
   // every heading an in-place turn passes.
   double heading_margin = 14.0 * 3.14159265358979323846 / 180.0;
+  // The dataset annotator's neighbour rule as the protocol (see RunnerOptions::protocol).
+  bool neighbour_rule = false;
 };
 
 struct PathSearchResult {
@@ -45,6 +47,7 @@ class PlanConsistentSearch {
   PlanConsistentSearch(const Area& area, const NodeAnnotator& annotator, const PathSearchOptions& options = {});
   // Tries with the heading margin first, then without.
   PathSearchResult Find(const Plan& plan, const Pose2& start);
+  void set_neighbour_rule(bool on) { options_.neighbour_rule = on; }
   PathSearchResult FindWithMargin(const Plan& plan, const Pose2& start, bool margin);
 
   static double HeadingOf(int k);
@@ -53,6 +56,8 @@ class PlanConsistentSearch {
   int Annotation(int lattice, int k);  // cached annotator node of a state
   // Cached: the annotator's nodes at heading k - margin and k + margin (-3 not computed).
   std::pair<int, int> MarginAnnotations(int lattice, int k);
+  struct MoveNodes;
+  const MoveNodes& Move(int lattice, int k);
   const Area& area_;
   const NodeAnnotator& annotator_;
   PathSearchOptions options_;
@@ -64,7 +69,7 @@ class PlanConsistentSearch {
   // Per (lattice point, heading): the distinct annotator nodes met along the forward move, at
   // its heading (plain) and also with the heading margin and 3 cm to either side (robust);
   // kMixed when more than four differ, -3 when not computed.
-  struct MoveNodes {
+  struct MoveNodes {  // declared above
     std::array<int16_t, 4> plain{-3, -3, -3, -3};
     std::array<int16_t, 4> robust{-3, -3, -3, -3};
     bool computed = false;
@@ -102,6 +107,7 @@ class ExpertAgent : public Agent {
   std::unique_ptr<PlanConsistentSearch> search_;
   std::optional<bool> found_;
   bool smoothed_ = false;
+  bool neighbour_ = false;
   std::vector<Eigen::Vector2d> path_;
   std::vector<int> turns_;    // per path point: the direction the search turned in place there
   double final_heading_ = 0;  // the search's last state may be a turn in place at the end

@@ -181,14 +181,15 @@ std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<Episo
 }
 
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
-                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec) {
+                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec,
+                       const std::string& protocol) {
   nlohmann::ordered_json j;
   j["software"] = {{"name", "gnbench"}, {"version", kSoftwareVersion}};
   j["area"] = s.area;
   j["agent"] = s.agent;
   j["seed"] = seed;
   j["task_spec"] = task_spec;
-  j["protocol"] = "authors";
+  j["protocol"] = protocol;
   nlohmann::ordered_json sum;
   sum["success_rate"] = Opt(s.success.value());
   sum["plan_completion"] = Opt(s.plan_completion());

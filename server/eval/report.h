@@ -55,7 +55,8 @@ std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<Episo
 // Complete and machine-readable; top level has summary.success_rate, summary.plan_completion,
 // summary.protocol_ceiling (fractions, null when undefined) and summary.episodes.
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
-                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec);
+                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec,
+                       const std::string& protocol = "authors");
 // Wall-clock timings, kept apart so the reports above are byte-identical across runs.
 std::string TimingsJson(const std::vector<EpisodeRecord>& episodes);
 
