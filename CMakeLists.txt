@@ -20,6 +20,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 # Debian's mujoco CMake package names a qhull include folder that no package installs; use the
 # library and header directly.
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
@@ -37,8 +38,16 @@ enable_testing()
 add_library(gnbench_proto proto/gnbench.proto)
 protobuf_generate(TARGET gnbench_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_SOURCE_DIR}
   PROTOC_OUT_DIR ${CMAKE_BINARY_DIR})
+protobuf_generate(TARGET gnbench_proto LANGUAGE grpc GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  PLUGIN "protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+  IMPORT_DIRS ${CMAKE_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_BINARY_DIR})
 target_include_directories(gnbench_proto PUBLIC ${CMAKE_BINARY_DIR})
-target_link_libraries(gnbench_proto PUBLIC protobuf::libprotobuf)
+target_link_libraries(gnbench_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# ---- PNG files (shared by the server and the thin client)
+add_library(gnbench_image server/area/image_io.cc)
+target_include_directories(gnbench_image PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gnbench_image PRIVATE PNG::PNG)
 
 # ---- server/area: map bundles, TopoMap, planner, tasks, drawing
 add_library(gnbench_area
@@ -46,12 +55,11 @@ add_library(gnbench_area
   server/area/area_proto.cc
   server/area/bundle.cc
   server/area/draw.cc
-  server/area/image_io.cc
   server/area/planner.cc
   server/area/tasks.cc
   server/area/topo_map.cc)
 target_include_directories(gnbench_area PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(gnbench_area PUBLIC Eigen3::Eigen gnbench_proto
+target_link_libraries(gnbench_area PUBLIC Eigen3::Eigen gnbench_proto gnbench_image
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::MATIO)
 
 add_executable(gnbench-maps server/cli/gnbench_maps.cc)
@@ -98,6 +106,20 @@ target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_S
 add_executable(bench_episode server/cli/bench_episode.cc)
 target_link_libraries(bench_episode PRIVATE gnbench_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# ---- server/service: the gRPC server; client/: the thin client
+add_library(gnbench_service
+  server/service/area_registry.cc
+  server/service/areas_service.cc
+  server/service/handlers/get_area_handler.cc
+  server/service/handlers/list_areas_handler.cc
+  server/service/handlers/render_depth_handler.cc)
+target_link_libraries(gnbench_service PUBLIC gnbench_eval gRPC::grpc++)
+add_executable(gnbench-server server/service/main.cc)
+target_link_libraries(gnbench-server PRIVATE gnbench_service gRPC::grpc++_reflection CLI11::CLI11 Threads::Threads)
+target_compile_definitions(gnbench-server PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
+add_executable(gnbench client/gnbench_client.cc)
+target_link_libraries(gnbench PRIVATE gnbench_proto gnbench_image CLI11::CLI11)
+
 # ---- maps/: the generator of the project's own demo area
 add_executable(gnbench-make-demo-area maps/make_demo_area.cc)
 target_link_libraries(gnbench-make-demo-area PRIVATE gnbench_area CLI11::CLI11
@@ -127,4 +149,6 @@ add_dependencies(render_cli_test gnbench-render)
 gnbench_test(eval_test gnbench_eval nlohmann_json::nlohmann_json)
 gnbench_test(eval_cli_test nlohmann_json::nlohmann_json)
 add_dependencies(eval_cli_test gnbench-eval)
+gnbench_test(service_test gnbench_sim gnbench_proto gRPC::grpc++)
+add_dependencies(service_test gnbench-server gnbench)
 add_dependencies(demo_area_test gnbench-make-demo-area)

@@ -36,6 +36,25 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// A child process started with its stdout on a pipe (e.g. gnbench-server); killed on destruction.
+class ChildProcess {
+ public:
+  ChildProcess(const std::string& program, const std::vector<std::string>& args);
+  ~ChildProcess();
+  // The first stdout line containing `marker`, waiting up to `seconds`; empty on timeout or exit.
+  std::string WaitForLine(const std::string& marker, double seconds);
+  void Kill(int signal);
+  int Wait();  // exit status (or 128 + signal)
+  int pid() const { return pid_; }
+
+ private:
+  int pid_ = -1;
+  int out_ = -1;
+  std::string buffer_;
+  bool reaped_ = false;
+  int status_ = 0;
+};
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together

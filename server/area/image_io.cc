@@ -52,7 +52,32 @@ void WritePng(const std::string& path, int rows, int cols, int color_type, int b
   png_destroy_write_struct(&png, &info);
 }
 
+void AppendToString(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
+}
+void NoFlush(png_structp) {}
+
 }  // namespace
+
+std::string EncodePngRgb(const RgbImage& image) {
+  std::string out, error;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("cannot encode png: " + error);
+  }
+  png_set_write_fn(png, &out, AppendToString, NoFlush);
+  png_set_IHDR(png, info, image.cols, image.rows, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int r = 0; r < image.rows; ++r) {
+    png_write_row(png, const_cast<png_bytep>(reinterpret_cast<const uint8_t*>(&image.at(r, 0))));
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
 
 Grid<uint8_t> ReadPngGray(const std::string& path) {
   FilePtr file(std::fopen(path.c_str(), "rb"));

@@ -21,5 +21,7 @@ Grid<uint16_t> ReadPngGray16(const std::string& path);
 void WritePngGray(const std::string& path, const Grid<uint8_t>& image);
 void WritePngGray16(const std::string& path, const Grid<uint16_t>& image);
 void WritePngRgb(const std::string& path, const RgbImage& image);
+// The PNG file bytes of an image, in memory.
+std::string EncodePngRgb(const RgbImage& image);
 
 }  // namespace gnbench

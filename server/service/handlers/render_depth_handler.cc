@@ -1,0 +1,45 @@
+#include "server/service/handlers/render_depth_handler.h"
+
+#include <cmath>
+
+#include "server/sim/depth_renderer.h"
+#include "server/sim/sim.h"
+
+namespace gnbench {
+
+grpc::Status HandleRenderDepth(const AreaRegistry& areas, const proto::RenderDepthRequest& request,
+                               proto::DepthImage* response) {
+  const Area* area = areas.Find(request.area());
+  if (!area) return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area '" + request.area() + "'"};
+  CameraSpec camera;
+  if (request.width() != 0) camera.width = request.width();
+  if (request.height() != 0) camera.height = request.height();
+  if (const std::string err = camera.Validate(); !err.empty()) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, (camera.width < 1 || camera.width > CameraSpec::kMaxSide ? "width: " : "height: ") + err};
+  }
+  if (!request.has_pose()) return {grpc::StatusCode::INVALID_ARGUMENT, "pose: missing"};
+  const Pose2 pose{request.pose().x(), request.pose().y(), request.pose().yaw()};
+  const auto scene = areas.Scene(request.area());
+  try {
+    Sim sim(scene);
+    sim.Reset(pose);  // the robot must fit there
+    RayCastRenderer renderer(scene, camera);
+    DepthImage img;
+    renderer.Render(pose, img);
+    const Grid<uint16_t> mm = DepthToMillimetres(img);
+    std::string bytes(mm.data.size() * 2, '\0');
+    for (size_t i = 0; i < mm.data.size(); ++i) {
+      bytes[2 * i] = static_cast<char>(mm.data[i] & 0xff);
+      bytes[2 * i + 1] = static_cast<char>(mm.data[i] >> 8);
+    }
+    response->set_width(img.width);
+    response->set_height(img.height);
+    response->set_depth_mm(std::move(bytes));
+    response->set_clip_m(camera.clip);
+  } catch (const std::invalid_argument& e) {
+    return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace gnbench
