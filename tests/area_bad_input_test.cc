@@ -24,12 +24,7 @@ struct Bundle {
   fs::path yaml, png, mat, graph;
 };
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& p) { return testing::ReadFile(p); }
 void Spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
 Bundle CopyBundle(const std::string& yaml, const fs::path& dir) {

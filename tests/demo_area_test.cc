@@ -144,12 +144,7 @@ TEST_F(DemoArea, NodesHaveClearanceAndTurnsPointTheRightWay) {
   }
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& p) { return testing::ReadFile(p); }
 
 TEST_F(DemoArea, IsWhatTheGeneratorWrites) {
   testing::TempDir tmp;

@@ -13,12 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string Tool() { return (testing::BinaryDir() / "gnbench-eval").string(); }
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Slurp(const fs::path& p) { return testing::ReadFile(p); }
 
 TEST(EvalCli, DemoSuiteWritesEveryReportAndIsDeterministic) {
   testing::TempDir tmp;

@@ -55,6 +55,9 @@ class ChildProcess {
   int status_ = 0;
 };
 
+// The bytes of a file ("" when it cannot be read).
+std::string ReadFile(const std::filesystem::path& path);
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together

@@ -180,8 +180,20 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
   // Costs and parents: dense for the authors' protocol, hashed over (state, p) for the neighbour
   // rule.
   const bool dense = P == 1;
-  std::vector<float> dense_cost(dense ? free_.size() * 16 : 0, std::numeric_limits<float>::infinity());
-  std::vector<long long> dense_parent(dense ? free_.size() * 16 : 0, -1);
+  // Dense buffers live across searches (one per worker); only the entries a search touched are
+  // reset at its start.
+  std::vector<float>& dense_cost = dense_cost_;
+  std::vector<long long>& dense_parent = dense_parent_;
+  if (dense && dense_cost.size() != free_.size() * 16) {
+    dense_cost.assign(free_.size() * 16, std::numeric_limits<float>::infinity());
+    dense_parent.assign(free_.size() * 16, -1);
+    touched_.clear();
+  }
+  for (long long id : touched_) {
+    dense_cost[id] = std::numeric_limits<float>::infinity();
+    dense_parent[id] = -1;
+  }
+  touched_.clear();
   std::unordered_map<long long, std::pair<float, long long>> sparse;
   auto key = [&](int state, int p) { return static_cast<long long>(state) * P + p; };
   auto cost_of = [&](long long id) {
@@ -191,6 +203,7 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
   };
   auto set_cost = [&](long long id, float c, long long parent) {
     if (dense) {
+      if (!std::isfinite(dense_cost[id])) touched_.push_back(id);
       dense_cost[id] = c;
       dense_parent[id] = parent;
     } else {

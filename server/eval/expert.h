@@ -75,6 +75,9 @@ class PlanConsistentSearch {
     bool computed = false;
   };
   std::vector<MoveNodes> moves_;
+  std::vector<float> dense_cost_;
+  std::vector<long long> dense_parent_;
+  std::vector<long long> touched_;
 };
 
 // Least-squares elastic band (Ceres): smoothness of second differences, clearance from the
