@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
@@ -184,6 +185,24 @@ TEST_F(DemoEval, BadTasksAreReportedAndTheRestRun) {
   EXPECT_EQ(s.episodes, 1);
   EXPECT_EQ(s.not_run, 3);
   EXPECT_THROW(RunSuite(area_, scene_, tasks, "nobody", opt), std::invalid_argument);
+}
+
+TEST_F(DemoEval, AnAuthorsTaskOffTheImageIsReportedAndTheRestRun) {
+  testing::TempDir tmp;
+  const std::string path = (tmp.path() / "demo_tasks.json").string();
+  std::ofstream(path) << R"({"tasks": [
+    {"start_room": "office_1", "end_room": "office_2", "start_px": [236, 70], "end_px": [236, 170], "start_orientation": 1.57},
+    {"start_room": "office_1", "end_room": "office_2", "start_px": [-9, 70], "end_px": [236, 170], "start_orientation": 1.57}]})";
+  const std::vector<NavTask> tasks = AuthorsTasks(area_, path);
+  ASSERT_EQ(tasks.size(), 2u);
+  EXPECT_NE(tasks[1].error.find("demo_tasks.json: tasks[1]: pixel (row -9, col 70) lies outside the image"), std::string::npos)
+      << tasks[1].error;
+  const auto records = RunSuite(area_, scene_, tasks, "expert", {});
+  EXPECT_EQ(records[0].outcome, Outcome::kSuccess) << records[0].reason;
+  EXPECT_EQ(records[1].outcome, Outcome::kInvalid);
+  EXPECT_NE(records[1].reason.find("outside the image"), std::string::npos) << records[1].reason;
+  // The error survives a round trip through the task list.
+  EXPECT_EQ(TasksFromJson(TasksToJson(tasks), "x")[1].error, tasks[1].error);
 }
 
 TEST_F(DemoEval, MetricsOfSyntheticEpisodes) {

@@ -42,7 +42,7 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
   rec.difficulty = TaskDifficulty(task);
   const ResolvedTask rt = ResolveTask(area_, task);
   if (!rt.error.empty()) {
-    rec.outcome = task.plan.empty() ? Outcome::kNoPlan : Outcome::kInvalid;
+    rec.outcome = task.plan.empty() && task.error.empty() ? Outcome::kNoPlan : Outcome::kInvalid;
     rec.reason = rt.error;
     return rec;
   }

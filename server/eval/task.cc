@@ -30,6 +30,10 @@ ResolvedTask ResolveTask(const Area& area, const NavTask& task) {
   ResolvedTask r;
   r.task = &task;
   const TopoMap& topo = area.topo;
+  if (!task.error.empty()) {
+    r.error = "task " + std::to_string(task.id) + ": " + task.error;
+    return r;
+  }
   if (task.area != area.name) {
     r.error = "task " + std::to_string(task.id) + ": area '" + task.area + "' is not " + area.name;
     return r;
@@ -94,9 +98,19 @@ std::vector<NavTask> AuthorsTasks(const Area& area, const std::string& tasks_jso
   const std::string file = std::filesystem::path(tasks_json).filename().string();
   for (const AuthorTask& a : LoadAuthorTasks(tasks_json)) {
     const ConvertedTask c = ConvertAuthorTask(area, a);
-    if (!c.error.empty()) throw std::invalid_argument(tasks_json + ": tasks[" + std::to_string(a.index) + "]: " + c.error);
-    out.push_back(FromPlan(area, static_cast<int>(out.size()), c.start_pose, c.start_node, c.goal_node, c.plan,
-                           "authors:" + file + "#" + std::to_string(a.index)));
+    const std::string source = "authors:" + file + "#" + std::to_string(a.index);
+    if (!c.error.empty()) {
+      NavTask bad;
+      bad.id = static_cast<int>(out.size());
+      bad.area = area.name;
+      bad.start_node = a.start_room;
+      bad.goal_node = a.end_room;
+      bad.source = source;
+      bad.error = file + ": tasks[" + std::to_string(a.index) + "]: " + c.error;
+      out.push_back(std::move(bad));
+      continue;
+    }
+    out.push_back(FromPlan(area, static_cast<int>(out.size()), c.start_pose, c.start_node, c.goal_node, c.plan, source));
   }
   return out;
 }
@@ -145,6 +159,7 @@ std::string TasksToJson(const std::vector<NavTask>& tasks) {
     o["goal_node"] = t.goal_node;
     o["plan"] = t.plan;
     o["source"] = t.source;
+    if (!t.error.empty()) o["error"] = t.error;
     j["tasks"].push_back(o);
   }
   return j.dump(1) + "\n";
@@ -186,6 +201,7 @@ std::vector<NavTask> TasksFromJson(const std::string& text, const std::string& w
       t.plan.push_back(n);
     }
     t.source = o.contains("source") ? str("source") : "file";
+    if (o.contains("error")) t.error = str("error");
     out.push_back(std::move(t));
   }
   return out;

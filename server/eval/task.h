@@ -21,6 +21,7 @@ struct NavTask {
   std::string start_node, goal_node;  // node names
   std::vector<std::string> plan;      // node names, start ... goal
   std::string source;                 // "authors:area_3_tasks.json#12", "random:seed=7#3", "file"
+  std::string error;                  // non-empty: the task could not be converted (reported, not run)
 };
 
 // Resolves a task against its area: node indices and the plan's edges. Empty error when valid.
@@ -35,7 +36,8 @@ ResolvedTask ResolveTask(const Area& area, const NavTask& task);
 Difficulty TaskDifficulty(const NavTask& t);
 
 // The authors' suite: area_X_tasks.json converted as the maps README says. Tasks without a plan
-// are kept with an empty plan (they are reported, not run).
+// are kept with an empty plan, tasks that cannot be converted (a pixel off the image) with their
+// error: both are reported, not run. A malformed file throws BundleError.
 std::vector<NavTask> AuthorsTasks(const Area& area, const std::string& tasks_json);
 
 struct RandomTaskFilter {
