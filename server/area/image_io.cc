@@ -27,39 +27,13 @@ using FilePtr = std::unique_ptr<FILE, FileCloser>;
 
 void PngWarningHandler(png_structp, png_const_charp) {}
 
-// Writes rows of `channels` samples of `bit_depth` bits; `row_bytes` points at row-major data.
-void WritePng(const std::string& path, int rows, int cols, int color_type, int bit_depth,
-              const uint8_t* data, size_t row_bytes) {
-  FilePtr file(std::fopen(path.c_str(), "wb"));
-  if (!file) throw std::runtime_error(path + ": cannot open for writing");
-  std::string error;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler,
-                                            PngWarningHandler);
-  png_infop info = png_create_info_struct(png);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": cannot write png: " + error);
-  }
-  png_init_io(png, file.get());
-  png_set_IHDR(png, info, cols, rows, bit_depth, color_type, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  if (bit_depth == 16) png_set_swap(png);  // our samples are little-endian in memory
-  for (int r = 0; r < rows; ++r) {
-    png_write_row(png, const_cast<uint8_t*>(data + static_cast<size_t>(r) * row_bytes));
-  }
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-}
-
 void AppendToString(png_structp png, png_bytep data, png_size_t n) {
   static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
 }
 void NoFlush(png_structp) {}
 
-}  // namespace
-
-std::string EncodePngRgb(const RgbImage& image) {
+// The PNG bytes of `rows` rows of `row_bytes` bytes each (16-bit samples little-endian in memory).
+std::string EncodePng(int rows, int cols, int color_type, int bit_depth, const uint8_t* data, size_t row_bytes) {
   std::string out, error;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
   png_infop info = png_create_info_struct(png);
@@ -68,15 +42,30 @@ std::string EncodePngRgb(const RgbImage& image) {
     throw std::runtime_error("cannot encode png: " + error);
   }
   png_set_write_fn(png, &out, AppendToString, NoFlush);
-  png_set_IHDR(png, info, image.cols, image.rows, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, cols, rows, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int r = 0; r < image.rows; ++r) {
-    png_write_row(png, const_cast<png_bytep>(reinterpret_cast<const uint8_t*>(&image.at(r, 0))));
-  }
+  if (bit_depth == 16) png_set_swap(png);
+  for (int r = 0; r < rows; ++r) png_write_row(png, const_cast<uint8_t*>(data + static_cast<size_t>(r) * row_bytes));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return out;
+}
+
+void WritePng(const std::string& path, int rows, int cols, int color_type, int bit_depth, const uint8_t* data,
+              size_t row_bytes) {
+  const std::string bytes = EncodePng(rows, cols, color_type, bit_depth, data, row_bytes);
+  FilePtr file(std::fopen(path.c_str(), "wb"));
+  if (!file || std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
+    throw std::runtime_error(path + ": cannot write");
+  }
+}
+
+}  // namespace
+
+std::string EncodePngRgb(const RgbImage& image) {
+  return EncodePng(image.rows, image.cols, PNG_COLOR_TYPE_RGB, 8, reinterpret_cast<const uint8_t*>(image.data.data()),
+                   static_cast<size_t>(image.cols) * 3);
 }
 
 Grid<uint8_t> ReadPngGray(const std::string& path) {
