@@ -112,13 +112,29 @@ add_library(gnbench_service
   server/service/areas_service.cc
   server/service/handlers/get_area_handler.cc
   server/service/handlers/list_areas_handler.cc
-  server/service/handlers/render_depth_handler.cc)
-target_link_libraries(gnbench_service PUBLIC gnbench_eval gRPC::grpc++)
+  server/service/handlers/render_depth_handler.cc
+  server/service/auth.cc
+  server/service/benchmark_service.cc
+  server/service/episode_codec.cc
+  server/service/job_manager.cc
+  server/service/job_report.cc
+  server/service/job_spec.cc
+  server/service/job_store.cc
+  server/service/handlers/cancel_handler.cc
+  server/service/handlers/list_jobs_handler.cc
+  server/service/handlers/remote_run_handler.cc
+  server/service/handlers/report_handler.cc
+  server/service/handlers/submit_handler.cc
+  server/service/handlers/watch_handler.cc)
+find_package(SQLite3 REQUIRED)
+target_link_libraries(gnbench_service PUBLIC gnbench_eval gRPC::grpc++ SQLite::SQLite3
+  PRIVATE nlohmann_json::nlohmann_json)
 add_executable(gnbench-server server/service/main.cc)
 target_link_libraries(gnbench-server PRIVATE gnbench_service gRPC::grpc++_reflection CLI11::CLI11 Threads::Threads)
 target_compile_definitions(gnbench-server PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
-add_executable(gnbench client/gnbench_client.cc)
-target_link_libraries(gnbench PRIVATE gnbench_proto gnbench_image CLI11::CLI11)
+add_executable(gnbench client/gnbench_client.cc client/formatting.cc)
+target_include_directories(gnbench PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(gnbench PRIVATE gnbench_proto gnbench_image CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # ---- maps/: the generator of the project's own demo area
 add_executable(gnbench-make-demo-area maps/make_demo_area.cc)

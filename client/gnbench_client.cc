@@ -1,30 +1,157 @@
 // gnbench: the thin client of gnbench-server (gRPC stubs and formatting only, no simulation).
 //
-//   gnbench [--server HOST:PORT] areas
-//   gnbench [--server HOST:PORT] area NAME [--map out.png] [--scale N]
-//   gnbench [--server HOST:PORT] render AREA --pose x,y,yaw -o depth.png [--width W --height H]
-// Exit codes: 0 success, 2 bad input or an error the server reported (one line on stderr),
-// 3 the server could not be reached.
+//   gnbench [--server HOST:PORT] [--tls-ca FILE] COMMAND ...
+//     areas | area NAME [--map out.png] | render AREA --pose x,y,yaw -o depth.png
+//     submit --area A [--area B] [--agent expert] [--tasks authors|random:N|FILE] [--seed S] ...
+//     watch JOB | report JOB [--format md|json|csv] [-o FILE] | jobs [--owner NAME] | cancel JOB
+//     run ... (submit, watch, report) [--min-success F] [--junit FILE]
+// The token for calls that start or stop work comes from GNBENCH_TOKEN.
+// Exit codes (client/README.md): 0 success; 1 `run` below --min-success; 2 bad input or an error
+// the server reported (one line on stderr); 3 the server could not be reached; 4 the watched job
+// ended without finishing (cancelled or failed).
 #include <grpcpp/grpcpp.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "client/formatting.h"
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/image_io.h"
+
+namespace gp = gnbench::proto;
 
 namespace {
 
 int Fail(const grpc::Status& s) {
-  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED", "NOT_FOUND",
-                                 "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
-                                 "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL", "UNAVAILABLE", "DATA_LOSS",
-                                 "UNAUTHENTICATED"};
-  const int code = static_cast<int>(s.error_code());
-  std::fprintf(stderr, "gnbench: %s: %s\n", code >= 0 && code <= 16 ? kNames[code] : "ERROR", s.error_message().c_str());
+  std::fprintf(stderr, "gnbench: %s\n", gnbench::client::StatusLine(s).c_str());
   return s.error_code() == grpc::StatusCode::UNAVAILABLE ? 3 : 2;
+}
+
+struct Connection {
+  std::shared_ptr<grpc::Channel> channel;
+  std::string token;
+  void Prepare(grpc::ClientContext& ctx, int seconds) const {
+    if (seconds > 0) ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+  }
+};
+
+std::string Slurp(const std::string& path, const std::string& flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(flag + ": cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteOut(const std::string& path, const std::string& text) {
+  if (path.empty() || path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return;
+  }
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("-o: cannot write " + path);
+}
+
+struct SpecFlags {
+  std::vector<std::string> areas;
+  std::string agent = "expert", tasks = "authors", difficulty, protocol = "authors";
+  unsigned seed = 0;
+  int max_steps = 0;
+  void Add(CLI::App* c) {
+    c->add_option("--area", areas, "area name (repeatable)")->required();
+    c->add_option("--agent", agent, "server agent (expert)");
+    c->add_option("--tasks", tasks, "authors | random:N | FILE (a gnbench task list)");
+    c->add_option("--difficulty", difficulty, "with random:N, only I, II or III");
+    c->add_option("--seed", seed, "seed of random tasks and of the episodes");
+    c->add_option("--protocol", protocol, "authors or neighbour")->check(CLI::IsMember({"authors", "neighbour"}));
+    c->add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)");
+  }
+  gp::JobSpec Spec() const {
+    gp::JobSpec s;
+    for (const auto& a : areas) s.add_areas(a);
+    s.set_agent(agent);
+    s.set_seed(seed);
+    s.set_max_steps(max_steps);
+    s.set_protocol(protocol == "neighbour" ? gp::PROTOCOL_NEIGHBOUR : gp::PROTOCOL_AUTHORS);
+    if (tasks == "authors") {
+      s.mutable_tasks()->set_authors(true);
+    } else if (tasks.rfind("random:", 0) == 0) {
+      char* end = nullptr;
+      const long n = std::strtol(tasks.c_str() + 7, &end, 10);
+      if (end == tasks.c_str() + 7 || *end != '\0') throw std::invalid_argument("--tasks: random:N needs a count, got '" + tasks + "'");
+      s.mutable_tasks()->mutable_random()->set_count(static_cast<int>(n));
+      s.mutable_tasks()->mutable_random()->set_difficulty(difficulty);
+    } else {
+      *s.mutable_tasks()->mutable_list() = gnbench::client::ParseTaskList(Slurp(tasks, "--tasks"), tasks);
+    }
+    return s;
+  }
+};
+
+int Submit(const Connection& c, const gp::JobSpec& spec, std::string* id) {
+  auto stub = gp::Benchmark::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 120);
+  gp::SubmitRequest q;
+  *q.mutable_spec() = spec;
+  gp::SubmitResponse r;
+  const grpc::Status s = stub->Submit(&ctx, q, &r);
+  if (!s.ok()) return Fail(s);
+  *id = r.job().id();
+  return 0;
+}
+
+// Follows a job to its end; 0 when it finished, 4 when it was cancelled or failed.
+int Watch(const Connection& c, const std::string& id, bool quiet_lines) {
+  auto stub = gp::Benchmark::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 0);
+  gp::WatchRequest q;
+  q.set_job(id);
+  auto reader = stub->Watch(&ctx, q);
+  gnbench::client::Progress progress(isatty(fileno(stderr)) != 0);
+  gp::JobEvent e;
+  gp::JobInfo last;
+  while (reader->Read(&e)) {
+    last = e.job();
+    if (e.has_episode()) {
+      progress.Episode(e);
+    } else {
+      progress.Status(e);
+    }
+  }
+  const grpc::Status s = reader->Finish();
+  if (!s.ok()) return Fail(s);
+  progress.End(last);
+  (void)quiet_lines;
+  if (last.state() != gp::JOB_DONE) {
+    std::fprintf(stderr, "gnbench: job %s ended %s%s%s\n", id.c_str(), gnbench::client::StateName(last.state()).c_str(),
+                 last.error().empty() ? "" : ": ", last.error().c_str());
+    return 4;
+  }
+  return 0;
+}
+
+int Report(const Connection& c, const std::string& id, gp::JobReport* r) {
+  auto stub = gp::Benchmark::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 120);
+  gp::ReportRequest q;
+  q.set_job(id);
+  const grpc::Status s = stub->GetReport(&ctx, q, r);
+  return s.ok() ? 0 : Fail(s);
+}
+
+std::string Rendering(const gp::JobReport& r, const std::string& format) {
+  if (format == "json") return r.json();
+  if (format == "csv") return r.csv();
+  return r.markdown();
 }
 
 }  // namespace
@@ -32,9 +159,11 @@ int Fail(const grpc::Status& s) {
 int main(int argc, char** argv) {
   CLI::App app{"gnbench: client of the gnbench benchmark server"};
   app.require_subcommand(1);
-  std::string server = "127.0.0.1:50051", name, map_out, pose_text, out;
+  std::string server = "127.0.0.1:50051", tls_ca, name, map_out, pose_text, out, job, format = "md", junit, owner;
   int scale = 2, width = 320, height = 240;
+  double min_success = -1;
   app.add_option("--server", server, "HOST:PORT of gnbench-server");
+  app.add_option("--tls-ca", tls_ca, "PEM certificate(s) to trust: connect with TLS");
   auto* areas = app.add_subcommand("areas", "list the hosted areas");
   auto* area = app.add_subcommand("area", "one area: counts, and its map as a PNG");
   area->add_option("NAME", name)->required();
@@ -46,16 +175,48 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", out)->required();
   render->add_option("--width", width);
   render->add_option("--height", height);
+  SpecFlags submit_flags, run_flags;
+  auto* submit = app.add_subcommand("submit", "submit a job; prints its id");
+  submit_flags.Add(submit);
+  auto* watch = app.add_subcommand("watch", "follow a job: progress bar with ETA on a terminal, lines otherwise");
+  watch->add_option("JOB", job)->required();
+  auto* report = app.add_subcommand("report", "a finished job's report");
+  report->add_option("JOB", job)->required();
+  for (CLI::App* c : {report}) {
+    c->add_option("--format", format, "md, json or csv")->check(CLI::IsMember({"md", "json", "csv"}));
+    c->add_option("-o,--output", out, "write here instead of standard output");
+  }
+  auto* jobs = app.add_subcommand("jobs", "list jobs, newest first");
+  jobs->add_option("--owner", owner, "only this owner's");
+  auto* cancel = app.add_subcommand("cancel", "cancel a queued or running job (its owner only)");
+  cancel->add_option("JOB", job)->required();
+  auto* run = app.add_subcommand("run", "submit, watch and report; exit 1 below --min-success");
+  run_flags.Add(run);
+  run->add_option("--format", format, "md, json or csv")->check(CLI::IsMember({"md", "json", "csv"}));
+  run->add_option("-o,--output", out, "write the report here instead of standard output");
+  run->add_option("--min-success", min_success, "fail (exit 1) when the success rate is below this fraction")
+      ->check(CLI::Range(0.0, 1.0));
+  run->add_option("--junit", junit, "write a JUnit XML file (one test case per episode)");
   CLI11_PARSE(app, argc, argv);
 
-  auto channel = grpc::CreateChannel(server, grpc::InsecureChannelCredentials());
-  auto stub = gnbench::proto::Areas::NewStub(channel);
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  Connection c;
+  if (const char* t = std::getenv("GNBENCH_TOKEN")) c.token = t;
   try {
+    std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+    if (!tls_ca.empty()) {
+      grpc::SslCredentialsOptions ssl;
+      ssl.pem_root_certs = Slurp(tls_ca, "--tls-ca");
+      creds = grpc::SslCredentials(ssl);
+    }
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(256 << 20);
+    c.channel = grpc::CreateCustomChannel(server, creds, args);
+    auto areas_stub = gp::Areas::NewStub(c.channel);
     if (*areas) {
-      gnbench::proto::ListAreasResponse r;
-      const grpc::Status s = stub->ListAreas(&ctx, {}, &r);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::ListAreasResponse r;
+      const grpc::Status s = areas_stub->ListAreas(&ctx, {}, &r);
       if (!s.ok()) return Fail(s);
       std::printf("%-12s %6s %6s %6s %14s\n", "area", "nodes", "edges", "rooms", "size (m)");
       for (const auto& a : r.areas()) {
@@ -63,12 +224,14 @@ int main(int argc, char** argv) {
                     a.height_m());
       }
     } else if (*area) {
-      gnbench::proto::GetAreaRequest q;
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::GetAreaRequest q;
       q.set_name(name);
       q.set_include_map_png(!map_out.empty());
       q.set_map_scale(scale);
-      gnbench::proto::GetAreaResponse r;
-      const grpc::Status s = stub->GetArea(&ctx, q, &r);
+      gp::GetAreaResponse r;
+      const grpc::Status s = areas_stub->GetArea(&ctx, q, &r);
       if (!s.ok()) return Fail(s);
       const auto& a = r.area();
       std::printf("area %s: %d x %d cells at %.3f m (%.2f x %.2f m), %d nodes, %d edges, %d rooms\n", a.name().c_str(),
@@ -79,7 +242,7 @@ int main(int argc, char** argv) {
         std::printf("wrote %s\n", map_out.c_str());
       }
     } else if (*render) {
-      gnbench::proto::RenderDepthRequest q;
+      gp::RenderDepthRequest q;
       q.set_area(name);
       char c1 = 0, c2 = 0;
       double x, y, yaw;
@@ -93,8 +256,10 @@ int main(int argc, char** argv) {
       q.mutable_pose()->set_yaw(yaw);
       q.set_width(width);
       q.set_height(height);
-      gnbench::proto::DepthImage r;
-      const grpc::Status s = stub->RenderDepth(&ctx, q, &r);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::DepthImage r;
+      const grpc::Status s = areas_stub->RenderDepth(&ctx, q, &r);
       if (!s.ok()) return Fail(s);
       gnbench::Grid<uint16_t> mm(r.height(), r.width());
       const std::string& b = r.depth_mm();
@@ -103,6 +268,53 @@ int main(int argc, char** argv) {
       }
       gnbench::WritePngGray16(out, mm);
       std::printf("wrote %s (%dx%d)\n", out.c_str(), r.width(), r.height());
+    } else if (*submit) {
+      std::string id;
+      if (const int rc = Submit(c, submit_flags.Spec(), &id)) return rc;
+      std::printf("%s\n", id.c_str());
+    } else if (*watch) {
+      return Watch(c, job, false);
+    } else if (*report) {
+      gp::JobReport r;
+      if (const int rc = Report(c, job, &r)) return rc;
+      WriteOut(out, Rendering(r, format));
+    } else if (*jobs) {
+      auto stub = gp::Benchmark::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::ListJobsRequest q;
+      q.set_owner(owner);
+      gp::ListJobsResponse r;
+      const grpc::Status s = stub->ListJobs(&ctx, q, &r);
+      if (!s.ok()) return Fail(s);
+      std::fputs(gnbench::client::JobsTable(r).c_str(), stdout);
+    } else if (*cancel) {
+      auto stub = gp::Benchmark::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::CancelRequest q;
+      q.set_job(job);
+      gp::CancelResponse r;
+      const grpc::Status s = stub->Cancel(&ctx, q, &r);
+      if (!s.ok()) return Fail(s);
+      std::printf("%s cancelled (%d/%d episodes done)\n", r.job().id().c_str(), r.job().done(), r.job().total());
+    } else if (*run) {
+      std::string id;
+      if (const int rc = Submit(c, run_flags.Spec(), &id)) return rc;
+      std::fprintf(stderr, "gnbench: job %s submitted\n", id.c_str());
+      if (const int rc = Watch(c, id, false)) return rc;
+      gp::JobReport r;
+      if (const int rc = Report(c, id, &r)) return rc;
+      WriteOut(out, Rendering(r, format));
+      if (!junit.empty()) WriteOut(junit, gnbench::client::JUnitXml(r));
+      const double rate = r.success().attempts() ? static_cast<double>(r.success().successes()) / r.success().attempts() : 0.0;
+      std::fprintf(stderr, "gnbench: %s: success %d/%d = %.1f%%\n", id.c_str(), r.success().successes(),
+                   r.success().attempts(), 100.0 * rate);
+      if (min_success >= 0 && rate < min_success) {
+        std::fprintf(stderr, "gnbench: success rate %.1f%% is below --min-success %.1f%%\n", 100.0 * rate,
+                     100.0 * min_success);
+        return 1;
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench: %s\n", e.what());

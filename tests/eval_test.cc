@@ -30,7 +30,10 @@ class ConstantAgent : public Agent {
     EXPECT_EQ(o.depth, nullptr);  // it asked for nothing and gets nothing
     EXPECT_FALSE(o.pose.has_value());
     EXPECT_EQ(o.node, -1);
-    return {v_, w_, -1};
+    Action a;
+    a.v = v_;
+    a.w = w_;
+    return a;
   }
 
  private:

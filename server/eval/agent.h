@@ -44,6 +44,9 @@ struct Action {
   // Data collection: the noise-free command this action was derived from (see NoisyAgent).
   bool has_label = false;
   double label_v = 0.0, label_w = 0.0;
+  // Non-empty: the agent could not act (a remote agent's "agent timeout"); the episode ends as a
+  // failure with this reason.
+  std::string failure;
 };
 
 class Agent {

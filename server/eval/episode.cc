@@ -19,8 +19,17 @@ const char* OutcomeName(Outcome o) {
     case Outcome::kNoConsistentPath: return "no plan-consistent path";
     case Outcome::kNoPlan: return "no plan";
     case Outcome::kInvalid: return "invalid task";
+    case Outcome::kAgentFailure: return "agent failure";
   }
   return "?";
+}
+
+Outcome OutcomeFromName(const std::string& name) {
+  for (Outcome o : {Outcome::kSuccess, Outcome::kDeviation, Outcome::kCollision, Outcome::kStuck, Outcome::kStepLimit,
+                    Outcome::kNoConsistentPath, Outcome::kNoPlan, Outcome::kInvalid, Outcome::kAgentFailure}) {
+    if (name == OutcomeName(o)) return o;
+  }
+  throw std::invalid_argument("unknown outcome '" + name + "'");
 }
 
 const char* ProtocolName(RunnerOptions::Protocol p) {
@@ -28,7 +37,7 @@ const char* ProtocolName(RunnerOptions::Protocol p) {
 }
 
 EpisodeRunner::EpisodeRunner(std::shared_ptr<const CompiledScene> scene, const Area& area, const RunnerOptions& options)
-    : area_(area), options_(options), annotator_(area), sim_(scene), renderer_(scene) {
+    : area_(area), options_(options), annotator_(area), sim_(scene), renderer_(scene, options.camera) {
   if (options.max_steps < 0) throw std::invalid_argument("step limit must be positive");
 }
 
@@ -143,6 +152,11 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     t_phase = Clock::now();
     const Action a = agent.Act(obs);
     rec.time_agent += since(t_phase);
+    if (!a.failure.empty()) {
+      rec.outcome = Outcome::kAgentFailure;
+      rec.reason = a.failure;
+      break;
+    }
     if (!std::isfinite(a.v) || !std::isfinite(a.w)) {
       rec.outcome = Outcome::kInvalid;
       rec.reason = "agent returned a non-finite command";

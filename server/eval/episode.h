@@ -15,7 +15,9 @@
 
 namespace gnbench {
 
-enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoConsistentPath, kNoPlan, kInvalid };
+enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoConsistentPath, kNoPlan, kInvalid, kAgentFailure };
+// Inverse of OutcomeName; throws std::invalid_argument for an unknown name.
+Outcome OutcomeFromName(const std::string& name);
 const char* OutcomeName(Outcome o);
 
 struct StepRecord {
@@ -68,6 +70,7 @@ struct RunnerOptions {
   double stuck_distance = 0.5; // metres driven within the window
   double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
   bool keep_trace = true;
+  CameraSpec camera;           // the depth camera the agent sees through
   bool always_render = false;  // render every step even for agents that take no depth (benchmarks)
   // The protocol: the authors' (each step's node from the evaluation annotator) or "neighbour",
   // which adds the dataset annotator's neighbour rule: a node that is neither the last labelled

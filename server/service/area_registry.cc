@@ -20,6 +20,8 @@ AreaRegistry::AreaRegistry(const std::vector<std::string>& folders) {
       const std::string name = y.stem().string();
       if (areas_.count(name)) continue;
       areas_[name] = std::make_unique<Area>(LoadArea(y.string()));
+      const fs::path tasks = y.parent_path() / (name + "_tasks.json");
+      if (fs::exists(tasks)) tasks_files_[name] = tasks.string();
     }
   }
 }
@@ -42,6 +44,11 @@ std::shared_ptr<const CompiledScene> AreaRegistry::Scene(const std::string& name
   auto& scene = scenes_[name];
   if (!scene) scene = CompiledScene::Compile(*area);
   return scene;
+}
+
+std::string AreaRegistry::AuthorsTasksFile(const std::string& name) const {
+  auto it = tasks_files_.find(name);
+  return it == tasks_files_.end() ? "" : it->second;
 }
 
 }  // namespace gnbench

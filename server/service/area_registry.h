@@ -23,9 +23,12 @@ class AreaRegistry {
   const Area* Find(const std::string& name) const;
   // The area's compiled scene (compiled on first use, then shared).
   std::shared_ptr<const CompiledScene> Scene(const std::string& name) const;
+  // The authors' task file beside the area's yaml (area_X_tasks.json), or "" when there is none.
+  std::string AuthorsTasksFile(const std::string& name) const;
 
  private:
   std::map<std::string, std::unique_ptr<Area>> areas_;
+  std::map<std::string, std::string> tasks_files_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<const CompiledScene>> scenes_;
 };

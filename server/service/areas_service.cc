@@ -18,7 +18,7 @@ grpc::Status AreasService::GetArea(grpc::ServerContext*, const proto::GetAreaReq
 
 grpc::Status AreasService::RenderDepth(grpc::ServerContext*, const proto::RenderDepthRequest* request,
                                        proto::DepthImage* response) {
-  return HandleRenderDepth(areas_, *request, response);
+  return HandleRenderDepth(areas_, max_image_side_, *request, response);
 }
 
 }  // namespace gnbench

@@ -7,7 +7,7 @@ namespace gnbench {
 
 class AreasService final : public proto::Areas::Service {
  public:
-  explicit AreasService(const AreaRegistry& areas) : areas_(areas) {}
+  AreasService(const AreaRegistry& areas, int max_image_side) : areas_(areas), max_image_side_(max_image_side) {}
   grpc::Status ListAreas(grpc::ServerContext*, const proto::ListAreasRequest* request,
                          proto::ListAreasResponse* response) override;
   grpc::Status GetArea(grpc::ServerContext*, const proto::GetAreaRequest* request,
@@ -17,6 +17,7 @@ class AreasService final : public proto::Areas::Service {
 
  private:
   const AreaRegistry& areas_;
+  int max_image_side_;
 };
 
 }  // namespace gnbench

@@ -1,46 +1,102 @@
-// gnbench-server: hosts the areas over gRPC (today the Areas service, standard health checking and
-// server reflection). Prints "listening on HOST:PORT" once it serves; --port 0 picks a free port.
+// gnbench-server: hosts the areas and runs benchmark jobs over gRPC: the Areas, Benchmark and
+// RemoteAgent services, standard health checking and server reflection. Prints
+// "listening on HOST:PORT (N areas)" once it serves; --port 0 picks a free port. One log line per
+// job event goes to stderr.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
+#include <fstream>
 #include <memory>
+#include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "server/service/areas_service.h"
+#include "server/service/benchmark_service.h"
 
 namespace {
 std::unique_ptr<grpc::Server> g_server;
 void Stop(int) {
   // Shutdown from a signal handler is not safe in general; a detached thread does the work.
   std::thread([] {
-    if (g_server) g_server->Shutdown();
+    if (g_server) g_server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   }).detach();
+}
+
+std::string Slurp(const std::string& path, const char* flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(std::string(flag) + ": cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void Log(const std::string& line) {
+  static std::mutex mu;
+  std::lock_guard<std::mutex> lock(mu);
+  char ts[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(ts, sizeof ts, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  std::fprintf(stderr, "%s gnbench-server: %s\n", ts, line.c_str());
+  std::fflush(stderr);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"gnbench-server: the gnbench benchmark server"};
-  std::string host = "127.0.0.1";
+  std::string host = "127.0.0.1", db = ":memory:", tokens_file, tls_cert, tls_key;
   int port = 0;
+  int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> maps;
+  gnbench::ServerLimits limits;
   app.add_option("--host", host, "address to listen on (loopback by default)");
   app.add_option("--port", port, "port; 0 picks a free one and prints it")->check(CLI::Range(0, 65535));
   app.add_option("--maps", maps, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
+  app.add_option("--db", db, "SQLite file of jobs and episodes (default: in memory, lost at exit)");
+  app.add_option("--workers", workers, "episode workers (default: the number of cores)")->check(CLI::Range(1, 256));
+  app.add_option("--tokens", tokens_file, "file of 'NAME TOKEN' lines; calls that start or stop work need a Bearer token");
+  app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS");
+  app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
+  app.add_option("--max-tasks-per-job", limits.max_tasks_per_job, "episodes per job")->check(CLI::Range(1, 1000000));
+  app.add_option("--max-jobs-per-owner", limits.max_active_jobs_per_owner, "queued or running jobs per owner")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--max-image-side", limits.max_image_side, "largest depth image width or height")->check(CLI::Range(1, 4096));
+  app.add_option("--max-message-bytes", limits.max_message_bytes, "largest request accepted")
+      ->check(CLI::Range(1024, 1 << 30));
   CLI11_PARSE(app, argc, argv);
   try {
+    if (tls_cert.empty() != tls_key.empty()) throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     const gnbench::AreaRegistry areas(maps);
-    gnbench::AreasService areas_service(areas);
+    const gnbench::TokenTable tokens = tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
+    gnbench::JobStore store(db);
+    gnbench::JobManager jobs(areas, store, limits, workers, Log);
+    jobs.Resume();
+    const gnbench::ServiceContext context{areas, jobs, tokens, limits};
+    gnbench::AreasService areas_service(areas, limits.max_image_side);
+    gnbench::BenchmarkService benchmark_service(context);
+    gnbench::RemoteAgentService remote_service(context);
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+    std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+    if (!tls_cert.empty()) {
+      grpc::SslServerCredentialsOptions ssl;
+      ssl.pem_key_cert_pairs.push_back({Slurp(tls_key, "--tls-key"), Slurp(tls_cert, "--tls-cert")});
+      credentials = grpc::SslServerCredentials(ssl);
+    }
     grpc::ServerBuilder builder;
     int bound = 0;
-    builder.AddListeningPort(host + ":" + std::to_string(port), grpc::InsecureServerCredentials(), &bound);
+    builder.AddListeningPort(host + ":" + std::to_string(port), credentials, &bound);
+    builder.SetMaxReceiveMessageSize(limits.max_message_bytes);
     builder.RegisterService(&areas_service);
+    builder.RegisterService(&benchmark_service);
+    builder.RegisterService(&remote_service);
     g_server = builder.BuildAndStart();
     if (!g_server || bound == 0) {
       std::fprintf(stderr, "gnbench-server: cannot listen on %s:%d\n", host.c_str(), port);
@@ -48,9 +104,11 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGTERM, Stop);
     std::signal(SIGINT, Stop);
-    std::printf("listening on %s:%d (%zu areas)\n", host.c_str(), bound, areas.Names().size());
+    std::printf("listening on %s:%d (%zu areas, %d workers%s%s)\n", host.c_str(), bound, areas.Names().size(), workers,
+                tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
     std::fflush(stdout);
     g_server->Wait();
+    g_server.reset();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-server: %s\n", e.what());
     return 2;

@@ -1,0 +1,70 @@
+#include "server/service/auth.h"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace gnbench {
+namespace {
+
+// Compares without an early exit, so the time taken does not tell how much of a token matched.
+bool SameSecret(const std::string& a, const std::string& b) {
+  unsigned char diff = a.size() != b.size();
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i % (b.empty() ? 1 : b.size())]);
+  return diff == 0 && !b.empty();
+}
+
+}  // namespace
+
+TokenTable TokenTable::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--tokens: cannot read " + path);
+  TokenTable t;
+  t.enabled_ = true;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::string name, token, extra;
+    if (!(fields >> name)) continue;
+    if (!(fields >> token) || (fields >> extra)) {
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": expected 'NAME TOKEN'");
+    }
+    if (token.size() < 8) {
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": token shorter than 8 characters");
+    }
+    if (t.names_by_token_.count(token)) {
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": token given twice");
+    }
+    t.names_by_token_[token] = name;
+  }
+  if (t.names_by_token_.empty()) throw std::invalid_argument("--tokens " + path + ": no tokens");
+  return t;
+}
+
+grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context, std::string* owner) const {
+  if (!enabled_) {
+    *owner = "anonymous";
+    return grpc::Status::OK;
+  }
+  const auto& md = context.client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) {
+    return {grpc::StatusCode::UNAUTHENTICATED, "authorization: missing (send 'authorization: Bearer TOKEN')"};
+  }
+  const std::string value(it->second.data(), it->second.size());
+  const std::string prefix = "Bearer ";
+  if (value.rfind(prefix, 0) != 0) return {grpc::StatusCode::UNAUTHENTICATED, "authorization: expected 'Bearer TOKEN'"};
+  const std::string token = value.substr(prefix.size());
+  for (const auto& [known, name] : names_by_token_) {
+    if (SameSecret(token, known)) {
+      *owner = name;
+      return grpc::Status::OK;
+    }
+  }
+  return {grpc::StatusCode::UNAUTHENTICATED, "authorization: unknown token"};
+}
+
+}  // namespace gnbench

@@ -1,0 +1,42 @@
+#include "server/service/benchmark_service.h"
+
+#include "server/service/handlers/cancel_handler.h"
+#include "server/service/handlers/list_jobs_handler.h"
+#include "server/service/handlers/remote_run_handler.h"
+#include "server/service/handlers/report_handler.h"
+#include "server/service/handlers/submit_handler.h"
+#include "server/service/handlers/watch_handler.h"
+
+namespace gnbench {
+
+grpc::Status BenchmarkService::Submit(grpc::ServerContext* context, const proto::SubmitRequest* request,
+                                      proto::SubmitResponse* response) {
+  return HandleSubmit(ctx_, *context, *request, response);
+}
+
+grpc::Status BenchmarkService::Watch(grpc::ServerContext* context, const proto::WatchRequest* request,
+                                     grpc::ServerWriter<proto::JobEvent>* writer) {
+  return HandleWatch(ctx_, *context, *request, writer);
+}
+
+grpc::Status BenchmarkService::GetReport(grpc::ServerContext*, const proto::ReportRequest* request,
+                                         proto::JobReport* response) {
+  return HandleReport(ctx_, *request, response);
+}
+
+grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context, const proto::CancelRequest* request,
+                                      proto::CancelResponse* response) {
+  return HandleCancel(ctx_, *context, *request, response);
+}
+
+grpc::Status BenchmarkService::ListJobs(grpc::ServerContext*, const proto::ListJobsRequest* request,
+                                        proto::ListJobsResponse* response) {
+  return HandleListJobs(ctx_, *request, response);
+}
+
+grpc::Status RemoteAgentService::Run(grpc::ServerContext* context,
+                                     grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) {
+  return HandleRemoteRun(ctx_, *context, stream);
+}
+
+}  // namespace gnbench

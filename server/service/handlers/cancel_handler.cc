@@ -1,0 +1,13 @@
+#include "server/service/handlers/cancel_handler.h"
+
+namespace gnbench {
+
+grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context, const proto::CancelRequest& request,
+                          proto::CancelResponse* response) {
+  std::string caller;
+  if (grpc::Status s = ctx.tokens.Authenticate(context, &caller); !s.ok()) return s;
+  if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
+  return ctx.jobs.Cancel(caller, ctx.tokens.enabled(), request.job(), response->mutable_job());
+}
+
+}  // namespace gnbench

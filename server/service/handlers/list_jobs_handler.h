@@ -1,0 +1,10 @@
+#pragma once
+#include "proto/gnbench.grpc.pb.h"
+#include "server/service/service_context.h"
+
+namespace gnbench {
+
+grpc::Status HandleListJobs(const ServiceContext& ctx, const proto::ListJobsRequest& request,
+                            proto::ListJobsResponse* response);
+
+}  // namespace gnbench

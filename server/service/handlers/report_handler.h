@@ -1,0 +1,9 @@
+#pragma once
+#include "proto/gnbench.grpc.pb.h"
+#include "server/service/service_context.h"
+
+namespace gnbench {
+
+grpc::Status HandleReport(const ServiceContext& ctx, const proto::ReportRequest& request, proto::JobReport* response);
+
+}  // namespace gnbench

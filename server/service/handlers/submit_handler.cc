@@ -1,0 +1,13 @@
+#include "server/service/handlers/submit_handler.h"
+
+namespace gnbench {
+
+grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& context, const proto::SubmitRequest& request,
+                          proto::SubmitResponse* response) {
+  std::string owner;
+  if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
+  if (!request.has_spec()) return {grpc::StatusCode::INVALID_ARGUMENT, "spec: missing"};
+  return ctx.jobs.Submit(owner, request.spec(), response->mutable_job());
+}
+
+}  // namespace gnbench

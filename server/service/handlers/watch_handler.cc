@@ -1,0 +1,26 @@
+#include "server/service/handlers/watch_handler.h"
+
+namespace gnbench {
+
+grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context, const proto::WatchRequest& request,
+                         grpc::ServerWriter<proto::JobEvent>* writer) {
+  if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
+  std::shared_ptr<Job> job;
+  if (grpc::Status s = ctx.jobs.Find(request.job(), &job); !s.ok()) return s;
+  proto::JobEvent first = ctx.jobs.Snapshot(job);
+  // The first event tells the job as it stands; only episodes finishing later are streamed.
+  size_t cursor = static_cast<size_t>(first.job().done());
+  const auto state = first.job().state();
+  if (!writer->Write(first) || (state != proto::JOB_QUEUED && state != proto::JOB_RUNNING)) return grpc::Status::OK;
+  for (;;) {
+    if (context.IsCancelled()) return {grpc::StatusCode::CANCELLED, "the client went away"};
+    std::vector<proto::JobEvent> events;
+    const bool ended = ctx.jobs.WaitEvents(job, &cursor, &events, std::chrono::milliseconds(250));
+    for (const proto::JobEvent& e : events) {
+      if (!writer->Write(e)) return grpc::Status::OK;
+    }
+    if (ended) return grpc::Status::OK;
+  }
+}
+
+}  // namespace gnbench

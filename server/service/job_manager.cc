@@ -1,0 +1,391 @@
+#include "server/service/job_manager.h"
+
+#include <ctime>
+#include <map>
+
+#include "server/eval/suite.h"
+#include "server/service/episode_codec.h"
+#include "server/service/job_report.h"
+
+namespace gnbench {
+namespace {
+
+std::string Percent(int num, int den) {
+  if (den == 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f%%", 100.0 * num / den);
+  return b;
+}
+
+std::string Describe(const proto::JobSpec& spec, const ExpandedJob& e) {
+  std::string areas;
+  for (const auto& a : spec.areas()) areas += (areas.empty() ? "" : ",") + a;
+  return spec.agent() + " on " + areas + ", " + e.task_spec + " tasks, seed " + std::to_string(spec.seed()) + ", " +
+         std::to_string(e.total) + " episodes";
+}
+
+bool Active(proto::JobState s) { return s == proto::JOB_QUEUED || s == proto::JOB_RUNNING; }
+
+}  // namespace
+
+const AreaTasks& Job::AreaOf(int index, int* task_index) const {
+  for (const AreaTasks& at : expanded.areas) {
+    if (index < static_cast<int>(at.tasks.size())) {
+      *task_index = index;
+      return at;
+    }
+    index -= static_cast<int>(at.tasks.size());
+  }
+  throw std::out_of_range("episode index beyond the job");
+}
+
+JobManager::JobManager(const AreaRegistry& areas, JobStore& store, const ServerLimits& limits, int workers, Log log)
+    : areas_(areas), store_(store), limits_(limits), log_(std::move(log)) {
+  for (int i = 0; i < workers; ++i) workers_.emplace_back([this, i] { WorkerLoop(i); });
+}
+
+JobManager::~JobManager() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  work_cv_.notify_all();
+  event_cv_.notify_all();
+  for (auto& t : workers_) t.join();
+}
+
+void JobManager::Resume() {
+  for (StoredJob& stored : store_.LoadAll()) {
+    auto job = std::make_shared<Job>();
+    job->info = stored.info;
+    if (!Active(job->info.state())) {
+      std::lock_guard<std::mutex> lock(mu_);
+      jobs_.push_back(job);
+      continue;
+    }
+    if (job->info.remote()) {
+      job->info.set_state(proto::JOB_FAILED);
+      job->info.set_error("the server stopped during this remote run");
+      store_.SetState(job->info.id(), job->info.state(), job->info.error());
+      log_("job " + job->info.id() + " failed: " + job->info.error());
+      std::lock_guard<std::mutex> lock(mu_);
+      jobs_.push_back(job);
+      continue;
+    }
+    grpc::Status s;
+    try {
+      s = ExpandJob(job->info.spec(), areas_, limits_, true, &job->expanded);
+    } catch (const std::exception& e) {
+      s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
+    }
+    if (!s.ok() || job->expanded.total != job->info.total()) {
+      job->info.set_state(proto::JOB_FAILED);
+      job->info.set_error("cannot resume: " + (s.ok() ? std::string("the areas' tasks changed") : s.error_message()));
+      store_.SetState(job->info.id(), job->info.state(), job->info.error());
+      log_("job " + job->info.id() + " failed: " + job->info.error());
+      std::lock_guard<std::mutex> lock(mu_);
+      jobs_.push_back(job);
+      continue;
+    }
+    job->results.resize(job->expanded.total);
+    job->info.set_done(0);
+    job->info.set_successes(0);
+    for (proto::EpisodeResult& r : stored.episodes) {
+      if (r.index() < 0 || r.index() >= job->expanded.total || job->results[r.index()]) continue;
+      job->info.set_done(job->info.done() + 1);
+      job->info.set_successes(job->info.successes() + (r.outcome() == "success"));
+      job->finished.push_back(WithoutTrace(r));
+      job->successes_after.push_back(job->info.successes());
+      job->results[r.index()] = std::move(r);
+    }
+    for (int i = 0; i < job->expanded.total; ++i) {
+      if (!job->results[i]) job->pending.push_back(i);
+    }
+    log_("job " + job->info.id() + " resumed: " + std::to_string(job->info.done()) + "/" +
+         std::to_string(job->info.total()) + " episodes stored");
+    std::lock_guard<std::mutex> lock(mu_);
+    jobs_.push_back(job);
+    if (job->pending.empty()) {
+      End(job, proto::JOB_DONE, "");
+    } else {
+      queue_.push_back(job);
+    }
+  }
+  work_cv_.notify_all();
+}
+
+grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& spec, bool remote,
+                               std::shared_ptr<Job>* out) {
+  auto job = std::make_shared<Job>();
+  try {
+    if (grpc::Status s = ExpandJob(spec, areas_, limits_, !remote, &job->expanded); !s.ok()) return s;
+  } catch (const std::exception& e) {
+    return {grpc::StatusCode::FAILED_PRECONDITION, std::string("tasks: ") + e.what()};
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  int active = 0;
+  for (const auto& j : jobs_) active += j->info.owner() == owner && Active(j->info.state());
+  if (active >= limits_.max_active_jobs_per_owner) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "jobs: " + owner + " already has " + std::to_string(active) +
+                                                      " queued or running jobs, the limit is " +
+                                                      std::to_string(limits_.max_active_jobs_per_owner)};
+  }
+  job->info.set_owner(owner);
+  *job->info.mutable_spec() = spec;
+  job->info.set_state(remote ? proto::JOB_RUNNING : proto::JOB_QUEUED);
+  job->info.set_total(job->expanded.total);
+  job->info.set_remote(remote);
+  job->info.set_created_unix(static_cast<int64_t>(std::time(nullptr)));
+  job->info.set_id(store_.CreateJob(job->info));
+  job->results.resize(job->expanded.total);
+  if (remote) {
+    job->started = std::chrono::steady_clock::now();
+  } else {
+    for (int i = 0; i < job->expanded.total; ++i) job->pending.push_back(i);
+  }
+  jobs_.push_back(job);
+  log_("job " + job->info.id() + (remote ? " remote run" : " submitted") + " by " + owner + ": " +
+       Describe(spec, job->expanded));
+  if (job->expanded.total == 0) {
+    End(job, proto::JOB_DONE, "");
+  } else if (!remote) {
+    queue_.push_back(job);
+    work_cv_.notify_all();
+  }
+  *out = job;
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Submit(const std::string& owner, const proto::JobSpec& spec, proto::JobInfo* out) {
+  std::shared_ptr<Job> job;
+  if (grpc::Status s = Admit(owner, spec, false, &job); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  *out = job->info;
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::CreateRemote(const std::string& owner, const proto::JobSpec& spec, std::shared_ptr<Job>* out) {
+  return Admit(owner, spec, true, out);
+}
+
+void JobManager::WorkerLoop(int) {
+  std::map<std::string, std::unique_ptr<EpisodeRunner>> runners;  // per area and runner options
+  std::map<std::string, std::unique_ptr<Agent>> agents;
+  for (;;) {
+    std::shared_ptr<Job> job;
+    int index = -1;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      work_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      // Round robin over the queued jobs: one episode of each in turn.
+      next_job_ %= queue_.size();
+      job = queue_[next_job_];
+      index = job->pending.front();
+      job->pending.pop_front();
+      job->in_flight++;
+      if (job->pending.empty()) {
+        queue_.erase(queue_.begin() + static_cast<long>(next_job_));
+      } else {
+        ++next_job_;
+      }
+      if (job->info.state() == proto::JOB_QUEUED) {
+        job->info.set_state(proto::JOB_RUNNING);
+        job->started = std::chrono::steady_clock::now();
+        log_("job " + job->info.id() + " running");
+      }
+    }
+    proto::EpisodeResult result;
+    std::string error;
+    try {
+      int t = 0;
+      const AreaTasks& at = job->AreaOf(index, &t);
+      const RunnerOptions& ro = job->expanded.runner;
+      const std::string key = at.area->name + "|" + ProtocolName(ro.protocol) + "|" + std::to_string(ro.max_steps);
+      auto& runner = runners[key];
+      if (!runner) runner = std::make_unique<EpisodeRunner>(areas_.Scene(at.area->name), *at.area, ro);
+      auto& agent = agents[job->info.spec().agent()];
+      if (!agent) agent = MakeAgent(job->info.spec().agent());
+      const NavTask& task = at.tasks[t];
+      const EpisodeRecord rec = runner->Run(task, *agent, job->info.spec().seed() * 1000003u + static_cast<unsigned>(task.id));
+      result = EncodeEpisode(rec, index);
+      // Committed before it is reported; a cancelled job keeps no more episodes.
+      bool cancelled;
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        cancelled = !Active(job->info.state());
+      }
+      if (!cancelled) store_.SaveEpisode(job->info.id(), result);
+    } catch (const std::exception& e) {
+      error = "episode " + std::to_string(index) + ": " + e.what();
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    job->in_flight--;
+    if (!Active(job->info.state())) continue;
+    if (!error.empty()) {
+      End(job, proto::JOB_FAILED, error);
+      continue;
+    }
+    Finish(job, index, std::move(result));
+  }
+}
+
+void JobManager::Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result) {
+  job->info.set_done(job->info.done() + 1);
+  job->info.set_successes(job->info.successes() + (result.outcome() == "success"));
+  job->finished.push_back(WithoutTrace(result));
+  job->successes_after.push_back(job->info.successes());
+  job->results[index] = std::move(result);
+  if (job->info.done() == job->info.total()) End(job, proto::JOB_DONE, "");
+  event_cv_.notify_all();
+}
+
+void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error) {
+  if (state == proto::JOB_DONE) {
+    std::vector<proto::EpisodeResult> episodes;
+    for (auto& r : job->results) episodes.push_back(std::move(*r));
+    job->info.set_state(state);
+    job->report = std::make_shared<const proto::JobReport>(BuildJobReport(job->info, job->expanded, episodes));
+    job->results.clear();
+  }
+  job->info.set_state(state);
+  job->info.set_error(error);
+  job->pending.clear();
+  std::erase(queue_, job);
+  store_.SetState(job->info.id(), state, error);
+  if (state == proto::JOB_DONE) {
+    log_("job " + job->info.id() + " done: success " + Percent(job->info.successes(), job->info.total()) + " (" +
+         std::to_string(job->info.successes()) + "/" + std::to_string(job->info.total()) + ")");
+  } else {
+    log_("job " + job->info.id() + (state == proto::JOB_CANCELLED ? " cancelled: " : " failed: ") + error);
+  }
+  event_cv_.notify_all();
+}
+
+void JobManager::FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index, const EpisodeRecord& record) {
+  proto::EpisodeResult result = EncodeEpisode(record, index);
+  store_.SaveEpisode(job->info.id(), result);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (Active(job->info.state())) Finish(job, index, std::move(result));
+}
+
+void JobManager::EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (Active(job->info.state())) End(job, state, error);
+}
+
+bool JobManager::IsCancelled(const std::shared_ptr<Job>& job) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return !Active(job->info.state());
+}
+
+grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (const auto& j : jobs_) {
+    if (j->info.id() == id) {
+      *out = j;
+      return grpc::Status::OK;
+    }
+  }
+  return {grpc::StatusCode::NOT_FOUND, "job: unknown job '" + id + "'"};
+}
+
+grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, const std::string& id, proto::JobInfo* out) {
+  std::shared_ptr<Job> job;
+  if (grpc::Status s = Find(id, &job); !s.ok()) return s;
+  std::lock_guard<std::mutex> lock(mu_);
+  if (check_owner && job->info.owner() != caller) {
+    return {grpc::StatusCode::PERMISSION_DENIED, "job: " + id + " belongs to " + job->info.owner() + ", not " + caller};
+  }
+  if (!Active(job->info.state())) {
+    return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + " has already ended (" +
+                                                       proto::JobState_Name(job->info.state()) + ")"};
+  }
+  End(job, proto::JOB_CANCELLED, "cancelled by " + caller);
+  *out = job->info;
+  return grpc::Status::OK;
+}
+
+std::vector<proto::JobInfo> JobManager::List(const std::string& owner) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<proto::JobInfo> out;
+  for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) {
+    if (owner.empty() || (*it)->info.owner() == owner) out.push_back((*it)->info);
+  }
+  return out;
+}
+
+grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out) {
+  std::shared_ptr<Job> job;
+  if (grpc::Status s = Find(id, &job); !s.ok()) return s;
+  proto::JobInfo info;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (job->report) {
+      *out = job->report;
+      return grpc::Status::OK;
+    }
+    info = job->info;
+  }
+  if (info.state() != proto::JOB_DONE) {
+    return {grpc::StatusCode::FAILED_PRECONDITION,
+            "job: " + id + " is " + proto::JobState_Name(info.state()) + " (" + std::to_string(info.done()) + "/" +
+                std::to_string(info.total()) + " episodes)" + (info.error().empty() ? "" : ": " + info.error())};
+  }
+  // A job that finished before this server started: its report is built from the store.
+  ExpandedJob expanded;
+  grpc::Status s;
+  try {
+    s = ExpandJob(info.spec(), areas_, limits_, !info.remote(), &expanded);
+  } catch (const std::exception& e) {
+    s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
+  }
+  if (!s.ok()) return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + ": " + s.error_message()};
+  const std::vector<proto::EpisodeResult> episodes = store_.LoadEpisodes(id);
+  if (static_cast<int>(episodes.size()) != expanded.total) {
+    return {grpc::StatusCode::DATA_LOSS, "job: " + id + ": " + std::to_string(episodes.size()) + " of " +
+                                             std::to_string(expanded.total) + " episodes stored"};
+  }
+  auto report = std::make_shared<const proto::JobReport>(BuildJobReport(info, expanded, episodes));
+  std::lock_guard<std::mutex> lock(mu_);
+  job->report = report;
+  *out = report;
+  return grpc::Status::OK;
+}
+
+proto::JobEvent JobManager::EventLocked(const Job& job) const {
+  proto::JobEvent e;
+  *e.mutable_job() = job.info;
+  e.set_running_success_rate(job.info.done() ? static_cast<double>(job.info.successes()) / job.info.done() : 0.0);
+  if (job.started) e.set_elapsed_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - *job.started).count());
+  return e;
+}
+
+proto::JobEvent JobManager::Snapshot(const std::shared_ptr<Job>& job) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return EventLocked(*job);
+}
+
+bool JobManager::WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor, std::vector<proto::JobEvent>* events,
+                            std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mu_);
+  event_cv_.wait_for(lock, timeout, [&] {
+    return stopping_ || job->finished.size() > *cursor || !Active(job->info.state());
+  });
+  const proto::JobEvent now = EventLocked(*job);
+  for (; *cursor < job->finished.size(); ++*cursor) {
+    proto::JobEvent e = now;
+    const int done = static_cast<int>(*cursor) + 1, successes = job->successes_after[*cursor];
+    e.mutable_job()->set_done(done);
+    e.mutable_job()->set_successes(successes);
+    e.set_running_success_rate(static_cast<double>(successes) / done);
+    if (*cursor + 1 < job->finished.size() || Active(job->info.state())) e.mutable_job()->set_state(proto::JOB_RUNNING);
+    *e.mutable_episode() = job->finished[*cursor];
+    events->push_back(std::move(e));
+  }
+  const bool ended = !Active(job->info.state()) || stopping_;
+  if (ended) events->push_back(now);
+  return ended;
+}
+
+}  // namespace gnbench

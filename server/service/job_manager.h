@@ -1,0 +1,91 @@
+#pragma once
+// Jobs: the queue, the pool of K workers (each with its own simulation state) that runs the
+// episodes of every queued job, round-robin across jobs so that several jobs share the workers
+// fairly, and the events watchers receive. Every finished episode is committed to the store
+// before anyone hears of it; a restarted server resumes unfinished jobs from the store.
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "proto/gnbench.pb.h"
+#include "server/service/area_registry.h"
+#include "server/service/job_spec.h"
+#include "server/service/job_store.h"
+
+namespace gnbench {
+
+struct Job {
+  proto::JobInfo info;
+  ExpandedJob expanded;
+  std::vector<std::optional<proto::EpisodeResult>> results;  // by index; freed once the report is built
+  std::deque<int> pending;                                   // indices no worker has started (server jobs)
+  int in_flight = 0;
+  std::vector<proto::EpisodeResult> finished;  // finished episodes without their traces, in finishing order
+  std::vector<int> successes_after;            // successes counted after each of them
+  std::optional<std::chrono::steady_clock::time_point> started;
+  std::shared_ptr<const proto::JobReport> report;
+  // The task of episode `index`.
+  const AreaTasks& AreaOf(int index, int* task_index) const;
+};
+
+class JobManager {
+ public:
+  using Log = std::function<void(const std::string&)>;
+  JobManager(const AreaRegistry& areas, JobStore& store, const ServerLimits& limits, int workers, Log log);
+  ~JobManager();  // stops the workers (in-flight episodes finish first)
+
+  // Loads the store: finished jobs as they are, unfinished server jobs back into the queue with
+  // their stored episodes, unfinished remote runs marked failed (their client is gone).
+  void Resume();
+
+  grpc::Status Submit(const std::string& owner, const proto::JobSpec& spec, proto::JobInfo* out);
+  // A remote run: stored and listed like any job, but its episodes are run by the caller.
+  grpc::Status CreateRemote(const std::string& owner, const proto::JobSpec& spec, std::shared_ptr<Job>* out);
+  // Stores a remote run's finished episode and tells watchers.
+  void FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index, const EpisodeRecord& record);
+  // Ends a remote run (done, cancelled or failed).
+  void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
+  bool IsCancelled(const std::shared_ptr<Job>& job);
+
+  // `caller` must own the job when `check_owner`.
+  grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id, proto::JobInfo* out);
+  std::vector<proto::JobInfo> List(const std::string& owner);
+  grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out);
+
+  // Watching: the job as it stands, then events as episodes finish.
+  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out);
+  // Waits up to `timeout` for episodes after `cursor` or the end of the job. Fills `events`
+  // (with the job's counts) and returns true when the job has ended and every event was given.
+  bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor, std::vector<proto::JobEvent>* events,
+                  std::chrono::milliseconds timeout);
+  proto::JobEvent Snapshot(const std::shared_ptr<Job>& job);
+
+ private:
+  grpc::Status Admit(const std::string& owner, const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out);
+  void WorkerLoop(int worker);
+  // With mu_ held: records a finished episode, ends the job when it was the last.
+  void Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result);
+  void End(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
+  proto::JobEvent EventLocked(const Job& job) const;
+
+  const AreaRegistry& areas_;
+  JobStore& store_;
+  const ServerLimits limits_;
+  Log log_;
+  std::mutex mu_;
+  std::condition_variable work_cv_, event_cv_;
+  std::vector<std::shared_ptr<Job>> jobs_;    // every job, oldest first
+  std::vector<std::shared_ptr<Job>> queue_;   // server jobs with episodes to start, oldest first
+  size_t next_job_ = 0;                       // round-robin position in queue_
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace gnbench

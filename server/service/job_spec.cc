@@ -1,0 +1,156 @@
+#include "server/service/job_spec.h"
+
+#include <cmath>
+#include <set>
+
+#include "server/eval/suite.h"
+
+namespace gnbench {
+namespace {
+
+grpc::Status Invalid(const std::string& msg) { return {grpc::StatusCode::INVALID_ARGUMENT, msg}; }
+
+bool ValidLabel(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  for (char c : s) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+  }
+  return true;
+}
+
+grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vector<NavTask>* out) {
+  if (list.tasks().empty()) return Invalid("tasks.list.tasks: empty");
+  if (!list.area().empty() && list.area() != area.name) {
+    return Invalid("tasks.list.area: '" + list.area() + "' is not the job's area " + area.name);
+  }
+  std::set<int> ids;
+  for (int i = 0; i < list.tasks_size(); ++i) {
+    const proto::Task& t = list.tasks(i);
+    const std::string field = "tasks.list.tasks[" + std::to_string(i) + "]";
+    if (!ids.insert(t.id()).second) return Invalid(field + ".id: " + std::to_string(t.id()) + " given twice");
+    if (t.id() < 0) return Invalid(field + ".id: negative");
+    if (!t.has_start()) return Invalid(field + ".start: missing");
+    const double xs[] = {t.start().x(), t.start().y(), t.start().yaw()};
+    const char* names[] = {"x", "y", "yaw"};
+    for (int k = 0; k < 3; ++k) {
+      if (!std::isfinite(xs[k])) return Invalid(field + ".start." + names[k] + ": not a finite number");
+    }
+    NavTask nt;
+    nt.id = t.id();
+    nt.area = area.name;
+    nt.start = {t.start().x(), t.start().y(), t.start().yaw()};
+    nt.start_node = t.start_node();
+    nt.goal_node = t.goal_node();
+    nt.plan.assign(t.plan().begin(), t.plan().end());
+    nt.source = t.source().empty() ? "list" : t.source();
+    if (area.topo.FindNode(nt.start_node) < 0) {
+      return Invalid(field + ".start_node: unknown node '" + nt.start_node + "' in " + area.name);
+    }
+    if (area.topo.FindNode(nt.goal_node) < 0) {
+      return Invalid(field + ".goal_node: unknown node '" + nt.goal_node + "' in " + area.name);
+    }
+    if (nt.plan.empty()) {
+      const auto plan = PlanPath(area.topo, area.topo.FindNode(nt.start_node), area.topo.FindNode(nt.goal_node));
+      if (!plan) return Invalid(field + ": no plan from " + nt.start_node + " to " + nt.goal_node);
+      for (int n : plan->nodes) nt.plan.push_back(area.topo.nodes[n].name);
+    }
+    const ResolvedTask r = ResolveTask(area, nt);
+    if (!r.error.empty()) return Invalid(field + ": " + r.error);
+    out->push_back(std::move(nt));
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry, const ServerLimits& limits,
+                       bool server_agent, ExpandedJob* out) {
+  if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
+  if (spec.areas_size() > limits.max_areas_per_job) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "areas: " + std::to_string(spec.areas_size()) + " areas, the limit is " + std::to_string(limits.max_areas_per_job)};
+  }
+  if (server_agent) {
+    try {
+      MakeAgent(spec.agent());
+    } catch (const std::invalid_argument& e) {
+      return Invalid(std::string("agent: ") + e.what());
+    }
+  } else if (!ValidLabel(spec.agent())) {
+    return Invalid("agent: '" + spec.agent() + "' is not a name (1-64 letters, digits, '_', '-', '.')");
+  }
+  if (spec.max_steps() < 0) return Invalid("max_steps: negative");
+  if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
+  if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
+  out->runner.max_steps = spec.max_steps();
+  out->runner.protocol =
+      spec.protocol() == proto::PROTOCOL_NEIGHBOUR ? RunnerOptions::Protocol::kNeighbour : RunnerOptions::Protocol::kAuthors;
+  const proto::TaskSpec& ts = spec.tasks();
+  if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET) return Invalid("tasks: empty (authors, random or list)");
+  if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors()) return Invalid("tasks.authors: must be true");
+  if (ts.kind_case() == proto::TaskSpec::kList && spec.areas_size() != 1) {
+    return Invalid("tasks.list: a task list belongs to one area, the job names " + std::to_string(spec.areas_size()));
+  }
+  if (ts.kind_case() == proto::TaskSpec::kRandom) {
+    const auto& r = ts.random();
+    if (r.count() < 1) return Invalid("tasks.random.count: must be at least 1, got " + std::to_string(r.count()));
+    if (r.count() > limits.max_tasks_per_job) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED, "tasks.random.count: " + std::to_string(r.count()) +
+                                                        " tasks, the limit per job is " +
+                                                        std::to_string(limits.max_tasks_per_job)};
+    }
+    if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" && r.difficulty() != "III") {
+      return Invalid("tasks.random.difficulty: '" + r.difficulty() + "' is not I, II or III");
+    }
+  }
+  std::set<std::string> seen;
+  for (int i = 0; i < spec.areas_size(); ++i) {
+    const std::string& name = spec.areas(i);
+    const std::string field = "areas[" + std::to_string(i) + "]";
+    const Area* area = registry.Find(name);
+    if (!area) return Invalid(field + ": unknown area '" + name + "'");
+    if (!seen.insert(name).second) return Invalid(field + ": area '" + name + "' named twice");
+    AreaTasks at;
+    at.area = area;
+    switch (ts.kind_case()) {
+      case proto::TaskSpec::kAuthors: {
+        const std::string file = registry.AuthorsTasksFile(name);
+        if (file.empty()) return Invalid("tasks.authors: area '" + name + "' has no authors' task file");
+        at.tasks = AuthorsTasks(*area, file);
+        out->task_spec = "authors";
+        break;
+      }
+      case proto::TaskSpec::kRandom: {
+        RandomTaskFilter filter;
+        const std::string& d = ts.random().difficulty();
+        if (d == "I") filter.difficulty = Difficulty::kI;
+        if (d == "II") filter.difficulty = Difficulty::kII;
+        if (d == "III") filter.difficulty = Difficulty::kIII;
+        try {
+          at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
+        } catch (const std::invalid_argument& e) {
+          return Invalid(std::string("tasks.random: ") + name + ": " + e.what());
+        }
+        out->task_spec = "random:" + std::to_string(ts.random().count());
+        break;
+      }
+      case proto::TaskSpec::kList: {
+        if (grpc::Status s = ListTasks(ts.list(), *area, &at.tasks); !s.ok()) return s;
+        out->task_spec = "list";
+        break;
+      }
+      default:
+        break;
+    }
+    out->total += static_cast<int>(at.tasks.size());
+    if (out->total > limits.max_tasks_per_job) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED, "tasks: " + std::to_string(out->total) +
+                                                        " tasks, the limit per job is " +
+                                                        std::to_string(limits.max_tasks_per_job)};
+    }
+    out->areas.push_back(std::move(at));
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace gnbench

@@ -1,0 +1,44 @@
+#pragma once
+// A job's spec checked against the hosted areas and the server's limits, and expanded into the
+// tasks it runs (areas in the spec's order, each area's tasks in their list order).
+#include <grpcpp/grpcpp.h>
+
+#include <string>
+#include <vector>
+
+#include "proto/gnbench.pb.h"
+#include "server/eval/episode.h"
+#include "server/eval/task.h"
+#include "server/service/area_registry.h"
+
+namespace gnbench {
+
+struct ServerLimits {
+  int max_tasks_per_job = 10000;
+  int max_active_jobs_per_owner = 8;  // queued or running
+  int max_image_side = 1024;          // remote agents' and RenderDepth's width and height
+  int max_message_bytes = 4 << 20;    // largest request the server accepts
+  int max_areas_per_job = 16;
+  int max_step_timeout_ms = 60000;
+};
+
+struct AreaTasks {
+  const Area* area = nullptr;
+  std::vector<NavTask> tasks;
+};
+
+struct ExpandedJob {
+  std::vector<AreaTasks> areas;
+  int total = 0;
+  std::string task_spec;  // as gnbench-eval names it in report.json: "authors", "random:N", "list"
+  RunnerOptions runner;
+};
+
+// Checks every field (unknown area or agent, bad counts, non-finite poses, unknown nodes, empty
+// specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
+// `server_agent`: the agent must be one of the server's (false for remote runs, whose agent name
+// is the client's label).
+grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas, const ServerLimits& limits,
+                       bool server_agent, ExpandedJob* out);
+
+}  // namespace gnbench
