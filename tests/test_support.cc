@@ -125,9 +125,9 @@ std::string ReadFile(const fs::path& path) {
   return ss.str();
 }
 
-CommandResult RunCommand(const std::string& command) {
+CommandResult RunCommand(const std::string& command, bool merge_stderr) {
   CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  FILE* pipe = ::popen((command + (merge_stderr ? " 2>&1" : "")).c_str(), "r");
   if (!pipe) return r;
   std::array<char, 4096> buf;
   size_t n;
@@ -135,6 +135,18 @@ CommandResult RunCommand(const std::string& command) {
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+RunningServer StartServer(const std::vector<std::string>& args) {
+  std::vector<std::string> all = {"--port", "0"};
+  all.insert(all.end(), args.begin(), args.end());
+  RunningServer s;
+  s.process = std::make_unique<ChildProcess>((BinaryDir() / "gnbench-server").string(), all);
+  const std::string line = s.process->WaitForLine("listening on", 120);
+  if (line.empty()) return s;
+  s.address = line.substr(line.find("listening on ") + 13);
+  s.address = s.address.substr(0, s.address.find(' '));
+  return s;
 }
 
 }  // namespace gnbench::testing

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,16 @@ struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together
 };
-CommandResult RunCommand(const std::string& command);
+// Runs a shell command; its stderr joins the output unless `merge_stderr` is false.
+CommandResult RunCommand(const std::string& command, bool merge_stderr = true);
+
+// gnbench-server started on a free loopback port with `args` (plus --port 0); stopped with
+// SIGTERM by the destructor unless it was killed before.
+struct RunningServer {
+  std::unique_ptr<ChildProcess> process;
+  std::string address;  // HOST:PORT
+};
+RunningServer StartServer(const std::vector<std::string>& args);
 
 }  // namespace gnbench::testing
 

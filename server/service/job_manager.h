@@ -59,7 +59,7 @@ class JobManager {
   std::vector<proto::JobInfo> List(const std::string& owner);
   grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out);
 
-  // Watching: the job as it stands, then events as episodes finish.
+  // Watching: the job as it stands, then an event per finished episode (from the first), then the end.
   grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out);
   // Waits up to `timeout` for episodes after `cursor` or the end of the job. Fills `events`
   // (with the job's counts) and returns true when the job has ended and every event was given.

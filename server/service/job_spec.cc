@@ -29,6 +29,9 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
     const std::string field = "tasks.list.tasks[" + std::to_string(i) + "]";
     if (!ids.insert(t.id()).second) return Invalid(field + ".id: " + std::to_string(t.id()) + " given twice");
     if (t.id() < 0) return Invalid(field + ".id: negative");
+    if (!t.area().empty() && t.area() != area.name) {
+      return Invalid(field + ".area: '" + t.area() + "' is not the job's area " + area.name);
+    }
     if (!t.has_start()) return Invalid(field + ".start: missing");
     const double xs[] = {t.start().x(), t.start().y(), t.start().yaw()};
     const char* names[] = {"x", "y", "yaw"};

@@ -8,10 +8,10 @@ grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context
   std::shared_ptr<Job> job;
   if (grpc::Status s = ctx.jobs.Find(request.job(), &job); !s.ok()) return s;
   proto::JobEvent first = ctx.jobs.Snapshot(job);
-  // The first event tells the job as it stands; only episodes finishing later are streamed.
-  size_t cursor = static_cast<size_t>(first.job().done());
-  const auto state = first.job().state();
-  if (!writer->Write(first) || (state != proto::JOB_QUEUED && state != proto::JOB_RUNNING)) return grpc::Status::OK;
+  // The first event tells the job as it stands; then every episode this server has seen finish
+  // (the earlier ones at once, each with the counts after it), then the last event.
+  size_t cursor = 0;
+  if (!writer->Write(first)) return grpc::Status::OK;
   for (;;) {
     if (context.IsCancelled()) return {grpc::StatusCode::CANCELLED, "the client went away"};
     std::vector<proto::JobEvent> events;
