@@ -171,4 +171,6 @@ gnbench_test(benchmark_test gnbench_service gnbench_proto gRPC::grpc++ SQLite::S
 add_dependencies(benchmark_test gnbench-server gnbench gnbench-eval)
 gnbench_test(remote_agent_test gnbench_eval gnbench_proto gRPC::grpc++)
 add_dependencies(remote_agent_test gnbench-server)
+gnbench_test(security_test gnbench_proto gRPC::grpc++)
+add_dependencies(security_test gnbench-server gnbench)
 add_dependencies(demo_area_test gnbench-make-demo-area)
