@@ -172,5 +172,17 @@ add_dependencies(benchmark_test gnbench-server gnbench gnbench-eval)
 gnbench_test(remote_agent_test gnbench_eval gnbench_proto gRPC::grpc++)
 add_dependencies(remote_agent_test gnbench-server)
 gnbench_test(security_test gnbench_proto gRPC::grpc++)
+
+# The Python example client's stubs (protoc with Debian's grpc_python_plugin) and its test.
+find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/proto/gnbench_pb2.py ${CMAKE_BINARY_DIR}/python/proto/gnbench_pb2_grpc.py
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/python
+  COMMAND protobuf::protoc -I ${CMAKE_SOURCE_DIR} --python_out=${CMAKE_BINARY_DIR}/python
+    --grpc_out=${CMAKE_BINARY_DIR}/python --plugin=protoc-gen-grpc=${GRPC_PYTHON_PLUGIN}
+    ${CMAKE_SOURCE_DIR}/proto/gnbench.proto
+  DEPENDS ${CMAKE_SOURCE_DIR}/proto/gnbench.proto)
+add_custom_target(python_stubs ALL DEPENDS ${CMAKE_BINARY_DIR}/python/proto/gnbench_pb2.py)
+add_test(NAME python_client_test COMMAND ${CMAKE_SOURCE_DIR}/tests/python_client_test.sh)
+set_tests_properties(python_client_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
 add_dependencies(security_test gnbench-server gnbench)
 add_dependencies(demo_area_test gnbench-make-demo-area)
