@@ -184,5 +184,11 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/python/proto/gnbench_pb2.py ${CMAK
 add_custom_target(python_stubs ALL DEPENDS ${CMAKE_BINARY_DIR}/python/proto/gnbench_pb2.py)
 add_test(NAME python_client_test COMMAND ${CMAKE_SOURCE_DIR}/tests/python_client_test.sh)
 set_tests_properties(python_client_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
+
+# An independent gRPC implementation: npm's @grpc/grpc-js, installed into build/node by scripts/test.
+find_program(NODE node REQUIRED)
+add_test(NAME node_client_test COMMAND ${NODE} ${CMAKE_SOURCE_DIR}/tests/node/client_test.js)
+set_tests_properties(node_client_test PROPERTIES ENVIRONMENT
+  "${GNBENCH_TEST_ENV};NODE_PATH=${CMAKE_BINARY_DIR}/node/node_modules")
 add_dependencies(security_test gnbench-server gnbench)
 add_dependencies(demo_area_test gnbench-make-demo-area)
