@@ -83,6 +83,11 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
     EXPECT_EQ(rc, 0);
     EXPECT_EQ(testing::ReadFile(out), testing::ReadFile(eval / file)) << format << " differs from gnbench-eval's";
   }
+  // On a terminal (script(1) gives it one): a progress bar with the ETA.
+  const std::string tty = RunCommand("script -qec '" + (testing::BinaryDir() / "gnbench").string() + " --server " +
+                                     server.address + " watch " + id + "' /dev/null")
+                              .output;
+  EXPECT_NE(tty.find("[##############################] 24/24  success 100.0%  ETA 0s"), std::string::npos) << tty;
   // To standard output too, Markdown by default.
   EXPECT_EQ(Gnbench(server.address, "report " + id, &rc, false), testing::ReadFile(eval / "report.md"));
   const std::string jobs = Gnbench(server.address, "jobs", &rc);

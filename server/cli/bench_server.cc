@@ -1,0 +1,281 @@
+// bench_server: what the gRPC server costs over running the same work in process, all measured in
+// one invocation on this machine (loopback):
+//   - a job's episodes per second through the server (submit, watch to the end) vs RunSuite in
+//     process with the same number of workers;
+//   - four jobs at once through the server (aggregate episodes per second);
+//   - RenderDepth round trips vs rendering and encoding in process;
+//   - a remote agent's steps per second (each step a depth image out and a command back) vs the
+//     same episodes with an in-process agent that gives the same commands.
+//
+//   bench_server [--area demo] [--maps DIR] [--tasks N] [--workers K] [--json]
+#include <grpcpp/grpcpp.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <future>
+#include <nlohmann/json.hpp>
+
+#include "proto/gnbench.grpc.pb.h"
+#include "server/area/bundle.h"
+#include "server/eval/suite.h"
+#include "server/sim/depth_renderer.h"
+
+namespace fs = std::filesystem;
+using namespace gnbench;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Child {
+  pid_t pid = -1;
+  std::string address;
+  ~Child() {
+    if (pid > 0) {
+      kill(pid, SIGTERM);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
+void StartServer(const fs::path& exe, const std::vector<std::string>& args, Child* c) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe");
+  c->pid = fork();
+  if (c->pid == 0) {
+    dup2(fds[1], 1);
+    close(fds[0]);
+    std::vector<char*> argv = {const_cast<char*>(exe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[256];
+  while (out.find('\n') == std::string::npos) {
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n <= 0) throw std::runtime_error("gnbench-server did not start");
+    out.append(buf, static_cast<size_t>(n));
+  }
+  close(fds[0]);
+  const auto at = out.find("listening on ");
+  if (at == std::string::npos) throw std::runtime_error("gnbench-server: " + out);
+  c->address = out.substr(at + 13, out.find(' ', at + 13) - at - 13);
+}
+
+proto::JobSpec Spec(const std::string& area, int n, unsigned seed) {
+  proto::JobSpec s;
+  s.add_areas(area);
+  s.set_agent("expert");
+  s.set_seed(seed);
+  s.mutable_tasks()->mutable_random()->set_count(n);
+  return s;
+}
+
+// Submits and watches to the end; returns the episodes done.
+int RunJob(const std::shared_ptr<grpc::Channel>& ch, const proto::JobSpec& spec) {
+  auto stub = proto::Benchmark::NewStub(ch);
+  grpc::ClientContext c1;
+  proto::SubmitRequest q;
+  *q.mutable_spec() = spec;
+  proto::SubmitResponse r;
+  if (const auto s = stub->Submit(&c1, q, &r); !s.ok()) throw std::runtime_error("submit: " + s.error_message());
+  grpc::ClientContext c2;
+  proto::WatchRequest w;
+  w.set_job(r.job().id());
+  auto reader = stub->Watch(&c2, w);
+  proto::JobEvent e;
+  int done = 0;
+  while (reader->Read(&e)) done = e.job().done();
+  reader->Finish();
+  return done;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The commands the remote client gives, for the in-process twin.
+class TurnAgent final : public Agent {
+ public:
+  std::string name() const override { return "turn"; }
+  AgentNeeds needs() const override { return {.depth = true}; }
+  void Reset(const EpisodeContext&) override {}
+  Action Act(const Observation&) override {
+    Action a;
+    a.w = 0.3;
+    return a;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_server: the gRPC server's cost over in-process runs"};
+  std::string area_name = "demo";
+  std::vector<std::string> maps;
+  int n = 48, workers = 2, renders = 200, steps = 100;
+  bool json = false;
+  app.add_option("--area", area_name, "area to run");
+  app.add_option("--maps", maps, "folder of area_X.yaml bundles");
+  app.add_option("--tasks", n, "random tasks per job")->check(CLI::Range(1, 10000));
+  app.add_option("--workers", workers, "workers, in process and in the server")->check(CLI::Range(1, 64));
+  app.add_option("--renders", renders, "RenderDepth round trips")->check(CLI::Range(1, 100000));
+  app.add_option("--steps", steps, "remote-agent steps per episode")->check(CLI::Range(1, 10000));
+  app.add_flag("--json", json, "JSON instead of a table");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    maps.push_back(GNBENCH_DEMO_MAPS_DIR);
+    std::string yaml;
+    for (const auto& d : maps) {
+      if (fs::exists(fs::path(d) / (area_name + ".yaml"))) {
+        yaml = (fs::path(d) / (area_name + ".yaml")).string();
+        break;
+      }
+    }
+    if (yaml.empty()) throw std::invalid_argument("--area: unknown area " + area_name);
+    const Area area = LoadArea(yaml);
+    const auto scene = CompiledScene::Compile(area);
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    auto row = [&](const std::string& what, const std::string& unit, double baseline, double server) {
+      rows.push_back({{"measure", what}, {"unit", unit}, {"in_process", baseline}, {"server", server},
+                      {"ratio", server / baseline}});
+    };
+
+    // 1. A job: in process vs through the server.
+    const std::vector<NavTask> tasks = RandomTasks(area, n, 1);
+    SuiteOptions opt;
+    opt.workers = workers;
+    opt.seed = 1;
+    auto t = Clock::now();
+    RunSuite(area, scene, tasks, "expert", opt);
+    const double local_eps = n / Since(t);
+
+    std::vector<std::string> args = {"--port", "0", "--workers", std::to_string(workers)};
+    for (size_t i = 0; i + 1 < maps.size(); ++i) args.insert(args.end(), {"--maps", maps[i]});
+    Child server;
+    StartServer(fs::path(argv[0]).parent_path() / "gnbench-server", args, &server);
+    auto channel = grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials());
+    RunJob(channel, Spec(area_name, 1, 99));  // compiles the scene once, as a warm server has
+    t = Clock::now();
+    const int done = RunJob(channel, Spec(area_name, n, 1));
+    const double server_eps = done / Since(t);
+    row("one job (" + std::to_string(n) + " episodes)", "episodes/s", local_eps, server_eps);
+
+    // 2. Four jobs at once, each a quarter of the work; in process, the same four task lists in turn.
+    t = Clock::now();
+    int local_four = 0;
+    for (int i = 0; i < 4; ++i) {
+      SuiteOptions o = opt;
+      o.seed = 1 + i;
+      local_four += static_cast<int>(RunSuite(area, scene, RandomTasks(area, std::max(1, n / 4), 1 + i), "expert", o).size());
+    }
+    const double local_four_eps = local_four / Since(t);
+    t = Clock::now();
+    std::vector<std::future<int>> jobs;
+    for (int i = 0; i < 4; ++i) {
+      jobs.push_back(std::async(std::launch::async, [&, i] {
+        return RunJob(grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()),
+                      Spec(area_name, std::max(1, n / 4), 1 + i));
+      }));
+    }
+    int total = 0;
+    for (auto& j : jobs) total += j.get();
+    row("four jobs at once", "episodes/s", local_four_eps, total / Since(t));
+
+    // 3. RenderDepth round trips vs in process.
+    CameraSpec camera;
+    RayCastRenderer renderer(scene, camera);
+    const Pose2 pose = tasks.front().start;
+    std::vector<double> local_ms, rpc_ms;
+    DepthImage img;
+    for (int i = 0; i < renders; ++i) {
+      t = Clock::now();
+      renderer.Render(pose, img);
+      const Grid<uint16_t> mm = DepthToMillimetres(img);
+      std::string bytes(mm.data.size() * 2, '\0');
+      std::memcpy(bytes.data(), mm.data.data(), bytes.size());
+      local_ms.push_back(1000 * Since(t));
+    }
+    auto areas = proto::Areas::NewStub(channel);
+    for (int i = 0; i < renders; ++i) {
+      proto::RenderDepthRequest q;
+      q.set_area(area_name);
+      q.mutable_pose()->set_x(pose.x);
+      q.mutable_pose()->set_y(pose.y);
+      q.mutable_pose()->set_yaw(pose.yaw);
+      proto::DepthImage r;
+      grpc::ClientContext c;
+      t = Clock::now();
+      if (const auto s = areas->RenderDepth(&c, q, &r); !s.ok()) throw std::runtime_error(s.error_message());
+      rpc_ms.push_back(1000 * Since(t));
+    }
+    row("depth image 320x240 (median)", "ms", Median(local_ms), Median(rpc_ms));
+
+    // 4. A remote agent vs the same commands in process.
+    const int episodes = 4;
+    const std::vector<NavTask> few(tasks.begin(), tasks.begin() + std::min<int>(episodes, n));
+    RunnerOptions ro;
+    ro.max_steps = steps;
+    EpisodeRunner runner(scene, area, ro);
+    TurnAgent turn;
+    int local_steps = 0;
+    t = Clock::now();
+    for (const NavTask& task : few) local_steps += runner.Run(task, turn, 0).steps;
+    const double local_sps = local_steps / Since(t);
+    auto remote = proto::RemoteAgent::NewStub(channel);
+    grpc::ClientContext c;
+    auto stream = remote->Run(&c);
+    proto::AgentMessage start;
+    start.mutable_start()->mutable_spec()->add_areas(area_name);
+    start.mutable_start()->mutable_spec()->set_agent("bench");
+    start.mutable_start()->mutable_spec()->set_seed(1);
+    start.mutable_start()->mutable_spec()->set_max_steps(steps);
+    start.mutable_start()->mutable_spec()->mutable_tasks()->mutable_random()->set_count(static_cast<int>(few.size()));
+    t = Clock::now();
+    stream->Write(start);
+    proto::ServerMessage m;
+    int remote_steps = 0;
+    while (stream->Read(&m)) {
+      if (m.has_observation()) {
+        proto::AgentMessage a;
+        a.mutable_action()->set_episode(m.observation().episode());
+        a.mutable_action()->set_step(m.observation().step());
+        a.mutable_action()->set_w(0.3);
+        stream->Write(a);
+        ++remote_steps;
+      } else if (m.has_finished()) {
+        stream->WritesDone();
+      }
+    }
+    stream->Finish();
+    row("agent steps, depth 320x240", "steps/s", local_sps, remote_steps / Since(t));
+
+    if (json) {
+      std::printf("%s\n", rows.dump(1).c_str());
+    } else {
+      std::printf("bench_server on %s: %d workers, %d tasks per job, loopback\n", area_name.c_str(), workers, n);
+      std::printf("%-32s %-11s %12s %12s %8s\n", "measure", "unit", "in process", "server", "ratio");
+      for (const auto& r : rows) {
+        std::printf("%-32s %-11s %12.3f %12.3f %8.3f\n", r["measure"].get<std::string>().c_str(),
+                    r["unit"].get<std::string>().c_str(), r["in_process"].get<double>(), r["server"].get<double>(),
+                    r["ratio"].get<double>());
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_server: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
