@@ -106,6 +106,14 @@ target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_S
 add_executable(bench_episode server/cli/bench_episode.cc)
 target_link_libraries(bench_episode PRIVATE gnbench_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# ---- server/dataset: behaviour-cloning data (numpy .npz through libzip)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+add_library(gnbench_dataset server/dataset/dataset.cc server/dataset/npz_writer.cc)
+target_link_libraries(gnbench_dataset PUBLIC gnbench_eval PRIVATE PkgConfig::LIBZIP nlohmann_json::nlohmann_json Threads::Threads)
+add_executable(gnbench-dataset server/cli/gnbench_dataset.cc)
+target_link_libraries(gnbench-dataset PRIVATE gnbench_dataset CLI11::CLI11)
+target_compile_definitions(gnbench-dataset PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
+
 # ---- server/service: the gRPC server; client/: the thin client
 add_library(gnbench_service
   server/service/area_registry.cc
@@ -169,6 +177,8 @@ add_dependencies(render_cli_test gnbench-render)
 gnbench_test(eval_test gnbench_eval nlohmann_json::nlohmann_json)
 gnbench_test(eval_cli_test nlohmann_json::nlohmann_json)
 add_dependencies(eval_cli_test gnbench-eval)
+gnbench_test(dataset_test gnbench_dataset nlohmann_json::nlohmann_json)
+add_dependencies(dataset_test gnbench-dataset)
 gnbench_test(service_test gnbench_sim gnbench_proto gRPC::grpc++)
 add_dependencies(service_test gnbench-server gnbench)
 gnbench_test(benchmark_test gnbench_service gnbench_proto gRPC::grpc++ SQLite::SQLite3)

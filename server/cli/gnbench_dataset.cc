@@ -1,0 +1,79 @@
+// gnbench-dataset: behaviour-cloning data from the expert with velocity-noise injection (format
+// in server/dataset/dataset.h and scripts/README.md).
+//
+//   gnbench-dataset --maps DIR --areas area_1,area_5b,area_6 --trajectories N --seed S --out DIR
+//                   [--workers K] [--width 80 --height 60]
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "server/area/bundle.h"
+#include "server/dataset/dataset.h"
+
+namespace fs = std::filesystem;
+using namespace gnbench;
+
+int main(int argc, char** argv) {
+  CLI::App app{"gnbench-dataset: behaviour-cloning data from the noisy expert"};
+  std::vector<std::string> maps;
+  std::string areas_text = "demo", out;
+  DatasetOptions options;
+  options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  app.add_option("--maps", maps, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
+  app.add_option("--areas", areas_text, "comma-separated area names");
+  app.add_option("--trajectories", options.trajectories, "trajectories in all")->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", options.seed, "seed of plans and noise");
+  app.add_option("--workers", options.workers, "writer threads")->check(CLI::Range(1, 256));
+  app.add_option("--width", options.camera.width, "depth image width")->check(CLI::Range(1, 4096));
+  app.add_option("--height", options.camera.height, "depth image height")->check(CLI::Range(1, 4096));
+  app.add_option("--out", out, "output folder")->required();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    maps.push_back(GNBENCH_DEMO_MAPS_DIR);
+    std::vector<Area> loaded;
+    std::vector<std::string> names;
+    std::stringstream ss(areas_text);
+    for (std::string n; std::getline(ss, n, ',');) {
+      if (!n.empty()) names.push_back(n);
+    }
+    loaded.reserve(names.size());
+    for (const auto& n : names) {
+      std::string yaml;
+      for (const auto& d : maps) {
+        if (fs::exists(fs::path(d) / (n + ".yaml"))) {
+          yaml = (fs::path(d) / (n + ".yaml")).string();
+          break;
+        }
+      }
+      if (yaml.empty()) throw std::invalid_argument("--areas: unknown area '" + n + "' (no " + n + ".yaml in any --maps folder)");
+      loaded.push_back(LoadArea(yaml));
+    }
+    std::vector<const Area*> areas;
+    for (const Area& a : loaded) areas.push_back(&a);
+    const bool tty = isatty(2);
+    const auto t0 = std::chrono::steady_clock::now();
+    const DatasetSummary s = GenerateDataset(areas, out, options, [&](int done, int total) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double eta = el / done * (total - done);
+      if (tty) {
+        const int w = 30, f = w * done / total;
+        std::fprintf(stderr, "\r[%s%s] %d/%d trajectories  ETA %.0fs  ", std::string(f, '#').c_str(),
+                     std::string(w - f, '.').c_str(), done, total, eta);
+        if (done == total) std::fprintf(stderr, "\n");
+      } else if (done == total || done % std::max(1, total / 20) == 0) {
+        std::fprintf(stderr, "%d/%d trajectories, %.0f s, ETA %.0f s\n", done, total, el, eta);
+      }
+    });
+    std::printf("%s", s.ToText().c_str());
+    std::printf("written to %s (manifest.json, traj_*.npz)\n", out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gnbench-dataset: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

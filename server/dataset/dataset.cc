@@ -1,0 +1,221 @@
+#include "server/dataset/dataset.h"
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "server/dataset/npz_writer.h"
+#include "server/eval/annotator.h"
+#include "server/eval/behavior_annotator.h"
+#include "server/eval/episode.h"
+#include "server/eval/noise.h"
+#include "server/eval/suite.h"
+#include "server/sim/depth_renderer.h"
+
+namespace gnbench {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrajectoryStats {
+  std::string area;
+  long frames = 0;
+  long per_behavior[5] = {0, 0, 0, 0, 0};
+  long unlabelled = 0, agreeing = 0, compared = 0;
+};
+
+TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const CompiledScene>& scene,
+                                EpisodeRunner& runner, RayCastRenderer& renderer, const NodeAnnotator& annotator,
+                                int index, const DatasetOptions& options, const fs::path& path) {
+  const unsigned seed = options.seed * 1000003u + static_cast<unsigned>(index);
+  RandomTaskFilter filter;
+  filter.min_plan_nodes = options.min_plan_nodes;
+  // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
+  EpisodeRecord rec;
+  for (unsigned attempt = 0; attempt < 20 && rec.trace.empty(); ++attempt) {
+    const unsigned s = seed + attempt * 7919u;
+    NavTask task = RandomTasks(area, 1, s, filter).front();
+    task.id = index;
+    NoisyAgent agent(MakeAgent("expert"));
+    rec = runner.Run(task, agent, s);
+  }
+  const size_t T = rec.trace.size();
+  std::vector<Pose2> poses;
+  for (const StepRecord& s : rec.trace) poses.push_back(s.pose);
+  const std::vector<int> behaviors = AnnotateBehaviors(area, poses);
+  std::vector<int> nodes(T);
+  int previous = NodeAnnotator::kNone;
+  for (size_t i = 0; i < T; ++i) {
+    nodes[i] = annotator.AnnotateWithNeighbourRule(poses[i], previous);
+    if (nodes[i] >= 0) previous = nodes[i];
+  }
+  const std::vector<int> edges = EdgesOfNodeSequence(area.topo, nodes);
+  const int W = options.camera.width, H = options.camera.height;
+  std::vector<uint16_t> depth(T * W * H);
+  std::vector<double> pose(T * 3);
+  std::vector<float> cmd(T * 2), label(T * 2);
+  std::vector<int32_t> node(T), edge(T), room(T);
+  std::vector<int8_t> plan_behavior(T), behavior(T);
+  DepthImage img;
+  TrajectoryStats st;
+  st.area = area.name;
+  st.frames = static_cast<long>(T);
+  for (size_t i = 0; i < T; ++i) {
+    const StepRecord& s = rec.trace[i];
+    renderer.Render(s.pose, img);
+    const Grid<uint16_t> mm = DepthToMillimetres(img);
+    std::copy(mm.data.begin(), mm.data.end(), depth.begin() + static_cast<long>(i * W * H));
+    pose[3 * i] = s.pose.x;
+    pose[3 * i + 1] = s.pose.y;
+    pose[3 * i + 2] = s.pose.yaw;
+    cmd[2 * i] = static_cast<float>(s.v);
+    cmd[2 * i + 1] = static_cast<float>(s.w);
+    label[2 * i] = static_cast<float>(s.label_v);
+    label[2 * i + 1] = static_cast<float>(s.label_w);
+    node[i] = nodes[i];
+    edge[i] = edges[i];
+    const Room* r = area.RoomAt({s.pose.x, s.pose.y});
+    room[i] = r ? r->id : 0;
+    plan_behavior[i] = static_cast<int8_t>(s.true_behavior);
+    behavior[i] = static_cast<int8_t>(behaviors[i]);
+    if (behaviors[i] >= 0) {
+      st.per_behavior[behaviors[i]]++;
+    } else {
+      st.unlabelled++;
+    }
+    if (behaviors[i] >= 0 && s.true_behavior >= 0) {
+      st.compared++;
+      st.agreeing += behaviors[i] == s.true_behavior;
+    }
+  }
+  (void)scene;
+  NpzWriter npz;
+  npz.Add("depth", depth, {T, static_cast<size_t>(H), static_cast<size_t>(W)});
+  npz.Add("pose", pose, {T, 3});
+  npz.Add("cmd", cmd, {T, 2});
+  npz.Add("label", label, {T, 2});
+  npz.Add("node", node, {T});
+  npz.Add("edge", edge, {T});
+  npz.Add("room", room, {T});
+  npz.Add("plan_behavior", plan_behavior, {T});
+  npz.Add("behavior", behavior, {T});
+  npz.Write(path.string());
+  return st;
+}
+
+}  // namespace
+
+std::string DatasetSummary::ToText() const {
+  static const char* names[5] = {"cf", "fd", "tl", "tr", "s"};
+  std::ostringstream o;
+  o << trajectories << " trajectories, " << frames << " frames ("
+    << (trajectories ? frames / trajectories : 0) << " per trajectory)\n";
+  o << "frames per behaviour (annotation heuristics):";
+  for (int b = 0; b < 5; ++b) o << " " << names[b] << " " << frames_per_behavior[b];
+  o << ", none " << frames_unlabelled << "\n";
+  o << "heuristic behaviour equals the plan's on " << frames_agreeing << " of " << frames_compared << " frames\n";
+  for (size_t i = 0; i < frames_per_area.size(); ++i) {
+    o << "  " << frames_per_area[i].first << ": " << trajectories_per_area[i].second << " trajectories, "
+      << frames_per_area[i].second << " frames\n";
+  }
+  return o.str();
+}
+
+DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std::string& out_dir,
+                               const DatasetOptions& options, const std::function<void(int, int)>& progress) {
+  if (areas.empty()) throw std::invalid_argument("--areas: none");
+  if (options.trajectories < 1) throw std::invalid_argument("--trajectories: must be at least 1");
+  if (const std::string e = options.camera.Validate(); !e.empty()) throw std::invalid_argument(e);
+  fs::create_directories(out_dir);
+  std::vector<std::shared_ptr<const CompiledScene>> scenes;
+  for (const Area* a : areas) scenes.push_back(CompiledScene::Compile(*a));
+  std::vector<TrajectoryStats> stats(options.trajectories);
+  std::atomic<int> next{0}, done{0};
+  std::mutex mu;
+  std::exception_ptr failure;
+  auto work = [&] {
+    try {
+      std::vector<std::unique_ptr<EpisodeRunner>> runners;
+      std::vector<std::unique_ptr<RayCastRenderer>> renderers;
+      std::vector<std::unique_ptr<NodeAnnotator>> annotators;
+      RunnerOptions ro;
+      ro.protocol = RunnerOptions::Protocol::kNeighbour;
+      for (size_t a = 0; a < areas.size(); ++a) {
+        runners.push_back(std::make_unique<EpisodeRunner>(scenes[a], *areas[a], ro));
+        renderers.push_back(std::make_unique<RayCastRenderer>(scenes[a], options.camera));
+        annotators.push_back(std::make_unique<NodeAnnotator>(*areas[a]));
+      }
+      for (int i = next++; i < options.trajectories; i = next++) {
+        const size_t a = static_cast<size_t>(i) % areas.size();
+        char name[32];
+        std::snprintf(name, sizeof name, "traj_%05d.npz", i);
+        stats[i] = WriteTrajectory(*areas[a], scenes[a], *runners[a], *renderers[a], *annotators[a], i, options,
+                                   fs::path(out_dir) / name);
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(mu);
+          progress(d, options.trajectories);
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!failure) failure = std::current_exception();
+      next = options.trajectories;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int k = 1; k < options.workers; ++k) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  DatasetSummary s;
+  std::map<std::string, std::pair<int, long>> per_area;
+  nlohmann::ordered_json traj = nlohmann::ordered_json::array();
+  for (int i = 0; i < options.trajectories; ++i) {
+    const TrajectoryStats& t = stats[i];
+    s.trajectories++;
+    s.frames += t.frames;
+    for (int b = 0; b < 5; ++b) s.frames_per_behavior[b] += t.per_behavior[b];
+    s.frames_unlabelled += t.unlabelled;
+    s.frames_agreeing += t.agreeing;
+    s.frames_compared += t.compared;
+    per_area[t.area].first++;
+    per_area[t.area].second += t.frames;
+    char name[32];
+    std::snprintf(name, sizeof name, "traj_%05d.npz", i);
+    traj.push_back({{"file", name}, {"area", t.area}, {"frames", t.frames}});
+  }
+  for (const Area* a : areas) {
+    s.trajectories_per_area.emplace_back(a->name, per_area[a->name].first);
+    s.frames_per_area.emplace_back(a->name, per_area[a->name].second);
+  }
+  nlohmann::ordered_json m;
+  m["format"] = "gnbench-dataset 1";
+  m["seed"] = options.seed;
+  m["camera"] = {{"width", options.camera.width}, {"height", options.camera.height},
+                 {"hfov_deg", options.camera.hfov_deg}, {"clip_m", options.camera.clip}};
+  m["rate_hz"] = 5;
+  m["behaviors"] = {"cf", "fd", "tl", "tr", "s"};
+  m["areas"] = nlohmann::ordered_json::object();
+  for (const Area* a : areas) {
+    nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+    for (const auto& n : a->topo.nodes) nodes.push_back(n.name);
+    m["areas"][a->name] = {{"nodes", nodes}, {"trajectories", per_area[a->name].first},
+                           {"frames", per_area[a->name].second}};
+  }
+  m["trajectories"] = traj;
+  m["frames"] = s.frames;
+  m["frames_per_behavior"] = {{"cf", s.frames_per_behavior[0]}, {"fd", s.frames_per_behavior[1]},
+                              {"tl", s.frames_per_behavior[2]}, {"tr", s.frames_per_behavior[3]},
+                              {"s", s.frames_per_behavior[4]}, {"none", s.frames_unlabelled}};
+  std::ofstream(fs::path(out_dir) / "manifest.json") << m.dump(1) << "\n";
+  return s;
+}
+
+}  // namespace gnbench

@@ -1,0 +1,57 @@
+#pragma once
+// Behaviour-cloning data: the expert follows sampled plans with the paper's velocity-noise
+// injection; every 5 Hz frame keeps the depth image, pose, executed command, the expert's
+// noise-free command (the label), the node and edge of the dataset annotator (neighbour rule),
+// the room, and the behaviour both from the plan and from the paper's annotation heuristics.
+//
+// On disk (docs in scripts/README.md): DIR/manifest.json and DIR/traj_NNNNN.npz, one per
+// trajectory, each a numpy .npz (deflate) holding
+//   depth          uint16 [T, H, W]  millimetres, z-depth clipped at 3.5 m
+//   pose           float64 [T, 3]    x, y, yaw before the frame's command
+//   cmd            float32 [T, 2]    executed (v, w), with the noise
+//   label          float32 [T, 2]    the expert's (v, w): what the networks learn
+//   node, edge     int32 [T]         dataset annotator's node / edge index (-1: none, -2: unlabelled)
+//   room           int32 [T]         semantic room id (0: none)
+//   plan_behavior  int8 [T]          behaviour of the plan edge the robot is on (-1: none)
+//   behavior       int8 [T]          the annotation heuristics' behaviour (-1: none)
+// Behaviours: 0 cf, 1 fd, 2 tl, 3 tr, 4 s.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "server/area/area.h"
+#include "server/sim/camera.h"
+
+namespace gnbench {
+
+struct DatasetOptions {
+  int trajectories = 10;
+  unsigned seed = 0;
+  int workers = 1;
+  CameraSpec camera;  // default 80 x 60 (the compact profile's input)
+  int min_plan_nodes = 3;
+  DatasetOptions() {
+    camera.width = 80;
+    camera.height = 60;
+  }
+};
+
+struct DatasetSummary {
+  int trajectories = 0;
+  long frames = 0;
+  long frames_per_behavior[5] = {0, 0, 0, 0, 0};
+  long frames_unlabelled = 0;      // no behaviour from the heuristics
+  long frames_agreeing = 0;        // heuristic behaviour equals the plan's (where both exist)
+  long frames_compared = 0;
+  std::vector<std::pair<std::string, long>> frames_per_area;
+  std::vector<std::pair<std::string, int>> trajectories_per_area;
+  std::string ToText() const;
+};
+
+// Writes `options.trajectories` trajectories over `areas` in turn (trajectory i on area
+// i mod n, its plan and noise seeded by (seed, i)), with `options.workers` threads; the files do
+// not depend on the number of workers. `progress(done, total)` after each trajectory.
+DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std::string& out_dir,
+                               const DatasetOptions& options, const std::function<void(int, int)>& progress = {});
+
+}  // namespace gnbench

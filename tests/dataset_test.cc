@@ -1,0 +1,112 @@
+// gnbench-dataset on the demo area: files numpy reads, independent of the number of workers,
+// depth as rendered at the stored pose, labels consistent with the plan, and the .npy encoding.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "server/area/bundle.h"
+#include "server/dataset/dataset.h"
+#include "server/dataset/npz_writer.h"
+#include "server/sim/depth_renderer.h"
+#include "tests/test_support.h"
+
+namespace gnbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Npy, HeaderIsNumpyVersionOneAlignedTo64) {
+  const std::vector<float> v = {1, 2, 3, 4, 5, 6};
+  const std::string b = NpyBytes("<f4", v.data(), 24, {2, 3});
+  EXPECT_EQ(b.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+  const size_t header_len = static_cast<uint8_t>(b[8]) | (static_cast<uint8_t>(b[9]) << 8);
+  EXPECT_EQ((10 + header_len) % 64, 0u);
+  EXPECT_EQ(b[9 + header_len], '\n');
+  EXPECT_NE(b.find("'shape': (2, 3)"), std::string::npos);
+  EXPECT_NE(NpyBytes("<f4", v.data(), 24, {6}).find("'shape': (6,)"), std::string::npos);
+  EXPECT_EQ(b.size(), 10 + header_len + 24);
+}
+
+TEST(Dataset, DemoTrajectoriesAreReadableDeterministicAndConsistentWithThePlan) {
+  const Area area = LoadArea(testing::DemoYaml());
+  testing::TempDir tmp;
+  DatasetOptions o;
+  o.trajectories = 6;
+  o.seed = 3;
+  o.workers = 2;
+  const DatasetSummary s = GenerateDataset({&area}, (tmp.path() / "a").string(), o);
+  o.workers = 1;
+  GenerateDataset({&area}, (tmp.path() / "b").string(), o);
+  EXPECT_EQ(s.trajectories, 6);
+  EXPECT_GT(s.frames, 6 * 20);
+  for (int i = 0; i < 6; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "traj_%05d.npz", i);
+    const std::string a = testing::ReadFile(tmp.path() / "a" / name);
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, testing::ReadFile(tmp.path() / "b" / name)) << name << " depends on the number of workers";
+  }
+  // numpy alone reads it back.
+  const std::string script = R"PY(
+import json, sys, glob, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/manifest.json'))
+out = {'frames': 0, 'opposite_turns': 0, 'compared': 0, 'agree': 0, 'label_cap': 0.0, 'files': len(m['trajectories'])}
+for t in m['trajectories']:
+    z = np.load(d + '/' + t['file'])
+    T = z['depth'].shape[0]
+    assert z['depth'].dtype == np.uint16 and z['depth'].shape[1:] == (m['camera']['height'], m['camera']['width'])
+    for k in ('pose', 'cmd', 'label', 'node', 'edge', 'room', 'plan_behavior', 'behavior'):
+        assert z[k].shape[0] == T, k
+    out['frames'] += T
+    h, p = z['behavior'], z['plan_behavior']
+    both = (h >= 0) & (p >= 0)
+    out['compared'] += int(both.sum()); out['agree'] += int((h[both] == p[both]).sum())
+    out['opposite_turns'] += int(((h == 2) & (p == 3)).sum() + ((h == 3) & (p == 2)).sum())
+    out['label_cap'] = max(out['label_cap'], float(np.abs(z['label'][:, 0]).max()))
+    if t['file'] == 'traj_00000.npz':
+        out['pose0'] = [float(x) for x in z['pose'][0]]
+        out['depth0_sum'] = int(z['depth'][0].astype(np.int64).sum())
+        out['nodes_labelled'] = int((z['node'] >= 0).sum()); out['T0'] = T
+print(json.dumps(out))
+)PY";
+  const fs::path py = tmp.path() / "read.py";
+  std::ofstream(py) << script;
+  const auto r = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + (tmp.path() / "a").string(), false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["files"], 6);
+  EXPECT_EQ(j["frames"].get<long>(), s.frames);
+  // The heuristics label turns within 2 m of a room transition and find-door until the first
+  // room-to-hallway transition, while the plan labels whole edges: they agree on about half the
+  // frames on the demo area (corridor frames next to a turn are "turn" for one, "cf" for the
+  // other). A heuristic turn falls on a plan turn the other way only where the noise swings the
+  // robot round next to a transition: under 1% of the frames.
+  const double agree = static_cast<double>(j["agree"].get<long>()) / j["compared"].get<long>();
+  std::printf("heuristic behaviour equals the plan's on %.1f%% of %ld frames\n", 100 * agree, j["compared"].get<long>());
+  EXPECT_GE(agree, 0.40);
+  EXPECT_LE(j["opposite_turns"].get<long>(), j["compared"].get<long>() / 100);
+  EXPECT_LE(j["label_cap"].get<double>(), 0.5 + 1e-6);  // the expert's labels respect the robot's cap
+  EXPECT_GT(j["nodes_labelled"].get<int>(), j["T0"].get<int>() / 2);
+  // The depth stored for frame 0 is what the renderer sees at the stored pose.
+  const auto scene = CompiledScene::Compile(area);
+  RayCastRenderer renderer(scene, o.camera);
+  DepthImage img;
+  const auto p = j["pose0"];
+  renderer.Render({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}, img);
+  long sum = 0;
+  for (uint16_t v : DepthToMillimetres(img).data) sum += v;
+  EXPECT_EQ(sum, j["depth0_sum"].get<long>());
+}
+
+TEST(Dataset, UnknownAreaAndBadCountsAreRefused) {
+  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-dataset").string() +
+                                     " --areas demo,area_42 --trajectories 2 --out /tmp/never-written");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--areas: unknown area 'area_42'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists("/tmp/never-written"));
+}
+
+}  // namespace
+}  // namespace gnbench
