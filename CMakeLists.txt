@@ -106,6 +106,12 @@ target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_S
 add_executable(bench_episode server/cli/bench_episode.cc)
 target_link_libraries(bench_episode PRIVATE gnbench_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# ---- server/nn: Eigen inference and weight files
+find_package(ZLIB REQUIRED)
+add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc)
+target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+
 # ---- server/dataset: behaviour-cloning data (numpy .npz through libzip)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 add_library(gnbench_dataset server/dataset/dataset.cc server/dataset/npz_writer.cc)
@@ -177,6 +183,15 @@ add_dependencies(render_cli_test gnbench-render)
 gnbench_test(eval_test gnbench_eval nlohmann_json::nlohmann_json)
 gnbench_test(eval_cli_test nlohmann_json::nlohmann_json)
 add_dependencies(eval_cli_test gnbench-eval)
+# Parity of the C++ networks with PyTorch: random-weight networks of both profiles exported by
+# scripts/nn/export_fixture.py (a CTest fixture), and the committed trained compact weights.
+add_test(NAME nn_fixtures_paper COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_fixture.py
+  --profile paper --out ${CMAKE_BINARY_DIR}/nn_fixtures/paper)
+add_test(NAME nn_fixtures_compact COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_fixture.py
+  --profile compact --out ${CMAKE_BINARY_DIR}/nn_fixtures/compact)
+set_tests_properties(nn_fixtures_paper nn_fixtures_compact PROPERTIES FIXTURES_SETUP nn_fixtures)
+gnbench_test(nn_test gnbench_nn)
+set_tests_properties(nn_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
 gnbench_test(dataset_test gnbench_dataset nlohmann_json::nlohmann_json)
 add_dependencies(dataset_test gnbench-dataset)
 gnbench_test(service_test gnbench_sim gnbench_proto gRPC::grpc++)

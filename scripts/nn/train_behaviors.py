@@ -1,0 +1,227 @@
+#!/usr/bin/python3
+"""Trains the five behaviour networks by behavioural cloning on a gnbench-dataset folder.
+
+Each network learns the expert's (v, w) on the frames the annotation heuristics give its
+behaviour: Adam, lr 1e-4, batch 32, MSE; validation on the validation folder (area 3) after every
+epoch, best checkpoint kept. cf and fd see a stack of the most recent frames; tl, tr and s see
+sequences of up to 20 frames from the start of their behaviour's segment (an LSTM with its state
+reset when the behaviour changes, as the agent runs it). Writes per network NAME.gnw (weights),
+NAME.fixture.gnw (a fixed input and PyTorch's output, for the C++ parity test), NAME_loss.csv and
+NAME_loss.png, and manifest.json.
+"""
+import argparse
+import csv
+import datetime
+import json
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gnbench_nn as G  # noqa: E402
+
+
+def frames_of(trajs, b):
+    return [(i, t) for i, tr in enumerate(trajs) for t in np.nonzero(tr["behavior"] == b)[0]]
+
+
+def segments_of(trajs, b, seq_len, stride):
+    """Windows (traj, start, length) inside contiguous runs of behaviour b, starting at the run's
+    start and every `stride` frames after it."""
+    out = []
+    for i, tr in enumerate(trajs):
+        lab = tr["behavior"] == b
+        t = 0
+        n = len(lab)
+        while t < n:
+            if not lab[t]:
+                t += 1
+                continue
+            e = t
+            while e < n and lab[e]:
+                e += 1
+            for s in range(t, e, stride):
+                out.append((i, s, min(seq_len, e - s)))
+            t = e
+    return out
+
+
+class Data:
+    def __init__(self, trajs, cfg):
+        self.trajs = trajs
+        self.cfg = cfg
+        self.x = [G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs]
+
+    def stack_batch(self, items):
+        c = self.cfg["stack"]
+        xs, ys = [], []
+        for i, t in items:
+            idx = np.clip(np.arange(t - c + 1, t + 1), 0, None)
+            xs.append(self.x[i][idx])
+            ys.append(self.trajs[i]["label"][t])
+        return torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys).astype(np.float32))
+
+    def seq_batch(self, items):
+        L = max(n for _, _, n in items)
+        h, w = self.cfg["height"], self.cfg["width"]
+        x = np.zeros((len(items), L, 1, h, w), np.float32)
+        y = np.zeros((len(items), L, 2), np.float32)
+        m = np.zeros((len(items), L), np.float32)
+        for k, (i, s, n) in enumerate(items):
+            x[k, :n, 0] = self.x[i][s:s + n]
+            y[k, :n] = self.trajs[i]["label"][s:s + n]
+            m[k, :n] = 1
+        return torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)
+
+
+def loss_of(model, data, batch, recurrent):
+    if recurrent:
+        x, y, m = data.seq_batch(batch)
+        out, _ = model(x)
+        err = ((out - y) ** 2).sum(-1) * m
+        return err.sum() / (2 * m.sum())
+    x, y = data.stack_batch(batch)
+    return torch.nn.functional.mse_loss(model(x), y)
+
+
+def evaluate(model, data, items, recurrent, bs=64):
+    model.eval()
+    total, n = 0.0, 0
+    with torch.no_grad():
+        for k in range(0, len(items), bs):
+            b = items[k:k + bs]
+            total += float(loss_of(model, data, b, recurrent)) * len(b)
+            n += len(b)
+    model.train()
+    return total / max(n, 1)
+
+
+def plot(path, rows, name):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5, 3.2), dpi=100)
+    ax.plot([r["epoch"] for r in rows], [r["train"] for r in rows], label="train")
+    ax.plot([r["epoch"] for r in rows], [r["val"] for r in rows], label="validation (area 3)")
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("MSE on (v, w)")
+    ax.set_title(f"{name}")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def fixture(model, name, profile, cfg, path, seed):
+    g = torch.Generator().manual_seed(seed)
+    model.eval()
+    with torch.no_grad():
+        if name in G.RECURRENT:
+            x = torch.rand((1, 5, 1, cfg["height"], cfg["width"]), generator=g)
+            y, _ = model(x)
+        else:
+            x = torch.rand((1, cfg["stack"], cfg["height"], cfg["width"]), generator=g)
+            y = model(x)
+    G.write_weights(path, name, "fixture", profile, [("input", x), ("output", y)])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--profile", default="compact", choices=sorted(G.PROFILES))
+    ap.add_argument("--train", required=True)
+    ap.add_argument("--val", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
+    ap.add_argument("--minutes", type=float, default=6.0, help="training time per network")
+    ap.add_argument("--epochs", type=int, default=1000)
+    ap.add_argument("--epoch-samples", type=int, default=12000)
+    ap.add_argument("--val-samples", type=int, default=3000)
+    ap.add_argument("--batch", type=int, default=32)
+    ap.add_argument("--lr", type=float, default=1e-4)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
+    args = ap.parse_args()
+    torch.set_num_threads(args.threads)
+    cfg = G.PROFILES[args.profile]
+    os.makedirs(args.out, exist_ok=True)
+    train_manifest, train_trajs = G.load_dataset(args.train)
+    val_manifest, val_trajs = G.load_dataset(args.val)
+    train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
+    summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(),
+               "dataset": {"train": {"seed": train_manifest["seed"], "trajectories": len(train_trajs),
+                                     "frames": train_manifest["frames"], "areas": sorted(train_manifest["areas"])},
+                           "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
+                                   "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
+               "training": {"optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
+                            "seed": args.seed, "minutes_per_network": args.minutes,
+                            "epoch_samples": args.epoch_samples},
+               "networks": {}}
+    manifest_path = os.path.join(args.out, "manifest.json")
+    if os.path.exists(manifest_path):
+        with open(manifest_path) as f:
+            summary["networks"] = json.load(f).get("networks", {})
+    for name in args.behaviors.split(","):
+        b = G.BEHAVIORS.index(name)
+        rec = name in G.RECURRENT
+        rng = np.random.default_rng(args.seed + b)
+        torch.manual_seed(args.seed + b)
+        if rec:
+            tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
+            va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
+        else:
+            tr_items = frames_of(train_trajs, b)
+            va_items = frames_of(val_trajs, b)
+        if not tr_items:
+            print(f"{name}: no training frames, skipped", flush=True)
+            continue
+        va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
+        model = G.make_network(name, args.profile)
+        opt = torch.optim.Adam(model.parameters(), lr=args.lr)
+        rows, best, best_state, steps = [], float("inf"), None, 0
+        t0 = time.time()
+        print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
+        for epoch in range(1, args.epochs + 1):
+            order = rng.permutation(len(tr_items))
+            per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
+            order = order[:max(args.batch, per_epoch)]
+            tot, n = 0.0, 0
+            for k in range(0, len(order), args.batch):
+                batch = [tr_items[j] for j in order[k:k + args.batch]]
+                loss = loss_of(model, train, batch, rec)
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+                tot += float(loss) * len(batch)
+                n += len(batch)
+                steps += 1
+                if args.max_steps and steps >= args.max_steps:
+                    break
+            v = evaluate(model, val, va_items, rec) if va_items else float("nan")
+            rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
+            print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
+            if not (v >= best):  # the first epoch, an improvement, or no validation data
+                best, best_state, best_epoch = v, {k: t.clone() for k, t in model.state_dict().items()}, epoch
+            if (args.max_steps and steps >= args.max_steps) or time.time() - t0 > 60 * args.minutes:
+                break
+        model.load_state_dict(best_state)
+        meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": best, "train_items": len(tr_items)}
+        G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
+        fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
+        with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
+            w.writeheader()
+            w.writerows(rows)
+        plot(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})")
+        summary["networks"][name] = meta
+        with open(manifest_path, "w") as f:
+            json.dump(summary, f, indent=1, sort_keys=True)
+            f.write("\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
