@@ -100,17 +100,25 @@ add_library(gnbench_eval
 target_link_libraries(gnbench_eval PUBLIC gnbench_sim PRIVATE Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(gnbench-eval server/cli/gnbench_eval.cc)
-target_link_libraries(gnbench-eval PRIVATE gnbench_eval CLI11::CLI11)
+target_link_libraries(gnbench-eval PRIVATE gnbench_eval gnbench_nav CLI11::CLI11)
 target_compile_definitions(gnbench-eval PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
 
 add_executable(bench_episode server/cli/bench_episode.cc)
-target_link_libraries(bench_episode PRIVATE gnbench_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_episode PRIVATE gnbench_eval gnbench_nav CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # ---- server/nn: Eigen inference and weight files
 find_package(ZLIB REQUIRED)
-add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc)
+add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc)
 target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
+
+add_executable(bench_nn server/cli/bench_nn.cc)
+target_link_libraries(bench_nn PRIVATE gnbench_nn CLI11::CLI11)
+
+# ---- server/nav: the GraphNav stack's agents (today: gtl)
+add_library(gnbench_nav server/nav/gtl_agent.cc)
+target_link_libraries(gnbench_nav PUBLIC gnbench_eval gnbench_nn)
+target_compile_definitions(gnbench_nav PRIVATE GNBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models/compact")
 
 # ---- server/dataset: behaviour-cloning data (numpy .npz through libzip)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
@@ -141,7 +149,7 @@ add_library(gnbench_service
   server/service/handlers/submit_handler.cc
   server/service/handlers/watch_handler.cc)
 find_package(SQLite3 REQUIRED)
-target_link_libraries(gnbench_service PUBLIC gnbench_eval gRPC::grpc++ SQLite::SQLite3
+target_link_libraries(gnbench_service PUBLIC gnbench_eval gnbench_nav gRPC::grpc++ SQLite::SQLite3
   PRIVATE nlohmann_json::nlohmann_json)
 add_executable(gnbench-server server/service/main.cc)
 target_link_libraries(gnbench-server PRIVATE gnbench_service gRPC::grpc++_reflection CLI11::CLI11 Threads::Threads)
@@ -192,6 +200,9 @@ add_test(NAME nn_fixtures_compact COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/s
 set_tests_properties(nn_fixtures_paper nn_fixtures_compact PROPERTIES FIXTURES_SETUP nn_fixtures)
 gnbench_test(nn_test gnbench_nn)
 set_tests_properties(nn_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
+gnbench_test(nav_test gnbench_nav)
+add_test(NAME train_smoke_test COMMAND ${CMAKE_SOURCE_DIR}/tests/train_smoke_test.sh)
+set_tests_properties(train_smoke_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
 gnbench_test(dataset_test gnbench_dataset nlohmann_json::nlohmann_json)
 add_dependencies(dataset_test gnbench-dataset)
 gnbench_test(service_test gnbench_sim gnbench_proto gRPC::grpc++)

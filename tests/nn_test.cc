@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "server/nn/behavior_net.h"
+#include "server/nn/parity.h"
 #include "tests/test_support.h"
 
 namespace gnbench {
@@ -14,38 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Max |c++ - torch| over max |torch|.
-double Parity(const fs::path& weights, const fs::path& fixture_path) {
-  auto net = BehaviorNet::Load(weights.string());
-  const WeightFile fx = WeightFile::Load(fixture_path.string());
-  const NamedTensor& in = fx.Get("input");
-  const NamedTensor& out = fx.Get("output");
-  const NetConfig& c = net->config();
-  double err = 0, scale = 1e-12;
-  if (!net->recurrent()) {
-    EXPECT_EQ(in.shape, (std::vector<int64_t>{1, c.stack, c.height, c.width}));
-    FeatureMap x{c.stack, c.height, c.width, Eigen::Map<const RowMatrix>(in.data.data(), c.stack, c.height * c.width)};
-    const Eigen::Vector2f y = net->Forward(x);
-    for (int k = 0; k < 2; ++k) {
-      err = std::max(err, std::abs(static_cast<double>(y[k]) - out.data[k]));
-      scale = std::max(scale, std::abs(static_cast<double>(out.data[k])));
-    }
-  } else {
-    const int steps = static_cast<int>(in.shape[1]);
-    EXPECT_EQ(in.shape, (std::vector<int64_t>{1, steps, 1, c.height, c.width}));
-    net->Reset();
-    for (int t = 0; t < steps; ++t) {
-      FeatureMap x{1, c.height, c.width,
-                   Eigen::Map<const RowMatrix>(in.data.data() + static_cast<size_t>(t) * c.height * c.width, 1,
-                                               c.height * c.width)};
-      const Eigen::Vector2f y = net->Step(x);
-      for (int k = 0; k < 2; ++k) {
-        err = std::max(err, std::abs(static_cast<double>(y[k]) - out.data[2 * t + k]));
-        scale = std::max(scale, std::abs(static_cast<double>(out.data[2 * t + k])));
-      }
-    }
-  }
-  return err / scale;
+double Parity(const fs::path& weights, const fs::path& fixture) {
+  return FixtureParity(weights.string(), fixture.string());
 }
 
 const char* kNets[] = {"cf", "fd", "tl", "tr", "s"};

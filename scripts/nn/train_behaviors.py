@@ -131,7 +131,7 @@ def fixture(model, name, profile, cfg, path, seed):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="compact", choices=sorted(G.PROFILES))
-    ap.add_argument("--train", required=True)
+    ap.add_argument("--train", required=True, action="append", help="dataset folder (repeatable)")
     ap.add_argument("--val", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
@@ -148,12 +148,17 @@ def main():
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
-    train_manifest, train_trajs = G.load_dataset(args.train)
+    train_trajs, train_manifests = [], []
+    for folder in args.train:
+        m, t = G.load_dataset(folder)
+        train_manifests.append(m)
+        train_trajs += t
     val_manifest, val_trajs = G.load_dataset(args.val)
     train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
     summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(),
-               "dataset": {"train": {"seed": train_manifest["seed"], "trajectories": len(train_trajs),
-                                     "frames": train_manifest["frames"], "areas": sorted(train_manifest["areas"])},
+               "dataset": {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
+                                     "frames": sum(m["frames"] for m in train_manifests),
+                                     "areas": sorted(a for m in train_manifests for a in m["areas"])},
                            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
                                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
                "training": {"optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
@@ -208,7 +213,8 @@ def main():
             if (args.max_steps and steps >= args.max_steps) or time.time() - t0 > 60 * args.minutes:
                 break
         model.load_state_dict(best_state)
-        meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": best, "train_items": len(tr_items)}
+        meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": None if best != best else best,
+                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
         with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:

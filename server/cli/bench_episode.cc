@@ -12,6 +12,7 @@
 
 #include "server/area/bundle.h"
 #include "server/eval/suite.h"
+#include "server/nav/gtl_agent.h"
 
 using namespace gnbench;
 
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--tasks", limit, "run only the first N tasks");
   app.add_flag("--json", json, "one JSON object per configuration");
   CLI11_PARSE(app, argc, argv);
+  RegisterNavAgents();
   try {
     const Area area = LoadArea(yaml);
     const std::string tasks_json =

@@ -16,6 +16,7 @@
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
 #include "server/eval/suite.h"
+#include "server/nav/gtl_agent.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
@@ -52,7 +53,7 @@ int main(int argc, char** argv) {
   std::string protocol = "authors";
   app.add_option("--maps", maps_dirs, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
-  app.add_option("--agent", agent, "agent: expert");
+  app.add_option("--agent", agent, "agent: expert or gtl");
   app.add_option("--tasks", tasks_spec, "authors | random:N | FILE");
   app.add_option("--difficulty", difficulty, "with random:N, only I, II or III")->check(CLI::IsMember({"I", "II", "III"}));
   app.add_option("--seed", seed, "seed of random tasks and of the episodes");
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"authors", "neighbour"}));
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   CLI11_PARSE(app, argc, argv);
+  RegisterNavAgents();
   try {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
     std::string yaml;

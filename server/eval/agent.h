@@ -17,6 +17,9 @@ struct AgentNeeds {
   bool depth = false;  // the depth image of each step
   bool pose = false;   // the ground-truth pose (privileged)
   bool node = false;   // the ground-truth node from the annotator (privileged)
+  // The depth image size the agent's networks take (0: the runner's camera). Same field of view
+  // and clipping; the runner renders at this size.
+  int depth_width = 0, depth_height = 0;
 };
 
 struct EpisodeContext {

@@ -37,7 +37,7 @@ const char* ProtocolName(RunnerOptions::Protocol p) {
 }
 
 EpisodeRunner::EpisodeRunner(std::shared_ptr<const CompiledScene> scene, const Area& area, const RunnerOptions& options)
-    : area_(area), options_(options), annotator_(area), sim_(scene), renderer_(scene, options.camera) {
+    : area_(area), options_(options), annotator_(area), sim_(scene), scene_(scene), renderer_(scene, options.camera) {
   if (options.max_steps < 0) throw std::invalid_argument("step limit must be positive");
 }
 
@@ -67,6 +67,17 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     return rec;
   }
   const AgentNeeds needs = agent.needs();
+  RayCastRenderer* renderer = &renderer_;
+  if (needs.depth_width > 0 && needs.depth_height > 0 &&
+      (needs.depth_width != options_.camera.width || needs.depth_height != options_.camera.height)) {
+    CameraSpec cam = options_.camera;
+    cam.width = needs.depth_width;
+    cam.height = needs.depth_height;
+    if (!agent_renderer_ || agent_renderer_->camera().width != cam.width || agent_renderer_->camera().height != cam.height) {
+      agent_renderer_ = std::make_unique<RayCastRenderer>(scene_, cam);
+    }
+    renderer = agent_renderer_.get();
+  }
   EpisodeContext ctx;
   ctx.area = &area_;
   ctx.plan = &plan;
@@ -143,7 +154,7 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     obs.step = step;
     if (needs.depth || options_.always_render) {
       t_phase = Clock::now();
-      renderer_.Render(pose, depth);
+      renderer->Render(pose, depth);
       rec.time_render += since(t_phase);
       if (needs.depth) obs.depth = &depth;
     }

@@ -90,7 +90,9 @@ class EpisodeRunner {
   RunnerOptions options_;
   NodeAnnotator annotator_;
   Sim sim_;
+  std::shared_ptr<const CompiledScene> scene_;
   RayCastRenderer renderer_;
+  std::unique_ptr<RayCastRenderer> agent_renderer_;  // at the size the agent asked for
 };
 
 }  // namespace gnbench

@@ -1,6 +1,7 @@
 #include "server/eval/suite.h"
 
 #include <atomic>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -9,10 +10,37 @@
 
 namespace gnbench {
 
-std::vector<std::string> AgentNames() { return {"expert"}; }
+namespace {
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, AgentFactory>& Registry() {
+  static std::map<std::string, AgentFactory> r = {{"expert", [] { return std::make_unique<ExpertAgent>(); }}};
+  return r;
+}
+}  // namespace
+
+void RegisterAgent(const std::string& name, AgentFactory factory) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry()[name] = std::move(factory);
+}
+
+std::vector<std::string> AgentNames() {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  std::vector<std::string> names;
+  for (const auto& [n, f] : Registry()) names.push_back(n);
+  return names;
+}
 
 std::unique_ptr<Agent> MakeAgent(const std::string& name) {
-  if (name == "expert") return std::make_unique<ExpertAgent>();
+  AgentFactory factory;
+  {
+    std::lock_guard<std::mutex> lock(RegistryMutex());
+    auto it = Registry().find(name);
+    if (it != Registry().end()) factory = it->second;
+  }
+  if (factory) return factory();
   std::string known;
   for (const auto& n : AgentNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown agent '" + name + "' (known: " + known + ")");

@@ -10,9 +10,12 @@
 
 namespace gnbench {
 
-// Agents by name: "expert". Throws std::invalid_argument for an unknown name.
+// Agents by name: "expert" here, and those other modules register (server/nav: "gtl", with
+// RegisterNavAgents()). Throws std::invalid_argument for an unknown name.
 std::unique_ptr<Agent> MakeAgent(const std::string& name);
 std::vector<std::string> AgentNames();
+using AgentFactory = std::function<std::unique_ptr<Agent>()>;
+void RegisterAgent(const std::string& name, AgentFactory factory);
 
 struct SuiteOptions {
   int workers = 1;

@@ -54,11 +54,11 @@ std::unique_ptr<BehaviorNet> BehaviorNet::Load(const std::string& path) {
   net->config_ = NetConfig::FromHeader(w);
   const NetConfig& c = net->config_;
   if (w.kind() == "cnn") {
-    net->cnn_ = std::make_unique<Cnn>(w, "cnn", c, c.stack, 2, false);
+    net->cnn_ = std::make_shared<Cnn>(w, "cnn", c, c.stack, 2, false);
   } else if (w.kind() == "lstm") {
-    net->cnn_ = std::make_unique<Cnn>(w, "encoder", c, 1, c.feature, true);
-    net->lstm_ = std::make_unique<LstmStack>(w, "lstm", c.feature, c.hidden, 2);
-    net->fc_ = std::make_unique<Linear>(w, "fc", c.hidden, 2);
+    net->cnn_ = std::make_shared<Cnn>(w, "encoder", c, 1, c.feature, true);
+    net->lstm_.emplace(w, "lstm", c.feature, c.hidden, 2);
+    net->fc_ = std::make_shared<Linear>(w, "fc", c.hidden, 2);
   } else {
     throw std::runtime_error(path + ": kind: '" + w.kind() + "' is not a behaviour network (cnn or lstm)");
   }

@@ -4,6 +4,7 @@
 // 2-layer LSTM whose state the caller resets when the behaviour starts. Built from a weight file
 // whose header holds the profile's configuration (scripts/nn/gnbench_nn.py).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ class BehaviorNet {
   // Throws std::runtime_error naming the file and tensor when the file does not fit.
   static std::unique_ptr<BehaviorNet> Load(const std::string& path);
   const std::string& name() const { return name_; }
-  bool recurrent() const { return lstm_ != nullptr; }
+  bool recurrent() const { return lstm_.has_value(); }
   const NetConfig& config() const { return config_; }
   // cf, fd: the stack (config().stack channels of height x width, oldest first, values depth/3.5).
   Eigen::Vector2f Forward(const FeatureMap& stack) const;
@@ -46,9 +47,10 @@ class BehaviorNet {
  private:
   std::string name_;
   NetConfig config_;
-  std::unique_ptr<Cnn> cnn_;
-  std::unique_ptr<LstmStack> lstm_;
-  std::unique_ptr<Linear> fc_;
+  // Weights are shared by copies; the LSTM state is each copy's own.
+  std::shared_ptr<const Cnn> cnn_;
+  std::shared_ptr<const Linear> fc_;
+  std::optional<LstmStack> lstm_;
 };
 
 // depth metres -> [0, 1] (clipped at 3.5 m), the networks' input scale.

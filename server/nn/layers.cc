@@ -39,6 +39,7 @@ FeatureMap Conv2d::Forward(const FeatureMap& x) const {
   y.width = (x.width - kw_) / stride_ + 1;
   if (y.height < 1 || y.width < 1) throw std::invalid_argument("conv: input smaller than the kernel");
   const int cols = y.height * y.width;
+  thread_local RowMatrix columns_;  // im2col scratch, one per thread
   columns_.resize(static_cast<Eigen::Index>(in_) * kh_ * kw_, cols);
   for (int c = 0; c < in_; ++c) {
     const float* src = x.data.data() + static_cast<size_t>(c) * x.height * x.width;

@@ -15,7 +15,7 @@ struct FeatureMap {
   RowMatrix data;  // channels x (height * width)
 };
 
-// Conv2d without padding, with an optional BatchNorm folded in at load time
+// Conv2d without padding (weights immutable after loading: one layer may serve many threads), with an optional BatchNorm folded in at load time
 // (w' = w * gamma / sqrt(var + eps), b' = (b - mean) * gamma / sqrt(var + eps) + beta) and ReLU.
 class Conv2d {
  public:
@@ -31,7 +31,6 @@ class Conv2d {
   bool relu_;
   RowMatrix weight_;           // out x (in * kh * kw)
   Eigen::VectorXf bias_;
-  mutable RowMatrix columns_;  // im2col scratch
 };
 
 class Linear {

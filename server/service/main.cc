@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "server/service/areas_service.h"
+#include "server/nav/gtl_agent.h"
 #include "server/service/benchmark_service.h"
 
 namespace {
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-message-bytes", limits.max_message_bytes, "largest request accepted")
       ->check(CLI::Range(1024, 1 << 30));
   CLI11_PARSE(app, argc, argv);
+  gnbench::RegisterNavAgents();
   try {
     if (tls_cert.empty() != tls_key.empty()) throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Training end to end on a tiny dataset: gnbench-dataset on the demo area, a few optimiser steps of
+# every behaviour network (scripts/nn/train_behaviors.py, Debian's python3-torch), export, and the
+# C++ loader reads every network and matches PyTorch's output on the exported fixture.
+set -euo pipefail
+bin=${GNBENCH_BINARY_DIR:?}
+src=${GNBENCH_SOURCE_DIR:?}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$bin/gnbench-dataset" --areas demo --trajectories 4 --seed 11 --out "$tmp/train" --workers 2 >/dev/null
+"$bin/gnbench-dataset" --areas demo --trajectories 2 --seed 12 --out "$tmp/val" --workers 2 >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/models" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1
+for n in cf fd tl tr; do
+  for f in "$n.gnw" "$n.fixture.gnw" "${n}_loss.csv" "${n}_loss.png"; do
+    [[ -s "$tmp/models/$f" ]] || { echo "missing $f"; exit 1; }
+  done
+done
+grep -q '"val_loss"' "$tmp/models/manifest.json" || { echo "manifest lacks the validation loss"; exit 1; }
+"$bin/bench_nn" --parity --dir "$tmp/models"
+echo "training smoke test: ok"
