@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Trains the five behaviour networks by behavioural cloning on a gnbench-dataset folder.
 
-Each network learns the expert's (v, w) on the frames the annotation heuristics give its
-behaviour: Adam, lr 1e-4, batch 32, MSE; validation on the validation folder (area 3) after every
+Each network learns the expert's (v, w) on the frames of its behaviour (by default the
+behaviour of the plan edge the robot is on, which is what GTL runs the network on; --labels
+heuristic takes the paper's annotation heuristics instead): Adam, lr 1e-4, batch 32, MSE; validation on the validation folder (area 3) after every
 epoch, best checkpoint kept. cf and fd see a stack of the most recent frames; tl, tr and s see
 sequences of up to 20 frames from the start of their behaviour's segment (an LSTM with its state
 reset when the behaviour changes, as the agent runs it). Writes per network NAME.gnw (weights),
@@ -24,8 +25,11 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gnbench_nn as G  # noqa: E402
 
 
+LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
+
+
 def frames_of(trajs, b):
-    return [(i, t) for i, tr in enumerate(trajs) for t in np.nonzero(tr["behavior"] == b)[0]]
+    return [(i, t) for i, tr in enumerate(trajs) for t in np.nonzero(tr[LABELS] == b)[0]]
 
 
 def segments_of(trajs, b, seq_len, stride):
@@ -33,7 +37,7 @@ def segments_of(trajs, b, seq_len, stride):
     start and every `stride` frames after it."""
     out = []
     for i, tr in enumerate(trajs):
-        lab = tr["behavior"] == b
+        lab = tr[LABELS] == b
         t = 0
         n = len(lab)
         while t < n:
@@ -144,7 +148,12 @@ def main():
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
+    ap.add_argument("--labels", default="plan", choices=["plan", "heuristic"],
+                    help="which behaviour label picks a network's frames: the plan edge's (what GTL runs it on) "
+                         "or the annotation heuristics'")
     args = ap.parse_args()
+    global LABELS
+    LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
@@ -161,7 +170,7 @@ def main():
                                      "areas": sorted(a for m in train_manifests for a in m["areas"])},
                            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
                                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
-               "training": {"optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
+               "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "minutes_per_network": args.minutes,
                             "epoch_samples": args.epoch_samples},
                "networks": {}}

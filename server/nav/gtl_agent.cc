@@ -51,7 +51,7 @@ void GtlAgent::Reset(const EpisodeContext& context) {
 
 Action GtlAgent::Act(const Observation& o) {
   Action a;
-  if (o.node >= 0 && plan_index_[o.node] >= last_index_) last_index_ = plan_index_[o.node];
+  if (o.node >= 0 && plan_index_[o.node] >= 0) last_index_ = plan_index_[o.node];  // off the plan: keep the last
   if (last_index_ + 1 >= static_cast<int>(plan_->nodes.size())) return a;  // at the goal: stop
   const int behavior = static_cast<int>(plan_->behaviors[last_index_]);
   a.behavior = behavior;
