@@ -116,7 +116,7 @@ add_executable(bench_nn server/cli/bench_nn.cc)
 target_link_libraries(bench_nn PRIVATE gnbench_nn CLI11::CLI11)
 
 # ---- server/nav: the GraphNav stack's agents (today: gtl)
-add_library(gnbench_nav server/nav/gtl_agent.cc)
+add_library(gnbench_nav server/nav/gtl_agent.cc server/nav/subgraph.cc server/nav/particle_filter.cc)
 target_link_libraries(gnbench_nav PUBLIC gnbench_eval gnbench_nn)
 target_compile_definitions(gnbench_nav PRIVATE GNBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models/compact")
 

@@ -18,4 +18,17 @@ for n in cf fd tl tr; do
 done
 grep -q '"val_loss"' "$tmp/models/manifest.json" || { echo "manifest lacks the validation loss"; exit 1; }
 "$bin/bench_nn" --parity --dir "$tmp/models"
+# Seeded: a second run gives the same weights.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/again" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/models" "$tmp/again" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+for n in ("cf", "tl"):
+    _, a = G.read_weights(f"{sys.argv[2]}/{n}.gnw")
+    _, b = G.read_weights(f"{sys.argv[3]}/{n}.gnw")
+    assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), f"{n}: a second run gave other weights"
+print("a second run gave the same weights")
+PY
 echo "training smoke test: ok"

@@ -139,8 +139,9 @@ def main():
     ap.add_argument("--val", required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
-    ap.add_argument("--minutes", type=float, default=6.0, help="training time per network")
-    ap.add_argument("--epochs", type=int, default=1000)
+    ap.add_argument("--minutes", type=float, default=0.0, help="a time limit per network (0: none)")
+    ap.add_argument("--epochs", default="cf=52,fd=578,tl=11,tr=13,s=115",
+                    help="epochs per network: N for all, or NAME=N,... (what makes a run reproducible)")
     ap.add_argument("--epoch-samples", type=int, default=12000)
     ap.add_argument("--val-samples", type=int, default=3000)
     ap.add_argument("--batch", type=int, default=32)
@@ -171,13 +172,18 @@ def main():
                            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
                                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
-                            "seed": args.seed, "minutes_per_network": args.minutes,
+                            "seed": args.seed, "threads": args.threads,
                             "epoch_samples": args.epoch_samples},
                "networks": {}}
     manifest_path = os.path.join(args.out, "manifest.json")
     if os.path.exists(manifest_path):
         with open(manifest_path) as f:
             summary["networks"] = json.load(f).get("networks", {})
+    if "=" in args.epochs:
+        epochs_of = {k: int(v) for k, v in (kv.split("=") for kv in args.epochs.split(","))}
+    else:
+        epochs_of = {n: int(args.epochs) for n in G.BEHAVIORS}
+    summary["training"]["epochs"] = epochs_of
     for name in args.behaviors.split(","):
         b = G.BEHAVIORS.index(name)
         rec = name in G.RECURRENT
@@ -198,7 +204,7 @@ def main():
         rows, best, best_state, steps = [], float("inf"), None, 0
         t0 = time.time()
         print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
-        for epoch in range(1, args.epochs + 1):
+        for epoch in range(1, epochs_of.get(name, 1) + 1):
             order = rng.permutation(len(tr_items))
             per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
             order = order[:max(args.batch, per_epoch)]
@@ -219,7 +225,7 @@ def main():
             print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
             if not (v >= best):  # the first epoch, an improvement, or no validation data
                 best, best_state, best_epoch = v, {k: t.clone() for k, t in model.state_dict().items()}, epoch
-            if (args.max_steps and steps >= args.max_steps) or time.time() - t0 > 60 * args.minutes:
+            if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
                 break
         model.load_state_dict(best_state)
         meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": None if best != best else best,
