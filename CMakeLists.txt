@@ -108,7 +108,8 @@ target_link_libraries(bench_episode PRIVATE gnbench_eval gnbench_nav CLI11::CLI1
 
 # ---- server/nn: Eigen inference and weight files
 find_package(ZLIB REQUIRED)
-add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc)
+add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc
+  server/nn/graph_net.cc)
 target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
@@ -198,7 +199,7 @@ add_test(NAME nn_fixtures_paper COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scr
 add_test(NAME nn_fixtures_compact COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_fixture.py
   --profile compact --out ${CMAKE_BINARY_DIR}/nn_fixtures/compact)
 set_tests_properties(nn_fixtures_paper nn_fixtures_compact PROPERTIES FIXTURES_SETUP nn_fixtures)
-gnbench_test(nn_test gnbench_nn)
+gnbench_test(nn_test gnbench_nn ZLIB::ZLIB)
 set_tests_properties(nn_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
 gnbench_test(nav_test gnbench_nav)
 add_test(NAME train_smoke_test COMMAND ${CMAKE_SOURCE_DIR}/tests/train_smoke_test.sh)

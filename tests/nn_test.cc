@@ -4,9 +4,14 @@
 // error; bad weight files are refused naming the tensor.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <zlib.h>
+
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "server/nn/behavior_net.h"
+#include "server/nn/graph_net.h"
 #include "server/nn/parity.h"
 #include "tests/test_support.h"
 
@@ -83,6 +88,167 @@ TEST(WeightFile, TruncatedOrCorruptedFilesNameTheTensor) {
               std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace gnbench
+
+namespace gnbench {
+namespace {
+
+Mlp::Layer FixedLayer(int in, int out, double scale, bool relu) {
+  Mlp::Layer l;
+  l.weight.resize(out, in);
+  l.bias.resize(out);
+  for (int i = 0; i < out; ++i) {
+    for (int j = 0; j < in; ++j) l.weight(i, j) = static_cast<float>(scale * ((i + 1) * 0.1 - 0.07 * j + 0.03 * ((i * j) % 3)));
+    l.bias(i) = static_cast<float>(0.02 * i - 0.01);
+  }
+  l.relu = relu;
+  return l;
+}
+
+// Plain loops: y = layer(x).
+std::vector<double> Apply(const Mlp::Layer& l, const std::vector<double>& x) {
+  std::vector<double> y(l.weight.rows());
+  for (int i = 0; i < l.weight.rows(); ++i) {
+    double s = l.bias(i);
+    for (int j = 0; j < l.weight.cols(); ++j) s += l.weight(i, j) * x[j];
+    y[i] = l.relu ? std::max(0.0, s) : s;
+  }
+  return y;
+}
+
+struct Toy {
+  Graph g;
+  std::vector<Mlp::Layer> e, v, u;  // the MLPs' layers
+};
+
+Toy MakeToy() {
+  Toy t;
+  t.g.nodes.resize(3, 2);
+  t.g.nodes << 1, 0, 0, 1, 1, 1;
+  t.g.edges.resize(4, 1);
+  t.g.edges << 0.5, -1, 2, 1;
+  t.g.senders = {0, 1, 2, 0};
+  t.g.receivers = {1, 2, 0, 2};
+  t.g.global = Eigen::VectorXf::Constant(1, 0.3f);
+  t.e = {FixedLayer(6, 3, 1.0, true), FixedLayer(3, 2, 0.5, false)};
+  t.v = {FixedLayer(5, 2, -0.8, false)};
+  t.u = {FixedLayer(5, 1, 0.6, false)};
+  return t;
+}
+
+TEST(GnBlock, AHandBuiltGraphGivesTheIndependentlyComputedOutputs) {
+  const Toy t = MakeToy();
+  const GnBlock block{Mlp(t.e), Mlp(t.v), Mlp(t.u)};
+  const Graph out = block.Forward(t.g);
+  // By hand: every edge, then every node from its received edges, then the global.
+  std::vector<std::vector<double>> e2(4), v2(3);
+  for (int k = 0; k < 4; ++k) {
+    const int s = t.g.senders[k], r = t.g.receivers[k];
+    std::vector<double> x = {t.g.edges(k, 0), t.g.nodes(r, 0), t.g.nodes(r, 1), t.g.nodes(s, 0), t.g.nodes(s, 1), 0.3};
+    e2[k] = Apply(t.e[1], Apply(t.e[0], x));
+  }
+  std::vector<double> esum(2, 0.0), vsum(2, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> agg(2, 0.0);
+    for (int k = 0; k < 4; ++k) {
+      if (t.g.receivers[k] == i) agg[0] += e2[k][0], agg[1] += e2[k][1];
+    }
+    v2[i] = Apply(t.v[0], {agg[0], agg[1], t.g.nodes(i, 0), t.g.nodes(i, 1), 0.3});
+    vsum[0] += v2[i][0];
+    vsum[1] += v2[i][1];
+  }
+  for (int k = 0; k < 4; ++k) esum[0] += e2[k][0], esum[1] += e2[k][1];
+  const std::vector<double> u2 = Apply(t.u[0], {esum[0], esum[1], vsum[0], vsum[1], 0.3});
+  for (int k = 0; k < 4; ++k) {
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(out.edges(k, c), e2[k][c], 1e-5) << "edge " << k;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(out.nodes(i, c), v2[i][c], 1e-5) << "node " << i;
+  }
+  EXPECT_NEAR(out.global(0), u2[0], 1e-5);
+  // Node 1 receives only edge 0, node 2 edges 1 and 3: the aggregation is per receiver.
+  EXPECT_NE(out.nodes(1, 0), out.nodes(2, 0));
+}
+
+TEST(GnBlock, PermutingNodesAndEdgesPermutesTheOutputs) {
+  const Toy t = MakeToy();
+  const GnBlock block{Mlp(t.e), Mlp(t.v), Mlp(t.u)};
+  const Graph a = block.Forward(t.g);
+  const std::vector<int> node_to = {2, 0, 1};     // old node i becomes node node_to[i]
+  const std::vector<int> edge_to = {3, 1, 0, 2};  // old edge k becomes edge edge_to[k]
+  Graph p = t.g;
+  for (int i = 0; i < 3; ++i) p.nodes.row(node_to[i]) = t.g.nodes.row(i);
+  for (int k = 0; k < 4; ++k) {
+    p.edges.row(edge_to[k]) = t.g.edges.row(k);
+    p.senders[edge_to[k]] = node_to[t.g.senders[k]];
+    p.receivers[edge_to[k]] = node_to[t.g.receivers[k]];
+  }
+  const Graph b = block.Forward(p);
+  for (int k = 0; k < 4; ++k) {
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(b.edges(edge_to[k], c), a.edges(k, c), 1e-6) << "edge " << k;
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int c = 0; c < 2; ++c) EXPECT_NEAR(b.nodes(node_to[i], c), a.nodes(i, c), 1e-6) << "node " << i;
+  }
+  EXPECT_NEAR(b.global(0), a.global(0), 1e-6);
+  // A graph whose edge names a missing node is refused.
+  p.receivers[0] = 7;
+  EXPECT_THROW(block.Forward(p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gnbench
+
+namespace gnbench {
+namespace {
+
+// A .gnw written here, in the documented format, with a BatchNorm between two linear layers.
+void WriteGnw(const std::filesystem::path& path, const std::vector<std::pair<std::string, std::vector<float>>>& tensors,
+              const std::vector<std::vector<int64_t>>& shapes) {
+  nlohmann::json h;
+  h["network"] = "mlp";
+  h["kind"] = "test";
+  std::string data;
+  for (size_t i = 0; i < tensors.size(); ++i) {
+    const std::string bytes(reinterpret_cast<const char*>(tensors[i].second.data()), tensors[i].second.size() * 4);
+    h["tensors"].push_back({{"name", tensors[i].first}, {"shape", shapes[i]}, {"offset", data.size()},
+                            {"crc32", crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size())}});
+    data += bytes;
+  }
+  const std::string header = h.dump();
+  std::ofstream out(path, std::ios::binary);
+  const uint32_t n = static_cast<uint32_t>(header.size());
+  out << "GNBNNW1\n";
+  out.write(reinterpret_cast<const char*>(&n), 4);
+  out << header << data;
+}
+
+TEST(Mlp, LoadFoldsBatchNormBetweenLayers) {
+  testing::TempDir tmp;
+  const auto path = tmp.path() / "mlp.gnw";
+  const std::vector<float> w0 = {1, -2, 0.5f, 3, 0, 1}, b0 = {0.1f, -0.2f, 0.3f};  // 3 x 2
+  const std::vector<float> g = {1.5f, 0.5f, 2}, beta = {0, 0.1f, -0.1f}, mean = {0.2f, -0.1f, 0}, var = {1, 4, 0.25f};
+  const std::vector<float> w1 = {1, 1, -1}, b1 = {0.05f};  // 1 x 3
+  WriteGnw(path,
+           {{"m.layers.0.weight", w0}, {"m.layers.0.bias", b0}, {"m.norms.0.weight", g}, {"m.norms.0.bias", beta},
+            {"m.norms.0.running_mean", mean}, {"m.norms.0.running_var", var}, {"m.layers.1.weight", w1}, {"m.layers.1.bias", b1}},
+           {{3, 2}, {3}, {3}, {3}, {3}, {3}, {1, 3}, {1}});
+  const Mlp mlp = Mlp::Load(WeightFile::Load(path.string()), "m", {2, 3, 1});
+  RowMatrix x(1, 2);
+  x << 0.7f, -0.4f;
+  double y = b1[0];
+  for (int i = 0; i < 3; ++i) {
+    double z = b0[i] + w0[2 * i] * 0.7 + w0[2 * i + 1] * -0.4;
+    z = (z - mean[i]) / std::sqrt(var[i] + 1e-5) * g[i] + beta[i];
+    y += w1[i] * std::max(0.0, z);
+  }
+  EXPECT_NEAR(mlp.Forward(x)(0, 0), y, 1e-5);
+  EXPECT_EQ(mlp.in(), 2);
+  EXPECT_EQ(mlp.out(), 1);
+  EXPECT_THROW(Mlp::Load(WeightFile::Load(path.string()), "m", {2, 4, 1}), std::runtime_error);  // shape named
 }
 
 }  // namespace
