@@ -109,7 +109,7 @@ target_link_libraries(bench_episode PRIVATE gnbench_eval gnbench_nav CLI11::CLI1
 # ---- server/nn: Eigen inference and weight files
 find_package(ZLIB REQUIRED)
 add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc
-  server/nn/graph_net.cc)
+  server/nn/graph_net.cc server/nn/graph_localizer.cc)
 target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
@@ -198,7 +198,12 @@ add_test(NAME nn_fixtures_paper COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scr
   --profile paper --out ${CMAKE_BINARY_DIR}/nn_fixtures/paper)
 add_test(NAME nn_fixtures_compact COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_fixture.py
   --profile compact --out ${CMAKE_BINARY_DIR}/nn_fixtures/compact)
-set_tests_properties(nn_fixtures_paper nn_fixtures_compact PROPERTIES FIXTURES_SETUP nn_fixtures)
+add_test(NAME gln_fixtures_paper COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_gln_fixture.py
+  --profile paper --out ${CMAKE_BINARY_DIR}/nn_fixtures/gln_paper)
+add_test(NAME gln_fixtures_compact COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/nn/export_gln_fixture.py
+  --profile compact --out ${CMAKE_BINARY_DIR}/nn_fixtures/gln_compact)
+set_tests_properties(nn_fixtures_paper nn_fixtures_compact gln_fixtures_paper gln_fixtures_compact
+  PROPERTIES FIXTURES_SETUP nn_fixtures)
 gnbench_test(nn_test gnbench_nn ZLIB::ZLIB)
 set_tests_properties(nn_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
 gnbench_test(nav_test gnbench_nav)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/nn/behavior_net.h"
+#include "server/nn/graph_localizer.h"
 #include "server/nn/graph_net.h"
 #include "server/nn/parity.h"
 #include "tests/test_support.h"
@@ -249,6 +250,39 @@ TEST(Mlp, LoadFoldsBatchNormBetweenLayers) {
   EXPECT_EQ(mlp.in(), 2);
   EXPECT_EQ(mlp.out(), 1);
   EXPECT_THROW(Mlp::Load(WeightFile::Load(path.string()), "m", {2, 4, 1}), std::runtime_error);  // shape named
+}
+
+}  // namespace
+}  // namespace gnbench
+
+namespace gnbench {
+namespace {
+
+TEST(GraphLocalizer, RandomWeightsOfBothProfilesMatchPyTorchOnAFixedSubgraph) {
+  for (const char* profile : {"gln_compact", "gln_paper"}) {
+    const auto dir = testing::BinaryDir() / "nn_fixtures" / profile;
+    const auto gln = GraphLocalizer::Load((dir / "gln.gnw").string());
+    const WeightFile fx = WeightFile::Load((dir / "gln.fixture.gnw").string());
+    auto ints = [&](const char* name) {
+      std::vector<int> v;
+      for (float f : fx.Get(name).data) v.push_back(static_cast<int>(f));
+      return v;
+    };
+    LocalizerGraph g{ints("node_kind"), ints("edge_kind"), ints("senders"), ints("receivers")};
+    const NetConfig& c = gln->config();
+    const NamedTensor& s = fx.Get("stack", {1, c.stack, c.height, c.width});
+    const FeatureMap stack{c.stack, c.height, c.width, Eigen::Map<const RowMatrix>(s.data.data(), c.stack, c.height * c.width)};
+    const Eigen::VectorXf logits = gln->Logits(stack, g);
+    const std::vector<float>& ref = fx.Get("logits").data;
+    ASSERT_EQ(logits.size(), static_cast<Eigen::Index>(ref.size()));
+    double err = 0, scale = 1e-12;
+    for (size_t k = 0; k < ref.size(); ++k) {
+      err = std::max(err, std::abs(static_cast<double>(logits[k]) - ref[k]));
+      scale = std::max(scale, std::abs(static_cast<double>(ref[k])));
+    }
+    std::printf("%s: relative error %.2e over %zu edge logits\n", profile, err / scale, ref.size());
+    EXPECT_LE(err / scale, 1e-4) << profile;
+  }
 }
 
 }  // namespace

@@ -170,3 +170,57 @@ def resize_nearest(depth, width, height):
     rows = ((np.arange(height) + 0.5) * h / height).astype(int)
     cols = ((np.arange(width) + 0.5) * w / width).astype(int)
     return depth[:, rows][:, :, cols]
+
+
+# ------------------------------------------------------------------ the graph localisation network
+
+GLN_SIZES = {"paper": {"global": 512, "embed": 64, "hidden": 256},
+             "compact": {"global": 128, "embed": 32, "hidden": 64}}
+
+
+class Mlp(nn.Module):
+    """Linear layers with BatchNorm1d and ReLU between them; the last is plain."""
+
+    def __init__(self, sizes):
+        super().__init__()
+        self.layers = nn.ModuleList([nn.Linear(sizes[i], sizes[i + 1]) for i in range(len(sizes) - 1)])
+        self.norms = nn.ModuleList([nn.BatchNorm1d(sizes[i + 1]) for i in range(len(sizes) - 2)])
+
+    def forward(self, x):
+        for i, l in enumerate(self.layers):
+            x = l(x)
+            if i < len(self.norms):
+                x = torch.relu(self.norms[i](x))
+        return x
+
+
+class GraphLocalizer(nn.Module):
+    """The GLN (Sec. V-B, Algorithm 1): global feature = CNN(stack); learned embeddings of node
+    categories (room, hallway, open space) and edge behaviours (cf, fd, tl, tr, s); two GN blocks
+    (edge, node, global MLPs with three hidden layers, sum aggregation); the second block's edge
+    MLP gives one logit per edge."""
+    kind = "gln"
+
+    def __init__(self, profile):
+        super().__init__()
+        cfg, s = PROFILES[profile], GLN_SIZES[profile]
+        D, E, H = s["global"], s["embed"], s["hidden"]
+        self.cnn = CNN(cfg["stack"], D, cfg, relu_out=True)
+        self.node_embed = nn.Embedding(3, E)
+        self.edge_embed = nn.Embedding(5, E)
+        self.edge1 = Mlp([E + 2 * E + D, H, H, H, H])
+        self.node1 = Mlp([H + E + D, H, H, H, H])
+        self.global1 = Mlp([H + H + D, H, H, H, H])
+        self.edge2 = Mlp([H + 2 * H + H, H, H, H, 1])
+
+    def forward(self, stack, node_kind, edge_kind, senders, receivers):
+        """One graph: stack [1, C, H, W]; node_kind [N]; edge_kind, senders, receivers [M]."""
+        u = self.cnn(stack)[0]
+        v = self.node_embed(node_kind)
+        e = self.edge_embed(edge_kind)
+        n, m = v.shape[0], e.shape[0]
+        e1 = self.edge1(torch.cat([e, v[receivers], v[senders], u.expand(m, -1)], 1))
+        agg = torch.zeros(n, e1.shape[1]).index_add_(0, receivers, e1)
+        v1 = self.node1(torch.cat([agg, v, u.expand(n, -1)], 1))
+        u1 = self.global1(torch.cat([e1.sum(0), v1.sum(0), u])[None])[0]
+        return self.edge2(torch.cat([e1, v1[receivers], v1[senders], u1.expand(m, -1)], 1))[:, 0]
