@@ -108,7 +108,7 @@ int Submit(const Connection& c, const gp::JobSpec& spec, std::string* id) {
 }
 
 // Follows a job to its end; 0 when it finished, 4 when it was cancelled or failed.
-int Watch(const Connection& c, const std::string& id, bool quiet_lines) {
+int Watch(const Connection& c, const std::string& id) {
   auto stub = gp::Benchmark::NewStub(c.channel);
   grpc::ClientContext ctx;
   c.Prepare(ctx, 0);
@@ -129,7 +129,6 @@ int Watch(const Connection& c, const std::string& id, bool quiet_lines) {
   const grpc::Status s = reader->Finish();
   if (!s.ok()) return Fail(s);
   progress.End(last);
-  (void)quiet_lines;
   if (last.state() != gp::JOB_DONE) {
     std::fprintf(stderr, "gnbench: job %s ended %s%s%s\n", id.c_str(), gnbench::client::StateName(last.state()).c_str(),
                  last.error().empty() ? "" : ": ", last.error().c_str());
@@ -273,7 +272,7 @@ int main(int argc, char** argv) {
       if (const int rc = Submit(c, submit_flags.Spec(), &id)) return rc;
       std::printf("%s\n", id.c_str());
     } else if (*watch) {
-      return Watch(c, job, false);
+      return Watch(c, job);
     } else if (*report) {
       gp::JobReport r;
       if (const int rc = Report(c, job, &r)) return rc;
@@ -302,7 +301,7 @@ int main(int argc, char** argv) {
       std::string id;
       if (const int rc = Submit(c, run_flags.Spec(), &id)) return rc;
       std::fprintf(stderr, "gnbench: job %s submitted\n", id.c_str());
-      if (const int rc = Watch(c, id, false)) return rc;
+      if (const int rc = Watch(c, id)) return rc;
       gp::JobReport r;
       if (const int rc = Report(c, id, &r)) return rc;
       WriteOut(out, Rendering(r, format));
