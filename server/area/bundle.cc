@@ -440,4 +440,12 @@ Area LoadArea(const std::string& yaml_path) {
   return area;
 }
 
+std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name, const std::string& flag) {
+  for (const auto& d : folders) {
+    const std::filesystem::path p = std::filesystem::path(d) / (name + ".yaml");
+    if (std::filesystem::exists(p)) return p.string();
+  }
+  throw std::invalid_argument(flag + ": unknown area '" + name + "' (no " + name + ".yaml in any --maps folder)");
+}
+
 }  // namespace gnbench

@@ -137,15 +137,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
-    std::string yaml;
-    for (const auto& d : maps) {
-      if (fs::exists(fs::path(d) / (area_name + ".yaml"))) {
-        yaml = (fs::path(d) / (area_name + ".yaml")).string();
-        break;
-      }
-    }
-    if (yaml.empty()) throw std::invalid_argument("--area: unknown area " + area_name);
-    const Area area = LoadArea(yaml);
+    const Area area = LoadArea(FindAreaYaml(maps, area_name, "--area"));
     const auto scene = CompiledScene::Compile(area);
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     auto row = [&](const std::string& what, const std::string& unit, double baseline, double server) {

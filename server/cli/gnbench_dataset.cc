@@ -42,17 +42,7 @@ int main(int argc, char** argv) {
       if (!n.empty()) names.push_back(n);
     }
     loaded.reserve(names.size());
-    for (const auto& n : names) {
-      std::string yaml;
-      for (const auto& d : maps) {
-        if (fs::exists(fs::path(d) / (n + ".yaml"))) {
-          yaml = (fs::path(d) / (n + ".yaml")).string();
-          break;
-        }
-      }
-      if (yaml.empty()) throw std::invalid_argument("--areas: unknown area '" + n + "' (no " + n + ".yaml in any --maps folder)");
-      loaded.push_back(LoadArea(yaml));
-    }
+    for (const auto& n : names) loaded.push_back(LoadArea(FindAreaYaml(maps, n, "--areas")));
     std::vector<const Area*> areas;
     for (const Area& a : loaded) areas.push_back(&a);
     const bool tty = isatty(2);

@@ -68,15 +68,7 @@ int main(int argc, char** argv) {
   RegisterNavAgents();
   try {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
-    std::string yaml;
-    for (const auto& d : maps_dirs) {
-      const fs::path p = fs::path(d) / (area_name + ".yaml");
-      if (fs::exists(p)) {
-        yaml = p.string();
-        break;
-      }
-    }
-    if (yaml.empty()) throw std::invalid_argument("--area: unknown area '" + area_name + "' (no " + area_name + ".yaml in any --maps folder)");
+    const std::string yaml = FindAreaYaml(maps_dirs, area_name, "--area");
     const Area area = LoadArea(yaml);
     std::vector<NavTask> tasks;
     if (tasks_spec == "authors") {

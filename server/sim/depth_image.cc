@@ -5,6 +5,16 @@
 
 namespace gnbench {
 
+std::string DepthToMillimetreBytes(const DepthImage& image) {
+  const Grid<uint16_t> mm = DepthToMillimetres(image);
+  std::string bytes(mm.data.size() * 2, '\0');
+  for (size_t i = 0; i < mm.data.size(); ++i) {
+    bytes[2 * i] = static_cast<char>(mm.data[i] & 0xff);
+    bytes[2 * i + 1] = static_cast<char>(mm.data[i] >> 8);
+  }
+  return bytes;
+}
+
 Grid<uint16_t> DepthToMillimetres(const DepthImage& image) {
   Grid<uint16_t> mm(image.height, image.width);
   for (size_t i = 0; i < image.depth.size(); ++i) {

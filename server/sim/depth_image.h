@@ -23,6 +23,8 @@ struct DepthImage {
 
 // Millimetres, rounded, as uint16 (what the remote-agent protocol and 16-bit PNGs carry).
 Grid<uint16_t> DepthToMillimetres(const DepthImage& image);
+// The same millimetres as bytes, uint16 little-endian, row-major (proto DepthImage.depth_mm).
+std::string DepthToMillimetreBytes(const DepthImage& image);
 void WriteDepthPng16(const std::string& path, const DepthImage& image);
 // 8-bit colour preview: near is warm, far is cool, `clip` and beyond dark blue.
 RgbImage DepthPreview(const DepthImage& image, double clip);

@@ -125,15 +125,9 @@ class RemoteAgent final : public Agent {
     auto* o = m.mutable_observation();
     o->set_episode(episode_);
     o->set_step(obs.step);
-    const Grid<uint16_t> mm = DepthToMillimetres(*obs.depth);
-    std::string bytes(mm.data.size() * 2, '\0');
-    for (size_t i = 0; i < mm.data.size(); ++i) {
-      bytes[2 * i] = static_cast<char>(mm.data[i] & 0xff);
-      bytes[2 * i + 1] = static_cast<char>(mm.data[i] >> 8);
-    }
     o->mutable_depth()->set_width(obs.depth->width);
     o->mutable_depth()->set_height(obs.depth->height);
-    o->mutable_depth()->set_depth_mm(std::move(bytes));
+    o->mutable_depth()->set_depth_mm(DepthToMillimetreBytes(*obs.depth));
     o->mutable_depth()->set_clip_m(clip_);
     outbox_.Send(std::move(m));
     proto::RemoteAction a;

@@ -32,15 +32,9 @@ grpc::Status HandleRenderDepth(const AreaRegistry& areas, int max_image_side, co
     RayCastRenderer renderer(scene, camera);
     DepthImage img;
     renderer.Render(pose, img);
-    const Grid<uint16_t> mm = DepthToMillimetres(img);
-    std::string bytes(mm.data.size() * 2, '\0');
-    for (size_t i = 0; i < mm.data.size(); ++i) {
-      bytes[2 * i] = static_cast<char>(mm.data[i] & 0xff);
-      bytes[2 * i + 1] = static_cast<char>(mm.data[i] >> 8);
-    }
     response->set_width(img.width);
     response->set_height(img.height);
-    response->set_depth_mm(std::move(bytes));
+    response->set_depth_mm(DepthToMillimetreBytes(img));
     response->set_clip_m(camera.clip);
   } catch (const std::invalid_argument& e) {
     return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
