@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Training end to end on a tiny dataset: gnbench-dataset on the demo area, a few optimiser steps of
-# every behaviour network (scripts/nn/train_behaviors.py, Debian's python3-torch), export, and the
-# C++ loader reads every network and matches PyTorch's output on the exported fixture.
+# every behaviour network (scripts/nn/train_behaviors.py, Debian's python3-torch), of the GLN
+# (train_gln.py, with its Table II accuracy) and of phasenet and behavrnn (train_baselines.py),
+# export, and the C++ loader reads every network and matches PyTorch's output on its fixture.
 set -euo pipefail
 bin=${GNBENCH_BINARY_DIR:?}
 src=${GNBENCH_SOURCE_DIR:?}
@@ -17,7 +18,24 @@ for n in cf fd tl tr; do
   done
 done
 grep -q '"val_loss"' "$tmp/models/manifest.json" || { echo "manifest lacks the validation loss"; exit 1; }
-"$bin/bench_nn" --parity --dir "$tmp/models"
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" --profile compact --train "$tmp/train" --val "$tmp/val" --out "$tmp/models" \
+  --maps "$src/maps/demo" --gnbench-maps "$bin/gnbench-maps" --epochs 1 --max-steps 3 --val-samples 64 --threads 1
+/usr/bin/python3 "$src/scripts/nn/train_baselines.py" --profile compact --train "$tmp/train" --val "$tmp/val" --out "$tmp/models" \
+  --epochs 1 --max-steps 2 --threads 1
+for f in gln.gnw gln.fixture.gnw gln_accuracy.json phasenet.gnw phasenet.fixture.gnw behavrnn.gnw behavrnn.fixture.gnw; do
+  [[ -s "$tmp/models/$f" ]] || { echo "missing $f"; exit 1; }
+done
+/usr/bin/python3 - "$tmp/models/manifest.json" <<'PY'
+import json, sys
+n = json.load(open(sys.argv[1]))["networks"]
+for k in ("cf", "fd", "tl", "tr", "gln", "phasenet", "behavrnn"):
+    assert k in n, f"manifest lacks {k}"
+a = n["gln"]["accuracy"]["sequential"]["val"]
+assert a["frames"] > 0 and 0 <= a["accuracy"] <= 1, a
+assert 0.5 <= n["phasenet"]["switch_at"] <= 0.95, n["phasenet"]
+PY
+"$bin/bench_nn" --parity --dir "$tmp/models" | tee "$tmp/parity.txt"
+[[ $(grep -c "relative error" "$tmp/parity.txt") -ge 7 ]] || { echo "expected at least 7 networks in the parity check"; exit 1; }
 # Seeded: a second run gives the same weights.
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/again" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl >/dev/null

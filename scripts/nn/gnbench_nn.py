@@ -153,7 +153,9 @@ def load_dataset(folder):
     trajs = []
     for t in manifest["trajectories"]:
         z = np.load(os.path.join(folder, t["file"]))
-        trajs.append({k: z[k] for k in ("depth", "label", "behavior", "plan_behavior")})
+        d = {k: z[k] for k in ("depth", "label", "behavior", "plan_behavior", "node", "edge")}
+        d["area"] = t["area"]
+        trajs.append(d)
     return manifest, trajs
 
 
@@ -215,12 +217,216 @@ class GraphLocalizer(nn.Module):
 
     def forward(self, stack, node_kind, edge_kind, senders, receivers):
         """One graph: stack [1, C, H, W]; node_kind [N]; edge_kind, senders, receivers [M]."""
-        u = self.cnn(stack)[0]
+        return self.forward_batch(stack, node_kind, edge_kind, senders, receivers,
+                                  torch.zeros(len(node_kind), dtype=torch.long),
+                                  torch.zeros(len(edge_kind), dtype=torch.long))
+
+    def forward_batch(self, stack, node_kind, edge_kind, senders, receivers, node_graph, edge_graph):
+        """B graphs at once: stack [B, C, H, W]; nodes and edges of all graphs concatenated
+        (senders / receivers index the concatenated nodes), node_graph [N] and edge_graph [M] say
+        which graph each belongs to. Each graph's sums are its own, as in a one-graph pass."""
+        return self.graph_logits(self.cnn(stack), node_kind, edge_kind, senders, receivers, node_graph, edge_graph)
+
+    def graph_logits(self, u, node_kind, edge_kind, senders, receivers, node_graph, edge_graph):
+        """forward_batch from the global features u [B, D] = cnn(stack) on."""
+        b = u.shape[0]
         v = self.node_embed(node_kind)
         e = self.edge_embed(edge_kind)
-        n, m = v.shape[0], e.shape[0]
-        e1 = self.edge1(torch.cat([e, v[receivers], v[senders], u.expand(m, -1)], 1))
-        agg = torch.zeros(n, e1.shape[1]).index_add_(0, receivers, e1)
-        v1 = self.node1(torch.cat([agg, v, u.expand(n, -1)], 1))
-        u1 = self.global1(torch.cat([e1.sum(0), v1.sum(0), u])[None])[0]
-        return self.edge2(torch.cat([e1, v1[receivers], v1[senders], u1.expand(m, -1)], 1))[:, 0]
+        e1 = self.edge1(torch.cat([e, v[receivers], v[senders], u[edge_graph]], 1))
+        agg = torch.zeros(v.shape[0], e1.shape[1]).index_add_(0, receivers, e1)
+        v1 = self.node1(torch.cat([agg, v, u[node_graph]], 1))
+        esum = torch.zeros(b, e1.shape[1]).index_add_(0, edge_graph, e1)
+        vsum = torch.zeros(b, v1.shape[1]).index_add_(0, node_graph, v1)
+        u1 = self.global1(torch.cat([esum, vsum, u], 1))
+        return self.edge2(torch.cat([e1, v1[receivers], v1[senders], u1[edge_graph]], 1))[:, 0]
+
+
+# ------------------------------------------------------------------ topological maps and the crop
+
+CATEGORY = {"PLACE_ROOM": 0, "PLACE_HALLWAY": 1, "PLACE_OPEN_SPACE": 2}
+BEHAVIOR_ENUM = ["BEHAVIOR_CF", "BEHAVIOR_FD", "BEHAVIOR_TL", "BEHAVIOR_TR", "BEHAVIOR_S"]
+
+
+class Topo:
+    """An area's topological map as server/area reads it, from `gnbench-maps info --json` (so node
+    and edge indices are the C++ ones the dataset stores)."""
+
+    def __init__(self, info):
+        t = info["topo_map"]
+        self.names = [n["name"] for n in t["nodes"]]
+        index = {n: i for i, n in enumerate(self.names)}
+        self.node_kind = np.array([CATEGORY[n["category"]] for n in t["nodes"]], np.int64)
+        self.src = np.array([index[e["source"]] for e in t["edges"]], np.int64)
+        self.dst = np.array([index[e["target"]] for e in t["edges"]], np.int64)
+        self.edge_kind = np.array([BEHAVIOR_ENUM.index(e["behavior"]) for e in t["edges"]], np.int64)
+        n = len(self.names)
+        self.out = [[] for _ in range(n)]
+        self.inn = [[] for _ in range(n)]
+        for k, (a, b) in enumerate(zip(self.src, self.dst)):
+            self.out[a].append(b)
+            self.inn[b].append(a)
+        self._crops = {}
+
+    @staticmethod
+    def load(gnbench_maps, yaml):
+        import subprocess
+        out = subprocess.run([gnbench_maps, "info", "--json", yaml], check=True, capture_output=True, text=True).stdout
+        return Topo(json.loads(out))
+
+    def _reach(self, start, nbrs, depth):
+        seen = {start}
+        frontier = [start]
+        for _ in range(depth):
+            nxt = []
+            for a in frontier:
+                for b in nbrs[a]:
+                    if b not in seen:
+                        seen.add(b)
+                        nxt.append(b)
+            frontier = nxt
+        return seen
+
+    def crop(self, centre, ahead=3, behind=2):
+        """server/nav/subgraph.h: nodes at most `ahead` edges forwards and `behind` backwards of the
+        centre (sorted), the edges between kept nodes (sorted), as local arrays."""
+        key = (centre, ahead, behind)
+        if key not in self._crops:
+            nodes = sorted(self._reach(centre, self.out, ahead) | self._reach(centre, self.inn, behind))
+            local = {n: i for i, n in enumerate(nodes)}
+            edges = [k for k in range(len(self.src)) if self.src[k] in local and self.dst[k] in local]
+            self._crops[key] = {"nodes": np.array(nodes, np.int64), "edges": np.array(edges, np.int64),
+                                "node_kind": self.node_kind[nodes],
+                                "edge_kind": self.edge_kind[edges],
+                                "senders": np.array([local[self.src[k]] for k in edges], np.int64),
+                                "receivers": np.array([local[self.dst[k]] for k in edges], np.int64)}
+        return self._crops[key]
+
+    def nearby(self, node, hops=2):
+        """Nodes at most `hops` edges away, either direction."""
+        both = [self.out[i] + self.inn[i] for i in range(len(self.names))]
+        return sorted(self._reach(node, both, hops))
+
+
+# ------------------------------------------------------------------ the baselines (Sec. VI-B)
+
+class PhaseNet(nn.Module):
+    """PhaseNet: each frame [N, T, 1, H, W] through a CNN encoder, concatenated with the one-hot
+    behaviour being run [N, 5], a 2-layer LSTM, fc -> one logit whose sigmoid is the phase
+    (progress, 0 .. 1) of that behaviour; the LSTM starts afresh with each behaviour."""
+    kind = "phasenet"
+
+    def __init__(self, cfg):
+        super().__init__()
+        self.encoder = CNN(1, cfg["feature"], cfg, relu_out=True)
+        self.lstm = nn.LSTM(cfg["feature"] + 5, cfg["hidden"], num_layers=2, batch_first=True)
+        self.fc = nn.Linear(cfg["hidden"], 1)
+
+    def forward(self, x, behavior):
+        n, t = x.shape[:2]
+        f = self.encoder(x.reshape(n * t, *x.shape[2:])).reshape(n, t, -1)
+        b = torch.nn.functional.one_hot(behavior, 5).float()[:, None].expand(n, t, 5)
+        y, _ = self.lstm(torch.cat([f, b], 2))
+        return self.fc(y)[..., 0]
+
+
+class BehavRNN(nn.Module):
+    """BehavRNN, a sequence-to-sequence model: a 2-layer LSTM encodes the plan's behaviours
+    (one-hot, in order); its final state starts a 2-layer LSTM over the frames (CNN encoder per
+    frame), whose fc gives the logits of the behaviour to run at each step."""
+    kind = "behavrnn"
+
+    def __init__(self, cfg):
+        super().__init__()
+        self.plan_lstm = nn.LSTM(5, cfg["hidden"], num_layers=2, batch_first=True)
+        self.encoder = CNN(1, cfg["feature"], cfg, relu_out=True)
+        self.lstm = nn.LSTM(cfg["feature"], cfg["hidden"], num_layers=2, batch_first=True)
+        self.fc = nn.Linear(cfg["hidden"], 5)
+
+    def forward(self, x, plan, plan_len):
+        """x [N, T, 1, H, W]; plan [N, L] behaviours (padded), plan_len [N]."""
+        n, t = x.shape[:2]
+        p = torch.nn.functional.one_hot(plan.clamp(min=0), 5).float()
+        packed = nn.utils.rnn.pack_padded_sequence(p, plan_len.cpu(), batch_first=True, enforce_sorted=False)
+        _, state = self.plan_lstm(packed)
+        f = self.encoder(x.reshape(n * t, *x.shape[2:])).reshape(n, t, -1)
+        y, _ = self.lstm(f, state)
+        return self.fc(y)
+
+
+def plan_runs(node, plan_behavior):
+    """A trajectory's plan segments from its per-frame annotated node. The plan is the nodes in the
+    order they are first reached; segment i holds the frames whose furthest plan node reached so
+    far is node i (a step back to an earlier node, e.g. the room / door alternation while the robot
+    turns at the start, stays in the later segment; frames with no node join the segment they are
+    in). Each segment has the behaviour of the plan edge leaving its node, the most common
+    plan_behavior of its frames. [(start, end, behaviour)], end exclusive."""
+    order, starts = {}, []
+    for t, n in enumerate(node):
+        if n >= 0 and int(n) not in order:
+            order[int(n)] = len(order)
+            starts.append(t)
+    if not starts:
+        return []
+    starts[0] = 0
+    ends = starts[1:] + [len(node)]
+    out = []
+    for s, e in zip(starts, ends):
+        b = plan_behavior[s:e]
+        b = b[b >= 0]
+        out.append((s, e, int(np.bincount(b).argmax()) if len(b) else -1))
+    return out
+
+
+# ------------------------------------------------------------------ what the training scripts share
+
+def add_training_args(ap):
+    """The flags every training script takes."""
+    ap.add_argument("--profile", default="compact", choices=sorted(PROFILES))
+    ap.add_argument("--train", required=True, action="append", help="dataset folder (repeatable)")
+    ap.add_argument("--val", required=True, help="validation dataset folder")
+    ap.add_argument("--out", required=True, help="models folder")
+    ap.add_argument("--lr", type=float, default=1e-4)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
+
+
+def load_datasets(folders):
+    """Several dataset folders: (their manifests, all their trajectories)."""
+    manifests, trajs = [], []
+    for folder in folders:
+        m, t = load_dataset(folder)
+        manifests.append(m)
+        trajs += t
+    return manifests, trajs
+
+
+def plot_curves(path, rows, title, panels):
+    """Loss curves: one panel per (train key, validation key, y label), against rows' epoch."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.2), dpi=100, squeeze=False)
+    ep = [r["epoch"] for r in rows]
+    for ax, (tk, vk, ylabel) in zip(axes[0], panels):
+        ax.plot(ep, [r[tk] for r in rows], label="train")
+        ax.plot(ep, [r[vk] for r in rows], label="validation (area 3)")
+        ax.set_xlabel("epoch")
+        ax.set_ylabel(ylabel)
+        ax.legend()
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def update_manifest(path, name, entry):
+    """Sets networks[name] of the manifest at `path` (created when missing), keeping the rest."""
+    summary = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            summary = json.load(f)
+    summary.setdefault("networks", {})[name] = entry
+    with open(path, "w") as f:
+        json.dump(summary, f, indent=1, sort_keys=True)
+        f.write("\n")

@@ -103,22 +103,6 @@ def evaluate(model, data, items, recurrent, bs=64):
     return total / max(n, 1)
 
 
-def plot(path, rows, name):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(5, 3.2), dpi=100)
-    ax.plot([r["epoch"] for r in rows], [r["train"] for r in rows], label="train")
-    ax.plot([r["epoch"] for r in rows], [r["val"] for r in rows], label="validation (area 3)")
-    ax.set_xlabel("epoch")
-    ax.set_ylabel("MSE on (v, w)")
-    ax.set_title(f"{name}")
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-
-
 def fixture(model, name, profile, cfg, path, seed):
     g = torch.Generator().manual_seed(seed)
     model.eval()
@@ -134,10 +118,7 @@ def fixture(model, name, profile, cfg, path, seed):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--profile", default="compact", choices=sorted(G.PROFILES))
-    ap.add_argument("--train", required=True, action="append", help="dataset folder (repeatable)")
-    ap.add_argument("--val", required=True)
-    ap.add_argument("--out", required=True)
+    G.add_training_args(ap)
     ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
     ap.add_argument("--minutes", type=float, default=0.0, help="a time limit per network (0: none)")
     ap.add_argument("--epochs", default="cf=52,fd=578,tl=11,tr=13,s=115",
@@ -145,10 +126,6 @@ def main():
     ap.add_argument("--epoch-samples", type=int, default=12000)
     ap.add_argument("--val-samples", type=int, default=3000)
     ap.add_argument("--batch", type=int, default=32)
-    ap.add_argument("--lr", type=float, default=1e-4)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
     ap.add_argument("--labels", default="plan", choices=["plan", "heuristic"],
                     help="which behaviour label picks a network's frames: the plan edge's (what GTL runs it on) "
                          "or the annotation heuristics'")
@@ -158,11 +135,7 @@ def main():
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
-    train_trajs, train_manifests = [], []
-    for folder in args.train:
-        m, t = G.load_dataset(folder)
-        train_manifests.append(m)
-        train_trajs += t
+    train_manifests, train_trajs = G.load_datasets(args.train)
     val_manifest, val_trajs = G.load_dataset(args.val)
     train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
     summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(),
@@ -236,7 +209,7 @@ def main():
             w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
             w.writeheader()
             w.writerows(rows)
-        plot(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})")
+        G.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})", [("train", "val", "MSE on (v, w)")])
         summary["networks"][name] = meta
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)

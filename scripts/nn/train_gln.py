@@ -1,0 +1,247 @@
+#!/usr/bin/python3
+"""Trains the graph localisation network (the paper's Sec. V-B, V-C) on gnbench-dataset folders.
+
+Each sample is a frame with an annotated edge: the stack of the most recent depth frames, and the
+subgraph cropped around a centre drawn uniformly from the nodes at most 2 edges (either way) from
+the true edge's source whose crop (3 ahead, 2 behind) holds the true edge (the paper's "nearby
+centre, resampled until the true edge is inside"); softmax cross-entropy over the subgraph's
+edges. Adam, lr 1e-4, batch 32, a fixed number of epochs, validation (area 3) after each, best
+checkpoint kept. Then Table II: localisation accuracy on the training and validation folders,
+(a) per frame with a sampled centre as in training, and (b) as the agents run it: each
+trajectory from its first node, the centre of every later frame being the source node of the
+previous prediction. Writes gln.gnw, gln.fixture.gnw, gln_loss.csv/png, gln_accuracy.json and
+the manifest entry.
+"""
+import argparse
+import csv
+import datetime
+import json
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gnbench_nn as G  # noqa: E402
+
+
+def find_yaml(folders, area):
+    for d in folders:
+        p = os.path.join(d, area + ".yaml")
+        if os.path.exists(p):
+            return p
+    raise SystemExit(f"train_gln: no {area}.yaml in any --maps folder ({', '.join(folders)})")
+
+
+class Data:
+    def __init__(self, trajs, cfg, topos):
+        self.trajs, self.cfg, self.topos = trajs, cfg, topos
+        self.x = [G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs]
+        self.items = [(i, int(t)) for i, tr in enumerate(trajs) for t in np.nonzero(tr["edge"] >= 0)[0]]
+        self._centres = {}
+
+    def stack(self, i, t):
+        c = self.cfg["stack"]
+        return self.x[i][np.clip(np.arange(t - c + 1, t + 1), 0, None)]
+
+    def centres(self, area, e):
+        """The crop centres near edge e's source whose crop holds e."""
+        key = (area, e)
+        if key not in self._centres:
+            topo = self.topos[area]
+            self._centres[key] = [c for c in topo.nearby(int(topo.src[e])) if e in set(topo.crop(c)["edges"].tolist())]
+        return self._centres[key]
+
+    def batch(self, items, centres):
+        """Concatenated subgraphs of (traj, frame) items cropped at `centres`; the true edge's index
+        within each graph."""
+        stacks, kinds, ekinds, snd, rcv, ng, eg, target, sizes = [], [], [], [], [], [], [], [], []
+        off = 0
+        for g, ((i, t), c) in enumerate(zip(items, centres)):
+            tr = self.trajs[i]
+            crop = self.topos[tr["area"]].crop(c)
+            stacks.append(self.stack(i, t))
+            kinds.append(crop["node_kind"])
+            ekinds.append(crop["edge_kind"])
+            snd.append(crop["senders"] + off)
+            rcv.append(crop["receivers"] + off)
+            ng.append(np.full(len(crop["nodes"]), g))
+            eg.append(np.full(len(crop["edges"]), g))
+            hit = np.nonzero(crop["edges"] == tr["edge"][t])[0]
+            target.append(int(hit[0]) if len(hit) else -1)
+            sizes.append(len(crop["edges"]))
+            off += len(crop["nodes"])
+        cat = lambda a: torch.from_numpy(np.concatenate(a).astype(np.int64))  # noqa: E731
+        return (torch.from_numpy(np.stack(stacks)), cat(kinds), cat(ekinds), cat(snd), cat(rcv), cat(ng), cat(eg),
+                torch.tensor(target), sizes)
+
+
+def per_graph(logits, sizes):
+    """[sum(sizes)] -> [B, max(sizes)] padded with -inf."""
+    out = torch.full((len(sizes), max(sizes)), float("-inf"))
+    k = 0
+    for g, n in enumerate(sizes):
+        out[g, :n] = logits[k:k + n]
+        k += n
+    return out
+
+
+def loss_and_hits(model, data, items, centres):
+    stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items, centres)
+    logits = per_graph(model.forward_batch(stack, nk, ek, s, r, ng, eg), sizes)
+    loss = torch.nn.functional.cross_entropy(logits, target)
+    hits = int((logits.argmax(1) == target).sum())
+    return loss, hits
+
+
+def evaluate(model, data, items, centres, bs=64):
+    model.eval()
+    total, hits = 0.0, 0
+    with torch.no_grad():
+        for k in range(0, len(items), bs):
+            loss, h = loss_and_hits(model, data, items[k:k + bs], centres[k:k + bs])
+            total += float(loss) * len(items[k:k + bs])
+            hits += h
+    model.train()
+    return total / max(len(items), 1), hits / max(len(items), 1)
+
+
+def sequential_accuracy(model, data):
+    """The agents' protocol: from the trajectory's first annotated node, the next centre is the
+    source node of the previous prediction. Accuracy over frames with an annotated edge."""
+    model.eval()
+    hits = frames = 0
+    with torch.no_grad():
+        for i, tr in enumerate(data.trajs):
+            topo = data.topos[tr["area"]]
+            known = np.nonzero(tr["node"] >= 0)[0]
+            if not len(known):
+                continue
+            centre = int(tr["node"][known[0]])
+            T = len(tr["edge"])
+            u_all = torch.cat([model.cnn(torch.from_numpy(np.stack([data.stack(i, t) for t in range(k, min(k + 64, T))])))
+                               for k in range(0, T, 64)])
+            for t in range(T):
+                crop = topo.crop(centre)
+                if len(crop["edges"]) == 0:
+                    pred = -1
+                else:
+                    z = np.zeros(len(crop["nodes"]), np.int64)
+                    logits = model.graph_logits(u_all[t:t + 1], torch.from_numpy(crop["node_kind"]),
+                                                torch.from_numpy(crop["edge_kind"]), torch.from_numpy(crop["senders"]),
+                                                torch.from_numpy(crop["receivers"]), torch.from_numpy(z),
+                                                torch.zeros(len(crop["edges"]), dtype=torch.long))
+                    pred = int(crop["edges"][int(logits.argmax())])
+                    centre = int(topo.src[pred])
+                if tr["edge"][t] >= 0:
+                    frames += 1
+                    hits += int(pred == tr["edge"][t])
+    model.train()
+    return {"frames": frames, "correct": hits, "accuracy": hits / max(frames, 1)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    G.add_training_args(ap)
+    ap.add_argument("--maps", required=True, action="append", help="folder with AREA.yaml bundles (repeatable)")
+    ap.add_argument("--gnbench-maps", required=True, help="the gnbench-maps binary (reads the topological maps)")
+    ap.add_argument("--epochs", type=int, default=60)
+    ap.add_argument("--epoch-samples", type=int, default=12000)
+    ap.add_argument("--val-samples", type=int, default=3000)
+    ap.add_argument("--batch", type=int, default=32)
+    ap.add_argument("--no-table", action="store_true", help="skip the sequential accuracy (smoke tests)")
+    args = ap.parse_args()
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(args.seed)
+    rng = np.random.default_rng(args.seed)
+    cfg = G.PROFILES[args.profile]
+    os.makedirs(args.out, exist_ok=True)
+    manifests, train_trajs = G.load_datasets(args.train)
+    val_manifest, val_trajs = G.load_dataset(args.val)
+    areas = sorted({t["area"] for t in train_trajs + val_trajs})
+    topos = {a: G.Topo.load(args.gnbench_maps, find_yaml(args.maps, a)) for a in areas}
+    for m in manifests + [val_manifest]:
+        for a, info in m["areas"].items():
+            if info["nodes"] != topos[a].names:
+                raise SystemExit(f"train_gln: {a}: the dataset's nodes differ from the map's (regenerate the dataset)")
+    train, val = Data(train_trajs, cfg, topos), Data(val_trajs, cfg, topos)
+    pick = lambda d, items: [d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))[  # noqa: E731
+        rng.integers(len(d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))))] for i, t in items]
+    va_items = [val.items[k] for k in rng.permutation(len(val.items))[:args.val_samples]]
+    va_centres = pick(val, va_items)
+    model = G.GraphLocalizer(args.profile)
+    opt = torch.optim.Adam(model.parameters(), lr=args.lr)
+    rows, best, best_state, best_epoch, steps = [], float("inf"), None, 0, 0
+    t0 = time.time()
+    print(f"gln: {len(train.items)} training frames, {len(va_items)} validation; areas {', '.join(areas)}", flush=True)
+    for epoch in range(1, args.epochs + 1):
+        order = rng.permutation(len(train.items))[:max(args.batch, args.epoch_samples)]
+        tot, hits, n = 0.0, 0, 0
+        for k in range(0, len(order), args.batch):
+            items = [train.items[j] for j in order[k:k + args.batch]]
+            loss, h = loss_and_hits(model, train, items, pick(train, items))
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            tot += float(loss) * len(items)
+            hits += h
+            n += len(items)
+            steps += 1
+            if args.max_steps and steps >= args.max_steps:
+                break
+        v, vacc = evaluate(model, val, va_items, va_centres)
+        rows.append({"epoch": epoch, "train": tot / n, "train_acc": hits / n, "val": v, "val_acc": vacc,
+                     "seconds": round(time.time() - t0, 1)})
+        print(f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
+              f"({rows[-1]['seconds']} s)", flush=True)
+        if not (v >= best):
+            best, best_epoch = v, epoch
+            best_state = {k: t.clone() for k, t in model.state_dict().items()}
+        if args.max_steps and steps >= args.max_steps:
+            break
+    model.load_state_dict(best_state)
+    table = {}
+    if not args.no_table:
+        tr_items = [train.items[k] for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[:args.val_samples]]
+        tr_centres = pick(train, tr_items)
+        _, tr_acc = evaluate(model, train, tr_items, tr_centres)
+        table = {"sampled_centre": {"train": {"frames": len(tr_items), "accuracy": tr_acc},
+                                    "val": {"frames": len(va_items), "accuracy": rows[best_epoch - 1]["val_acc"]}},
+                 "sequential": {"train": sequential_accuracy(model, train), "val": sequential_accuracy(model, val)}}
+        print("gln Table II:", json.dumps(table), flush=True)
+    meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": best, "train_items": len(train.items),
+            "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
+    model.eval()
+    G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
+                    dict(cfg, **G.GLN_SIZES[args.profile]))
+    # A fixed input on a real crop for the C++ parity test.
+    g = torch.Generator().manual_seed(4321)
+    topo = topos[areas[0]]
+    crop = topo.crop(int(topo.src[0]))
+    stack = torch.rand((1, cfg["stack"], cfg["height"], cfg["width"]), generator=g)
+    t = lambda a: torch.from_numpy(a)  # noqa: E731
+    with torch.no_grad():
+        logits = model(stack, t(crop["node_kind"]), t(crop["edge_kind"]), t(crop["senders"]), t(crop["receivers"]))
+    G.write_weights(os.path.join(args.out, "gln.fixture.gnw"), "gln", "fixture", args.profile,
+                    [("stack", stack), ("node_kind", t(crop["node_kind"]).float()), ("edge_kind", t(crop["edge_kind"]).float()),
+                     ("senders", t(crop["senders"]).float()), ("receivers", t(crop["receivers"]).float()), ("logits", logits)])
+    with open(os.path.join(args.out, "gln_loss.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    G.plot_curves(os.path.join(args.out, "gln_loss.png"), rows, "gln",
+                  [("train", "val", "cross-entropy"), ("train_acc", "val_acc", "edge accuracy")])
+    with open(os.path.join(args.out, "gln_accuracy.json"), "w") as f:
+        json.dump(table, f, indent=1, sort_keys=True)
+        f.write("\n")
+    G.update_manifest(os.path.join(args.out, "manifest.json"), "gln", dict(meta, date=datetime.date.today().isoformat(), training={
+        "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
+        "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
+        "train_seeds": [m["seed"] for m in manifests], "train_trajectories": len(train_trajs), "val_seed": val_manifest["seed"]}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
