@@ -109,17 +109,21 @@ target_link_libraries(bench_episode PRIVATE gnbench_eval gnbench_nav CLI11::CLI1
 # ---- server/nn: Eigen inference and weight files
 find_package(ZLIB REQUIRED)
 add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc
-  server/nn/graph_net.cc server/nn/graph_localizer.cc)
+  server/nn/graph_net.cc server/nn/graph_localizer.cc server/nn/sequence_net.cc)
 target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 
 add_executable(bench_nn server/cli/bench_nn.cc)
 target_link_libraries(bench_nn PRIVATE gnbench_nn CLI11::CLI11)
 
-# ---- server/nav: the GraphNav stack's agents (today: gtl)
-add_library(gnbench_nav server/nav/gtl_agent.cc server/nav/subgraph.cc server/nav/particle_filter.cc)
+# ---- server/nav: the GraphNav stack's agents (gtl, graphnav, graphnav_pf, phasenet, behavrnn)
+add_library(gnbench_nav server/nav/behavior_executor.cc server/nav/gtl_agent.cc server/nav/subgraph.cc
+  server/nav/particle_filter.cc server/nav/graphnav_agent.cc server/nav/baseline_agents.cc server/nav/agents.cc
+  server/nav/localization_plot.cc)
 target_link_libraries(gnbench_nav PUBLIC gnbench_eval gnbench_nn)
 target_compile_definitions(gnbench_nav PRIVATE GNBENCH_MODELS_DIR="${CMAKE_SOURCE_DIR}/models/compact")
+add_executable(gnbench-fig6 server/cli/gnbench_fig6.cc)
+target_link_libraries(gnbench-fig6 PRIVATE gnbench_nav CLI11::CLI11)
 
 # ---- server/dataset: behaviour-cloning data (numpy .npz through libzip)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)

@@ -14,6 +14,7 @@
 #include "server/nn/graph_localizer.h"
 #include "server/nn/graph_net.h"
 #include "server/nn/parity.h"
+#include "server/nn/sequence_net.h"
 #include "tests/test_support.h"
 
 namespace gnbench {
@@ -261,27 +262,38 @@ namespace {
 TEST(GraphLocalizer, RandomWeightsOfBothProfilesMatchPyTorchOnAFixedSubgraph) {
   for (const char* profile : {"gln_compact", "gln_paper"}) {
     const auto dir = testing::BinaryDir() / "nn_fixtures" / profile;
-    const auto gln = GraphLocalizer::Load((dir / "gln.gnw").string());
-    const WeightFile fx = WeightFile::Load((dir / "gln.fixture.gnw").string());
-    auto ints = [&](const char* name) {
-      std::vector<int> v;
-      for (float f : fx.Get(name).data) v.push_back(static_cast<int>(f));
-      return v;
-    };
-    LocalizerGraph g{ints("node_kind"), ints("edge_kind"), ints("senders"), ints("receivers")};
-    const NetConfig& c = gln->config();
-    const NamedTensor& s = fx.Get("stack", {1, c.stack, c.height, c.width});
-    const FeatureMap stack{c.stack, c.height, c.width, Eigen::Map<const RowMatrix>(s.data.data(), c.stack, c.height * c.width)};
-    const Eigen::VectorXf logits = gln->Logits(stack, g);
-    const std::vector<float>& ref = fx.Get("logits").data;
-    ASSERT_EQ(logits.size(), static_cast<Eigen::Index>(ref.size()));
-    double err = 0, scale = 1e-12;
-    for (size_t k = 0; k < ref.size(); ++k) {
-      err = std::max(err, std::abs(static_cast<double>(logits[k]) - ref[k]));
-      scale = std::max(scale, std::abs(static_cast<double>(ref[k])));
+    const double rel = GlnFixtureParity((dir / "gln.gnw").string(), (dir / "gln.fixture.gnw").string());
+    std::printf("%s: relative error %.2e over the edge logits\n", profile, rel);
+    EXPECT_LE(rel, 1e-4) << profile;
+  }
+}
+
+TEST(GraphLocalizer, CommittedCompactWeightsMatchPyTorchOnACropOfARealMap) {
+  const auto dir = testing::SourceDir() / "models" / "compact";
+  const double rel = GlnFixtureParity((dir / "gln.gnw").string(), (dir / "gln.fixture.gnw").string());
+  std::printf("trained compact gln: relative error %.2e\n", rel);
+  EXPECT_LE(rel, 1e-4);
+}
+
+TEST(SequenceNet, RandomAndTrainedBaselinesMatchPyTorch) {
+  const fs::path dirs[] = {testing::BinaryDir() / "nn_fixtures" / "compact", testing::BinaryDir() / "nn_fixtures" / "paper",
+                           testing::SourceDir() / "models" / "compact"};
+  for (const fs::path& dir : dirs) {
+    for (const char* n : {"phasenet", "behavrnn"}) {
+      const double rel = SequenceFixtureParity((dir / (std::string(n) + ".gnw")).string(), (dir / (std::string(n) + ".fixture.gnw")).string());
+      std::printf("%s %s: relative error %.2e\n", dir.string().c_str(), n, rel);
+      EXPECT_LE(rel, 1e-4) << dir << " " << n;
     }
-    std::printf("%s: relative error %.2e over %zu edge logits\n", profile, err / scale, ref.size());
-    EXPECT_LE(err / scale, 1e-4) << profile;
+  }
+}
+
+TEST(SequenceNet, RefusesAFileOfAnotherKindNamingIt) {
+  const fs::path w = testing::BinaryDir() / "nn_fixtures" / "compact" / "cf.gnw";
+  try {
+    SequenceNet::Load(w.string());
+    FAIL() << "a behaviour network loaded as a baseline";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cf.gnw: kind: 'cnn' is not a baseline network"), std::string::npos) << e.what();
   }
 }
 

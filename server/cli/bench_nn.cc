@@ -1,5 +1,8 @@
 // bench_nn: milliseconds per forward pass of each behaviour network, one core, for every profile
-// folder given (e.g. models/compact and build/nn_fixtures/paper); one LSTM step for tl, tr, s.
+// folder given (e.g. models/compact and build/nn_fixtures/paper); one LSTM step for tl, tr, s,
+// phasenet and behavrnn; the GLN (gln.gnw) on a 24-node, 40-edge subgraph (larger than the
+// crops of the shared areas, whose median is about 14 nodes); and per profile the network part of
+// one graphnav_pf step, GLN + cf.
 // With --parity, instead checks each network against its PyTorch fixture (exit 1 over 1e-4).
 //
 //   bench_nn --dir models/compact --dir build/nn_fixtures/paper [--reps N]
@@ -11,10 +14,43 @@
 #include <filesystem>
 #include <random>
 
+#include <map>
+
 #include "server/nn/behavior_net.h"
+#include "server/nn/graph_localizer.h"
+#include "server/nn/sequence_net.h"
 #include "server/nn/parity.h"
 
 using namespace gnbench;
+
+namespace {
+
+FeatureMap Random(int channels, int height, int width) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(0, 1);
+  FeatureMap x{channels, height, width, RowMatrix(channels, height * width)};
+  for (int i = 0; i < x.data.size(); ++i) x.data.data()[i] = u(rng);
+  return x;
+}
+
+// Milliseconds of `reps` calls after 3 warm-up calls, sorted.
+template <typename F>
+std::vector<double> Time(int reps, F f) {
+  std::vector<double> ms;
+  volatile float sink = 0;
+  for (int r = 0; r < reps + 3; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sink = sink + f();
+    const double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (r >= 3) ms.push_back(dt);
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms;
+}
+
+std::string Size(int w, int h, int c) { return std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(c); }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_nn: behaviour network inference cost"};
@@ -37,9 +73,18 @@ int main(int argc, char** argv) {
           std::printf("%s %s: relative error %.2e%s\n", d.c_str(), n, rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
           bad += rel > 1e-4;
         }
+        for (const char* n : {"phasenet", "behavrnn", "gln"}) {
+          const std::string w = d + "/" + n + ".gnw";
+          if (!std::filesystem::exists(w)) continue;
+          const std::string fx = d + "/" + n + ".fixture.gnw";
+          const double rel = std::string(n) == "gln" ? GlnFixtureParity(w, fx) : SequenceFixtureParity(w, fx);
+          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), n, rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
+          bad += rel > 1e-4;
+        }
       }
       return bad ? 1 : 0;
     }
+    std::map<std::string, double> cf_ms, gln_ms;
     std::printf("%-30s %-4s %-8s %12s %10s %10s\n", "folder", "net", "profile", "input", "median ms", "p95 ms");
     for (const auto& d : dirs) {
       for (const char* n : names) {
@@ -65,7 +110,40 @@ int main(int argc, char** argv) {
         std::snprintf(input, sizeof input, "%dx%dx%d", c.width, c.height, ch);
         std::printf("%-30s %-4s %-8s %12s %10.3f %10.3f\n", d.c_str(), n, header.profile().c_str(), input, ms[ms.size() / 2],
                     ms[ms.size() * 95 / 100]);
+        if (std::string(n) == "cf") cf_ms[header.profile()] = ms[ms.size() / 2];
       }
+      for (const char* n : {"phasenet", "behavrnn"}) {
+        const std::string w = d + "/" + n + ".gnw";
+        if (!std::filesystem::exists(w)) continue;
+        auto net = SequenceNet::Load(w);
+        const NetConfig& c = net->config();
+        const FeatureMap x = Random(1, c.height, c.width);
+        if (net->kind() == "behavrnn") net->EncodePlan({0, 2, 0, 1});
+        const auto ms = Time(reps, [&] { return net->Step(x, 0)[0]; });
+        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), n, WeightFile::Load(w).profile().c_str(),
+                    Size(c.width, c.height, 1).c_str(), ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
+      }
+      const std::string g = d + "/gln.gnw";
+      if (std::filesystem::exists(g)) {
+        auto gln = GraphLocalizer::Load(g);
+        const NetConfig& c = gln->config();
+        const FeatureMap x = Random(c.stack, c.height, c.width);
+        LocalizerGraph lg;
+        for (int i = 0; i < 24; ++i) lg.node_kind.push_back(i % 3);
+        for (int k = 0; k < 40; ++k) {
+          lg.edge_kind.push_back(k % 5);
+          lg.senders.push_back(k % 24);
+          lg.receivers.push_back((k * 7 + 1) % 24);
+        }
+        const auto ms = Time(reps, [&] { return gln->Logits(x, lg)[0]; });
+        const std::string profile = WeightFile::Load(g).profile();
+        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), "gln", profile.c_str(), Size(c.width, c.height, c.stack).c_str(),
+                    ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
+        gln_ms[profile] = ms[ms.size() / 2];
+      }
+    }
+    for (const auto& [profile, g] : gln_ms) {
+      if (cf_ms.count(profile)) std::printf("graphnav_pf step, %s profile (gln + cf medians): %.3f ms\n", profile.c_str(), g + cf_ms[profile]);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_nn: %s\n", e.what());

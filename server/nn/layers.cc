@@ -1,6 +1,7 @@
 #include "server/nn/layers.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace gnbench {
 namespace {
@@ -76,6 +77,15 @@ LstmStack::LstmStack(const WeightFile& w, const std::string& prefix, int input, 
 void LstmStack::Reset() {
   h_.assign(w_ih_.size(), Eigen::VectorXf::Zero(hidden_));
   c_.assign(w_ih_.size(), Eigen::VectorXf::Zero(hidden_));
+}
+
+void LstmStack::set_state(const State& s) {
+  if (s.h.size() != h_.size() || s.c.size() != c_.size()) throw std::invalid_argument("lstm: state of another depth");
+  for (size_t l = 0; l < h_.size(); ++l) {
+    if (s.h[l].size() != hidden_ || s.c[l].size() != hidden_) throw std::invalid_argument("lstm: state of another width");
+  }
+  h_ = s.h;
+  c_ = s.c;
 }
 
 const Eigen::VectorXf& LstmStack::Step(const Eigen::VectorXf& x) {

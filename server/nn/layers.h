@@ -3,6 +3,7 @@
 // memory order of PyTorch's NCHW for one sample; every product is Eigen's.
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "server/nn/weights.h"
 
@@ -50,6 +51,15 @@ class LstmStack {
   void Reset();
   // One time step; returns the last layer's hidden state.
   const Eigen::VectorXf& Step(const Eigen::VectorXf& x);
+  // Per layer (h, c): what one stack hands another (a sequence-to-sequence encoder's final state
+  // starts the decoder).
+  struct State {
+    std::vector<Eigen::VectorXf> h, c;
+  };
+  State state() const { return {h_, c_}; }
+  void set_state(const State& s);
+  int layers() const { return static_cast<int>(w_ih_.size()); }
+  int hidden() const { return hidden_; }
 
  private:
   int hidden_;
