@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
 #include "server/eval/report.h"
 #include "server/eval/suite.h"
+#include "server/nav/agents.h"
+#include "server/nav/graphnav_agent.h"
 #include "server/nav/gtl_agent.h"
 #include "server/nav/particle_filter.h"
 #include "server/nav/subgraph.h"
@@ -17,15 +20,32 @@
 namespace gnbench {
 namespace {
 
-TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
+// graphnav_pf's estimate equals the annotator's node on 36.3% of the demo suite's steps with the
+// committed models/compact (random GLN weights: 6.9%); a guard a little below the measurement.
+constexpr double kDemoLocalisationFloor = 0.30;
+
+struct DemoRun {
+  RunSummary summary;
+  std::vector<EpisodeRecord> records;
+  std::string json;
+};
+
+DemoRun RunDemo(const std::string& agent) {
   RegisterNavAgents();
   const Area area = LoadArea(testing::DemoYaml());
   const std::vector<NavTask> tasks = AuthorsTasks(area, testing::DemoTasks());
   SuiteOptions o;
   o.workers = 2;
   o.seed = 0;
-  const auto records = RunSuite(area, CompiledScene::Compile(area), tasks, "gtl", o);
-  const RunSummary s = Summarize(area, tasks, records);
+  DemoRun r;
+  r.records = RunSuite(area, CompiledScene::Compile(area), tasks, agent, o);
+  r.summary = Summarize(area, tasks, r.records);
+  r.json = JsonReport(r.summary, tasks, r.records, 0, "authors");
+  return r;
+}
+
+TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
+  const RunSummary s = RunDemo("gtl").summary;
   ASSERT_EQ(s.episodes, 24);
   std::printf("gtl on demo: success %d/%d, plan completion %.3f\n", s.success.successes, s.success.attempts,
               *s.plan_completion());
@@ -40,6 +60,76 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   // reach none (they drive into the first wall).
   EXPECT_GE(s.success.successes, 8);
   EXPECT_GE(*s.plan_completion(), 0.6);
+}
+
+// Every cell of the paper's Table I (per behaviour, per difficulty, totals) and Table III
+// (behaviour prediction per behaviour) is in the JSON report: a rate with its count, or null
+// (printed "-") when there were no attempts.
+void ExpectEveryTableCell(const nlohmann::json& j, const std::string& agent) {
+  for (const char* b : {"cf", "fd", "tl", "tr", "s"}) {
+    EXPECT_TRUE(j["per_behavior"].contains(b)) << agent << " Table I " << b;
+    EXPECT_TRUE(j["behavior_prediction"].contains(b)) << agent << " Table III " << b;
+    EXPECT_TRUE(j["behavior_prediction"][b].contains("attempts")) << agent << " Table III " << b;
+  }
+  for (const char* d : {"I", "II", "III"}) EXPECT_TRUE(j["per_difficulty"].contains(d)) << agent << " difficulty " << d;
+  EXPECT_TRUE(j["summary"].contains("success_rate")) << agent;
+  EXPECT_TRUE(j["summary"].contains("plan_completion")) << agent;
+}
+
+// The four agents that localise themselves (or not) from depth alone, on the demo's standard
+// suite: every Table I and III cell is reported, the runs are deterministic, and none of them
+// asks the runner for privileged data.
+TEST(LearnedAgents, RunTheDemoSuiteWithEveryTableCellAndDeterministically) {
+  RegisterNavAgents();
+  for (const char* agent : {"graphnav", "graphnav_pf", "phasenet", "behavrnn"}) {
+    const AgentNeeds needs = MakeAgent(agent)->needs();
+    EXPECT_TRUE(needs.depth && !needs.pose && !needs.node) << agent << " must use depth only";
+    const DemoRun a = RunDemo(agent);
+    ASSERT_EQ(a.summary.episodes, 24) << agent;
+    ASSERT_TRUE(a.summary.has_prediction) << agent;
+    std::printf("%s on demo: success %d/%d, plan completion %.3f, behaviour prediction cf %s fd %s tl %s tr %s s %s\n", agent,
+                a.summary.success.successes, a.summary.success.attempts, *a.summary.plan_completion(),
+                RateCell(a.summary.prediction[0]).c_str(), RateCell(a.summary.prediction[1]).c_str(),
+                RateCell(a.summary.prediction[2]).c_str(), RateCell(a.summary.prediction[3]).c_str(),
+                RateCell(a.summary.prediction[4]).c_str());
+    ExpectEveryTableCell(nlohmann::json::parse(a.json), agent);
+    EXPECT_EQ(RunDemo(agent).json, a.json) << agent << ": a second run with the same seed differs";
+  }
+}
+
+// The committed GLN localises: over the demo suite, graphnav_pf's estimate is the annotator's
+// node on a floor of the steps (an untrained GLN, whose crop soon drifts off the robot, is far
+// below it), and what it records for Fig. 6 is a distribution over the crop's edges.
+TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
+  const Area area = LoadArea(testing::DemoYaml());
+  const std::vector<NavTask> tasks = AuthorsTasks(area, testing::DemoTasks());
+  const std::string models = DefaultModelsDir();
+  GraphNavAgent agent(BehaviorNets::Load(models), GraphLocalizer::Load(models + "/gln.gnw"), kGraphNavParticles);
+  agent.set_record(true);
+  RunnerOptions ro;
+  ro.keep_trace = true;
+  EpisodeRunner runner(CompiledScene::Compile(area), area, ro);
+  int steps = 0, right = 0;
+  for (const NavTask& t : tasks) {
+    const EpisodeRecord rec = runner.Run(t, agent, static_cast<unsigned>(t.id));
+    ASSERT_EQ(agent.trace().size(), rec.trace.size()) << "task " << t.id;
+    for (const LocalizationStep& ls : agent.trace()) {
+      const StepRecord& sr = rec.trace[static_cast<size_t>(ls.step)];
+      if (sr.node < 0) continue;
+      ++steps;
+      right += ls.estimate == sr.node;
+      if (ls.edges.empty()) continue;
+      double sum = 0;
+      for (float p : ls.probability) {
+        EXPECT_GE(p, 0.0f);
+        sum += p;
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-4);
+      EXPECT_EQ(ls.probability.size(), ls.edges.size());
+    }
+  }
+  std::printf("graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%)\n", right, steps, 100.0 * right / steps);
+  EXPECT_GE(static_cast<double>(right) / steps, kDemoLocalisationFloor);
 }
 
 TEST(Gtl, AModelsFolderWithoutNetworksIsRefusedNamingTheFile) {

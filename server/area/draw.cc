@@ -102,6 +102,7 @@ RgbImage DrawArea(const Area& area, const DrawOptions& options) {
       }
     }
   }
+  if (!options.graph) return image;
   const TopoMap& topo = area.topo;
   auto px = [&](const Node& n) { return Eigen::Vector2d((n.pixel.x() + 0.5) * s, (n.pixel.y() + 0.5) * s); };
   const double head = 2.5 * s;

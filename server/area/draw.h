@@ -9,6 +9,7 @@ namespace gnbench {
 struct DrawOptions {
   int scale = 2;                 // output pixels per map cell
   const Plan* plan = nullptr;    // drawn over the graph when set
+  bool graph = true;             // false: the map alone (no nodes, edges or plan)
 };
 
 // Colours of the edges by behaviour (also used by later plots).

@@ -12,7 +12,7 @@
 
 #include "server/area/bundle.h"
 #include "server/eval/suite.h"
-#include "server/nav/gtl_agent.h"
+#include "server/nav/agents.h"
 
 using namespace gnbench;
 

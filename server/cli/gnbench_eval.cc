@@ -16,7 +16,7 @@
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
 #include "server/eval/suite.h"
-#include "server/nav/gtl_agent.h"
+#include "server/nav/agents.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;

@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "server/service/areas_service.h"
-#include "server/nav/gtl_agent.h"
+#include "server/nav/agents.h"
 #include "server/service/benchmark_service.h"
 
 namespace {
