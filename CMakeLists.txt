@@ -211,6 +211,7 @@ set_tests_properties(nn_fixtures_paper nn_fixtures_compact gln_fixtures_paper gl
 gnbench_test(nn_test gnbench_nn ZLIB::ZLIB)
 set_tests_properties(nn_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
 gnbench_test(nav_test gnbench_nav)
+set_tests_properties(nav_test PROPERTIES FIXTURES_REQUIRED nn_fixtures)
 add_test(NAME train_smoke_test COMMAND ${CMAKE_SOURCE_DIR}/tests/train_smoke_test.sh)
 set_tests_properties(train_smoke_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
 gnbench_test(dataset_test gnbench_dataset nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@
 #include "server/eval/suite.h"
 #include "server/nav/agents.h"
 #include "server/nav/graphnav_agent.h"
+#include "server/nn/sequence_net.h"
 #include "server/nav/gtl_agent.h"
 #include "server/nav/particle_filter.h"
 #include "server/nav/subgraph.h"
@@ -130,6 +131,26 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   }
   std::printf("graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%)\n", right, steps, 100.0 * right / steps);
   EXPECT_GE(static_cast<double>(right) / steps, kDemoLocalisationFloor);
+}
+
+// A GLN of another profile (paper, 320x240x20) beside the compact behaviour networks, or a
+// behaviour network where a baseline is expected, is refused with both sizes / the kind named.
+TEST(LearnedAgents, MismatchedNetworksAreRefusedNamingWhy) {
+  const BehaviorNets nets = BehaviorNets::Load(DefaultModelsDir());
+  const auto paper = testing::BinaryDir() / "nn_fixtures" / "gln_paper" / "gln.gnw";
+  try {
+    GraphNavAgent agent(nets, GraphLocalizer::Load(paper.string()), kGraphNavParticles);
+    FAIL() << "a paper-profile GLN was accepted beside compact behaviour networks";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gln: takes 320x240x20 stacks, the behaviour networks 80x60x8"), std::string::npos)
+        << e.what();
+  }
+  try {
+    SequenceNet::Load(DefaultModelsDir() + "/tl.gnw");
+    FAIL() << "a behaviour network loaded as a baseline";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: kind: 'lstm' is not a baseline network"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Gtl, AModelsFolderWithoutNetworksIsRefusedNamingTheFile) {
