@@ -129,4 +129,10 @@ RgbImage DrawArea(const Area& area, const DrawOptions& options) {
   return image;
 }
 
+Eigen::Vector2d WorldToImage(const Area& area, const Eigen::Vector2d& w, int scale) {
+  const double col = (w.x() - area.meta.origin_x) / area.resolution();
+  const double row = (area.rows - 1) - (w.y() - area.meta.origin_y) / area.resolution();
+  return Eigen::Vector2d((col + 0.5) * scale, (row + 0.5) * scale);
+}
+
 }  // namespace gnbench

@@ -17,6 +17,10 @@ Rgb BehaviorColor(Behavior b);
 
 RgbImage DrawArea(const Area& area, const DrawOptions& options = {});
 
+// Where a world point (metres) falls in DrawArea's picture at `scale` (x = col, y = row, pixel
+// centres), for drawing over it.
+Eigen::Vector2d WorldToImage(const Area& area, const Eigen::Vector2d& world, int scale);
+
 // Primitives on an image, coordinates in image pixels (x = col, y = row).
 void DrawLine(RgbImage& image, double x0, double y0, double x1, double y1, Rgb color, int width = 1);
 void DrawDisc(RgbImage& image, double x, double y, double radius, Rgb color);

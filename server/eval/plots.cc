@@ -14,11 +14,7 @@ EpisodePainter::EpisodePainter(const Area& area, int scale) : area_(area), scale
 RgbImage EpisodePainter::Paint(const NavTask& task, const EpisodeRecord& rec) const {
   const ResolvedTask rt = ResolveTask(area_, task);
   const TopoMap& t = area_.topo;
-  auto to_px = [&](const Eigen::Vector2d& w) -> Eigen::Vector2d {
-    const double col = (w.x() - area_.meta.origin_x) / area_.resolution();
-    const double row = (area_.rows - 1) - (w.y() - area_.meta.origin_y) / area_.resolution();
-    return Eigen::Vector2d((col + 0.5) * scale_, (row + 0.5) * scale_);
-  };
+  auto to_px = [&](const Eigen::Vector2d& w) -> Eigen::Vector2d { return WorldToImage(area_, w, scale_); };
   // The crop: plan nodes and driven poses, with 1.5 m around them.
   double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
   auto grow = [&](const Eigen::Vector2d& p) {

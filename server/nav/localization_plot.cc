@@ -12,11 +12,7 @@ RgbImage PaintLocalization(const Area& area, const EpisodeRecord& record, const 
   o.graph = false;
   const RgbImage base = DrawArea(area, o);
   const TopoMap& t = area.topo;
-  auto to_px = [&](const Eigen::Vector2d& w) -> Eigen::Vector2d {
-    const double col = (w.x() - area.meta.origin_x) / area.resolution();
-    const double row = (area.rows - 1) - (w.y() - area.meta.origin_y) / area.resolution();
-    return Eigen::Vector2d((col + 0.5) * scale, (row + 0.5) * scale);
-  };
+  auto to_px = [&](const Eigen::Vector2d& w) -> Eigen::Vector2d { return WorldToImage(area, w, scale); };
   std::vector<size_t> picks;  // steps that had a subgraph
   for (size_t i = 0; i < trace.size(); ++i) {
     if (!trace[i].edges.empty() && trace[i].step < static_cast<int>(record.trace.size())) picks.push_back(i);
