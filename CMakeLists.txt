@@ -91,6 +91,7 @@ add_library(gnbench_eval
   server/eval/annotator.cc
   server/eval/behavior_annotator.cc
   server/eval/noise.cc
+  server/eval/relabel.cc
   server/eval/plots.cc
   server/eval/episode.cc
   server/eval/expert.cc
@@ -130,7 +131,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 add_library(gnbench_dataset server/dataset/dataset.cc server/dataset/npz_writer.cc)
 target_link_libraries(gnbench_dataset PUBLIC gnbench_eval PRIVATE PkgConfig::LIBZIP nlohmann_json::nlohmann_json Threads::Threads)
 add_executable(gnbench-dataset server/cli/gnbench_dataset.cc)
-target_link_libraries(gnbench-dataset PRIVATE gnbench_dataset CLI11::CLI11)
+target_link_libraries(gnbench-dataset PRIVATE gnbench_dataset gnbench_nav CLI11::CLI11)
 target_compile_definitions(gnbench-dataset PRIVATE GNBENCH_DEMO_MAPS_DIR="${CMAKE_SOURCE_DIR}/maps/demo")
 
 # ---- server/service: the gRPC server; client/: the thin client

@@ -100,6 +100,43 @@ print(json.dumps(out))
   EXPECT_EQ(sum, j["depth0_sum"].get<long>());
 }
 
+// Relabelling (DAgger): gtl drives about the asked share of the frames, the manifest says who
+// the learner was, and every file says per frame who drove; an unknown learner is refused before
+// anything is written.
+TEST(Dataset, RelabellingWithGtlRecordsWhoDrove) {
+  testing::TempDir tmp;
+  const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
+  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 4 --seed 2 --workers 2 --learner gtl --learner-share 0.5 --out " +
+                                     (tmp.path() / "d").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the learner drove"), std::string::npos) << r.output;
+  const nlohmann::json m = nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
+  EXPECT_EQ(m["collection"]["learner"], "gtl");
+  EXPECT_EQ(m["collection"]["learner_share"], 0.5);
+  const std::string script = R"PY(
+import json, sys, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/manifest.json'))
+n = sum(int(np.load(d + '/' + t['file'])['driver'].sum()) for t in m['trajectories'])
+print(json.dumps({'learner': n, 'frames': m['frames'], 'manifest': m['collection']['learner_frames']}))
+)PY";
+  const fs::path py = tmp.path() / "read.py";
+  std::ofstream(py) << script;
+  const auto p = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + (tmp.path() / "d").string(), false);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const nlohmann::json j = nlohmann::json::parse(p.output);
+  EXPECT_EQ(j["learner"], j["manifest"]);
+  const double share = j["learner"].get<double>() / j["frames"].get<double>();
+  std::printf("the learner drove %.1f%% of %d frames\n", 100 * share, j["frames"].get<int>());
+  EXPECT_GT(share, 0.25);  // blocks of 10 frames, each the learner's with probability 0.5
+  EXPECT_LT(share, 0.75);
+  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --learner nobody --out " +
+                                       (tmp.path() / "never").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("nobody"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "never"));
+}
+
 TEST(Dataset, UnknownAreaAndBadCountsAreRefused) {
   const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-dataset").string() +
                                      " --areas demo,area_42 --trajectories 2 --out /tmp/never-written");

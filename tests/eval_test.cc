@@ -9,6 +9,7 @@
 #include "server/eval/annotator.h"
 #include "server/eval/behavior_annotator.h"
 #include "server/eval/noise.h"
+#include "server/eval/relabel.h"
 #include "server/eval/episode.h"
 #include "server/eval/expert.h"
 #include "server/eval/report.h"
@@ -355,6 +356,31 @@ TEST_F(DemoEval, NoisyExpertKeepsTheExpertsCommandAsLabel) {
     ASSERT_NEAR(s.w - s.label_w, zt, 1e-12);
   }
   EXPECT_EQ(noisy.name(), "expert+noise");
+}
+
+// The relabelling agent with a learner share of 0 is the noisy expert of plain data collection,
+// step for step; a share outside [0, 1] is refused.
+TEST_F(DemoEval, RelabelAgentWithoutTheLearnerIsTheNoisyExpert) {
+  EpisodeRunner runner(scene_, area_);
+  const std::vector<NavTask> tasks = AuthorsTasks(area_, testing::DemoTasks());
+  NoisyAgent noisy(std::make_unique<ExpertAgent>());
+  RelabelOptions none;
+  none.learner_share = 0.0;
+  RelabelAgent relabel(std::make_unique<ExpertAgent>(), std::make_unique<ExpertAgent>(), none);
+  const EpisodeRecord a = runner.Run(tasks[1], noisy, 5), b = runner.Run(tasks[1], relabel, 5);
+  ASSERT_GT(a.trace.size(), 10u);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  for (size_t i = 0; i < a.trace.size(); ++i) {
+    ASSERT_EQ(a.trace[i].v, b.trace[i].v) << i;
+    ASSERT_EQ(a.trace[i].w, b.trace[i].w) << i;
+    ASSERT_EQ(a.trace[i].label_v, b.trace[i].label_v) << i;
+    ASSERT_EQ(a.trace[i].label_w, b.trace[i].label_w) << i;
+  }
+  EXPECT_EQ(std::count(relabel.driven().begin(), relabel.driven().end(), true), 0);
+  RelabelOptions bad;
+  bad.learner_share = 1.5;
+  EXPECT_THROW(RelabelAgent(std::make_unique<ExpertAgent>(), std::make_unique<ExpertAgent>(), bad),
+               std::invalid_argument);
 }
 
 double BehaviorAgreement(const Area& area, const std::vector<EpisodeRecord>& records, int* frames) {

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
+#include "server/eval/expert.h"
+#include "server/eval/relabel.h"
 #include "server/eval/report.h"
 #include "server/eval/suite.h"
 #include "server/nav/agents.h"
@@ -96,6 +98,56 @@ TEST(LearnedAgents, RunTheDemoSuiteWithEveryTableCellAndDeterministically) {
     ExpectEveryTableCell(nlohmann::json::parse(a.json), agent);
     EXPECT_EQ(RunDemo(agent).json, a.json) << agent << ": a second run with the same seed differs";
   }
+}
+
+// Relabelling data collection (DAgger) with gtl as the learner: when the learner drives every
+// block the robot goes exactly where gtl alone takes it, and every frame's label is what the expert
+// says in the state the robot is in (a fresh expert replayed over the recorded poses).
+TEST(Relabel, GtlDrivingIsGtlAndEveryLabelIsTheExperts) {
+  RegisterNavAgents();
+  const Area area = LoadArea(testing::DemoYaml());
+  const auto scene = CompiledScene::Compile(area);
+  const std::vector<NavTask> tasks = AuthorsTasks(area, testing::DemoTasks());
+  RunnerOptions ro;
+  ro.keep_trace = true;
+  EpisodeRunner runner(scene, area, ro);
+  RelabelOptions all;
+  all.learner_share = 1.0;
+  int compared = 0, turned_back = 0;
+  for (int t : {0, 5, 11}) {
+    auto gtl = MakeAgent("gtl");
+    RelabelAgent relabel(std::make_unique<ExpertAgent>(), MakeAgent("gtl"), all);
+    const EpisodeRecord a = runner.Run(tasks[t], *gtl, 3), b = runner.Run(tasks[t], relabel, 3);
+    ASSERT_EQ(a.trace.size(), b.trace.size()) << "task " << t;
+    EXPECT_EQ(a.outcome, b.outcome) << "task " << t;
+    ExpertAgent replay;
+    NodeAnnotator annotator(area);
+    const ResolvedTask rt = ResolveTask(area, tasks[t]);
+    EpisodeContext ctx;
+    ctx.area = &area;
+    ctx.plan = &rt.plan;
+    ctx.start_pose = tasks[t].start;
+    ctx.start_node = rt.start_node;
+    ctx.annotator = &annotator;
+    replay.Reset(ctx);
+    for (size_t i = 0; i < a.trace.size(); ++i) {
+      ASSERT_EQ(a.trace[i].pose.x, b.trace[i].pose.x) << "task " << t << " step " << i;
+      ASSERT_EQ(a.trace[i].v, b.trace[i].v) << "task " << t << " step " << i;
+      ASSERT_EQ(a.trace[i].w, b.trace[i].w) << "task " << t << " step " << i;
+      EXPECT_EQ(a.trace[i].agent_behavior, b.trace[i].agent_behavior);
+      Observation o;
+      o.pose = b.trace[i].pose;
+      const Action e = replay.Act(o);
+      ASSERT_EQ(e.v, b.trace[i].label_v) << "task " << t << " step " << i;
+      ASSERT_EQ(e.w, b.trace[i].label_w) << "task " << t << " step " << i;
+      ++compared;
+      turned_back += e.v == 0.0 && std::abs(e.w - b.trace[i].w) > 0.5;
+    }
+    EXPECT_EQ(std::count(relabel.driven().begin(), relabel.driven().end(), false), 0);
+  }
+  std::printf("relabelled %d gtl-driven frames, %d of them labelled with a turn in place against gtl's command\n",
+              compared, turned_back);
+  EXPECT_GT(compared, 100);
 }
 
 // The committed GLN localises: over the demo suite, graphnav_pf's estimate is the annotator's

@@ -2,7 +2,7 @@
 // in server/dataset/dataset.h and scripts/README.md).
 //
 //   gnbench-dataset --maps DIR --areas area_1,area_5b,area_6 --trajectories N --seed S --out DIR
-//                   [--workers K] [--width 80 --height 60]
+//                   [--workers K] [--width 80 --height 60] [--learner gtl --learner-share 0.5]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +14,8 @@
 
 #include "server/area/bundle.h"
 #include "server/dataset/dataset.h"
+#include "server/eval/suite.h"
+#include "server/nav/agents.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
@@ -32,9 +34,19 @@ int main(int argc, char** argv) {
   app.add_option("--width", options.camera.width, "depth image width")->check(CLI::Range(1, 4096));
   app.add_option("--height", options.camera.height, "depth image height")->check(CLI::Range(1, 4096));
   app.add_option("--out", out, "output folder")->required();
+  app.add_option("--learner", options.learner,
+                 "relabelling (DAgger): this agent (e.g. gtl, with the weights of $GNBENCH_MODELS or models/compact) "
+                 "drives a share of each episode, the expert labels every frame");
+  app.add_option("--learner-share", options.relabel.learner_share, "share of 2 s blocks the learner drives")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   try {
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
+    RegisterNavAgents();
+    if (!options.learner.empty()) {
+      options.learner_models = DefaultModelsDir();
+      MakeAgent(options.learner);  // an unknown name or unreadable weights fail here, before any work
+    }
     std::vector<Area> loaded;
     std::vector<std::string> names;
     std::stringstream ss(areas_text);

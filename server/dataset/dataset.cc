@@ -26,7 +26,7 @@ struct TrajectoryStats {
   std::string area;
   long frames = 0;
   long per_behavior[5] = {0, 0, 0, 0, 0};
-  long unlabelled = 0, agreeing = 0, compared = 0;
+  long unlabelled = 0, agreeing = 0, compared = 0, learner = 0;
 };
 
 TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const CompiledScene>& scene,
@@ -37,12 +37,22 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   filter.min_plan_nodes = options.min_plan_nodes;
   // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
   EpisodeRecord rec;
+  std::vector<bool> driven_by_learner;
   for (unsigned attempt = 0; attempt < 20 && rec.trace.empty(); ++attempt) {
     const unsigned s = seed + attempt * 7919u;
     NavTask task = RandomTasks(area, 1, s, filter).front();
     task.id = index;
-    NoisyAgent agent(MakeAgent("expert"));
-    rec = runner.Run(task, agent, s);
+    std::unique_ptr<Agent> agent;
+    if (options.learner.empty()) {
+      agent = std::make_unique<NoisyAgent>(MakeAgent("expert"));
+    } else {
+      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(), MakeAgent(options.learner),
+                                             options.relabel);
+    }
+    rec = runner.Run(task, *agent, s);
+    if (const auto* r = dynamic_cast<const RelabelAgent*>(agent.get()); r && !rec.trace.empty()) {
+      driven_by_learner = r->driven();
+    }
   }
   const size_t T = rec.trace.size();
   std::vector<Pose2> poses;
@@ -60,7 +70,7 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   std::vector<double> pose(T * 3);
   std::vector<float> cmd(T * 2), label(T * 2);
   std::vector<int32_t> node(T), edge(T), room(T);
-  std::vector<int8_t> plan_behavior(T), behavior(T);
+  std::vector<int8_t> plan_behavior(T), behavior(T), driver(T, 0);
   DepthImage img;
   TrajectoryStats st;
   st.area = area.name;
@@ -83,6 +93,10 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
     room[i] = r ? r->id : 0;
     plan_behavior[i] = static_cast<int8_t>(s.true_behavior);
     behavior[i] = static_cast<int8_t>(behaviors[i]);
+    if (i < driven_by_learner.size() && driven_by_learner[i]) {
+      driver[i] = 1;
+      st.learner++;
+    }
     if (behaviors[i] >= 0) {
       st.per_behavior[behaviors[i]]++;
     } else {
@@ -104,6 +118,7 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   npz.Add("room", room, {T});
   npz.Add("plan_behavior", plan_behavior, {T});
   npz.Add("behavior", behavior, {T});
+  npz.Add("driver", driver, {T});
   npz.Write(path.string());
   return st;
 }
@@ -119,6 +134,7 @@ std::string DatasetSummary::ToText() const {
   for (int b = 0; b < 5; ++b) o << " " << names[b] << " " << frames_per_behavior[b];
   o << ", none " << frames_unlabelled << "\n";
   o << "heuristic behaviour equals the plan's on " << frames_agreeing << " of " << frames_compared << " frames\n";
+  if (frames_learner > 0) o << "the learner drove " << frames_learner << " of " << frames << " frames\n";
   for (size_t i = 0; i < frames_per_area.size(); ++i) {
     o << "  " << frames_per_area[i].first << ": " << trajectories_per_area[i].second << " trajectories, "
       << frames_per_area[i].second << " frames\n";
@@ -183,6 +199,7 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
     s.frames += t.frames;
     for (int b = 0; b < 5; ++b) s.frames_per_behavior[b] += t.per_behavior[b];
     s.frames_unlabelled += t.unlabelled;
+    s.frames_learner += t.learner;
     s.frames_agreeing += t.agreeing;
     s.frames_compared += t.compared;
     per_area[t.area].first++;
@@ -201,6 +218,13 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
   m["camera"] = {{"width", options.camera.width}, {"height", options.camera.height},
                  {"hfov_deg", options.camera.hfov_deg}, {"clip_m", options.camera.clip}};
   m["rate_hz"] = 5;
+  if (options.learner.empty()) {
+    m["collection"] = {{"driver", "expert with velocity noise"}};
+  } else {
+    m["collection"] = {{"driver", "relabelling"}, {"learner", options.learner}, {"learner_models", options.learner_models},
+                       {"learner_share", options.relabel.learner_share}, {"block_steps", options.relabel.block_steps},
+                       {"learner_frames", s.frames_learner}};
+  }
   m["behaviors"] = {"cf", "fd", "tl", "tr", "s"};
   m["areas"] = nlohmann::ordered_json::object();
   for (const Area* a : areas) {

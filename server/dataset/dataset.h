@@ -4,6 +4,8 @@
 // noise-free command (the label), the node and edge of the dataset annotator (neighbour rule),
 // the room, and the behaviour both from the plan and from the paper's annotation heuristics.
 //
+// With a learner (relabelling), `cmd` is whoever drove that frame and `driver` says who.
+//
 // On disk (docs in scripts/README.md): DIR/manifest.json and DIR/traj_NNNNN.npz, one per
 // trajectory, each a numpy .npz (deflate) holding
 //   depth          uint16 [T, H, W]  millimetres, z-depth clipped at 3.5 m
@@ -14,12 +16,14 @@
 //   room           int32 [T]         semantic room id (0: none)
 //   plan_behavior  int8 [T]          behaviour of the plan edge the robot is on (-1: none)
 //   behavior       int8 [T]          the annotation heuristics' behaviour (-1: none)
+//   driver         int8 [T]          0: the expert with noise drove the frame, 1: the learner
 // Behaviours: 0 cf, 1 fd, 2 tl, 3 tr, 4 s.
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/eval/relabel.h"
 #include "server/sim/camera.h"
 
 namespace gnbench {
@@ -30,6 +34,12 @@ struct DatasetOptions {
   int workers = 1;
   CameraSpec camera;  // default 80 x 60 (the compact profile's input)
   int min_plan_nodes = 3;
+  // Empty: the expert drives with the paper's velocity noise. Else an agent name for MakeAgent
+  // (e.g. "gtl"): relabelling (DAgger, server/eval/relabel.h), the learner drives a share of
+  // each episode and the expert labels every frame. `learner_models` is recorded in the manifest.
+  std::string learner;
+  std::string learner_models;
+  RelabelOptions relabel;
   DatasetOptions() {
     camera.width = 80;
     camera.height = 60;
@@ -41,6 +51,7 @@ struct DatasetSummary {
   long frames = 0;
   long frames_per_behavior[5] = {0, 0, 0, 0, 0};
   long frames_unlabelled = 0;      // no behaviour from the heuristics
+  long frames_learner = 0;         // relabelling: frames whose command was the learner's
   long frames_agreeing = 0;        // heuristic behaviour equals the plan's (where both exist)
   long frames_compared = 0;
   std::vector<std::pair<std::string, long>> frames_per_area;
