@@ -162,16 +162,34 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   RunnerOptions ro;
   ro.keep_trace = true;
   EpisodeRunner runner(CompiledScene::Compile(area), area, ro);
-  int steps = 0, right = 0;
+  int steps = 0, right = 0, edge_steps = 0, edge_right = 0;
+  std::vector<EpisodeRecord> records;
   for (const NavTask& t : tasks) {
     const EpisodeRecord rec = runner.Run(t, agent, static_cast<unsigned>(t.id));
+    records.push_back(rec);
     ASSERT_EQ(agent.trace().size(), rec.trace.size()) << "task " << t.id;
     for (const LocalizationStep& ls : agent.trace()) {
-      const StepRecord& sr = rec.trace[static_cast<size_t>(ls.step)];
+      const size_t i = static_cast<size_t>(ls.step);
+      const StepRecord& sr = rec.trace[i];
       if (sr.node < 0) continue;
       ++steps;
       right += ls.estimate == sr.node;
+      EXPECT_EQ(sr.agent_node, ls.estimate);
       if (ls.edges.empty()) continue;
+      // The GLN's most probable edge against the annotated one: this node to the next different
+      // node the annotator gave.
+      const size_t best = static_cast<size_t>(std::max_element(ls.probability.begin(), ls.probability.end()) -
+                                              ls.probability.begin());
+      EXPECT_EQ(sr.agent_edge, ls.edges[best]);
+      size_t k = i + 1;
+      while (k < rec.trace.size() && (rec.trace[k].node < 0 || rec.trace[k].node == sr.node)) ++k;
+      if (k < rec.trace.size()) {
+        const int truth = area.topo.FindEdge(sr.node, rec.trace[k].node);
+        if (truth >= 0) {
+          ++edge_steps;
+          edge_right += ls.edges[best] == truth;
+        }
+      }
       double sum = 0;
       for (float p : ls.probability) {
         EXPECT_GE(p, 0.0f);
@@ -181,8 +199,20 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
       EXPECT_EQ(ls.probability.size(), ls.edges.size());
     }
   }
-  std::printf("graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%)\n", right, steps, 100.0 * right / steps);
+  std::printf("graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%), GLN edge = annotated edge on %d of %d\n",
+              right, steps, 100.0 * right / steps, edge_right, edge_steps);
   EXPECT_GE(static_cast<double>(right) / steps, kDemoLocalisationFloor);
+  // The report's localisation accuracy is the same count.
+  const RunSummary s = Summarize(area, tasks, records);
+  ASSERT_TRUE(s.has_localization);
+  EXPECT_EQ(s.localization_node.successes, right);
+  EXPECT_EQ(s.localization_node.attempts, steps);
+  EXPECT_EQ(s.localization_edge.successes, edge_right);
+  EXPECT_EQ(s.localization_edge.attempts, edge_steps);
+  const nlohmann::json j = nlohmann::json::parse(JsonReport(s, tasks, records, 0, "authors"));
+  EXPECT_EQ(j["localization"]["edge"]["attempts"], edge_steps);
+  // gtl is told its node: it reports no estimate, and the report says so.
+  EXPECT_TRUE(nlohmann::json::parse(RunDemo("gtl").json)["localization"].is_null());
 }
 
 // A GLN of another profile (paper, 320x240x20) beside the compact behaviour networks, or a

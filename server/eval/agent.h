@@ -44,6 +44,11 @@ struct Action {
   double v = 0.0;
   double w = 0.0;
   int behavior = -1;  // the behaviour the agent selected (a Behavior), -1 when it has none
+  // Agents that localise themselves: the node they believe they are at and the edge they believe
+  // they are on (map indices), -1 when they have no estimate. Scored against the annotator
+  // (localisation accuracy, Table II in the episodes).
+  int node_estimate = -1;
+  int edge_estimate = -1;
   // Data collection: the noise-free command this action was derived from (see NoisyAgent).
   bool has_label = false;
   double label_v = 0.0, label_w = 0.0;

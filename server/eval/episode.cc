@@ -175,7 +175,8 @@ EpisodeRecord EpisodeRunner::Run(const NavTask& task, Agent& agent, unsigned see
     }
     if (options_.keep_trace) {
       rec.trace.push_back({step, pose, a.v, a.w, node, last_valid, a.behavior, true_behavior(last_valid),
-                           a.has_label ? a.label_v : a.v, a.has_label ? a.label_w : a.w});
+                           a.has_label ? a.label_v : a.v, a.has_label ? a.label_w : a.w, a.node_estimate,
+                           a.edge_estimate});
     }
     t_phase = Clock::now();
     const StepResult r = sim_.Step(a.v, a.w);

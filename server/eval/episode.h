@@ -29,6 +29,7 @@ struct StepRecord {
   int agent_behavior = -1;
   int true_behavior = -1;  // the behaviour the ground-truth node implies on the plan
   double label_v = 0, label_w = 0;  // the noise-free command, when the agent gave one
+  int agent_node = -1, agent_edge = -1;  // the agent's localisation estimate (-1: none)
 };
 
 struct EdgeOutcome {

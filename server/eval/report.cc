@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "server/eval/annotator.h"
+
 namespace gnbench {
 namespace {
 
@@ -101,6 +103,24 @@ RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks, const 
         j.successes += eo.succeeded;
       }
     }
+    if (std::any_of(e.trace.begin(), e.trace.end(),
+                    [](const StepRecord& st) { return st.agent_node >= 0 || st.agent_edge >= 0; })) {
+      s.has_localization = true;
+      std::vector<int> nodes;
+      for (const StepRecord& st : e.trace) nodes.push_back(st.node);
+      const std::vector<int> truth = EdgesOfNodeSequence(t, nodes);
+      for (size_t i = 0; i < e.trace.size(); ++i) {
+        const StepRecord& st = e.trace[i];
+        if (st.agent_edge >= 0 && truth[i] >= 0) {
+          s.localization_edge.attempts++;
+          s.localization_edge.successes += st.agent_edge == truth[i];
+        }
+        if (st.agent_node >= 0 && st.node >= 0) {
+          s.localization_node.attempts++;
+          s.localization_node.successes += st.agent_node == st.node;
+        }
+      }
+    }
     for (const StepRecord& st : e.trace) {
       if (st.agent_behavior < 0 || st.true_behavior < 0) continue;
       s.has_prediction = true;
@@ -142,6 +162,10 @@ std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& task
       o << " " << RateCell(s.prediction[static_cast<int>(b)]) << " |";
     }
     o << "\n\n";
+  }
+  if (s.has_localization) {
+    o << "Localisation accuracy (steps): edge " << RateCell(s.localization_edge) << ", node "
+      << RateCell(s.localization_node) << ".\n\n";
   }
   o << "Failures:";
   if (s.failures.empty()) o << " none";
@@ -212,6 +236,11 @@ std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
     }
   } else {
     j["behavior_prediction"] = nullptr;
+  }
+  if (s.has_localization) {
+    j["localization"] = {{"edge", RateJson(s.localization_edge)}, {"node", RateJson(s.localization_node)}};
+  } else {
+    j["localization"] = nullptr;
   }
   j["failures"] = nlohmann::ordered_json::object();
   for (const auto& [k, v] : s.failures) j["failures"][k] = v;

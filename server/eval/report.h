@@ -40,6 +40,12 @@ struct RunSummary {
   DifficultyStats per_difficulty[3];
   Rate prediction[kNumBehaviors];  // behaviour prediction, by true behaviour
   bool has_prediction = false;
+  // Localisation accuracy over the episodes' steps, for agents that report an estimate: the edge
+  // (the annotated edge of a step: its annotator node to the next different node the robot was
+  // given, the paper's definition) and the node (the annotator's node), each counted over the steps
+  // where both the truth and the estimate exist.
+  Rate localization_edge, localization_node;
+  bool has_localization = false;
   std::vector<std::pair<std::string, int>> failures;  // outcome name -> count, sorted
   Rate turns_into_rooms, turns_out_of_rooms;
   std::vector<std::pair<std::string, Rate>> junctions;  // per junction node, sorted by name

@@ -60,10 +60,14 @@ Action GraphNavAgent::Act(const Observation& o) {
   rec.step = o.step;
   rec.centre = centre_;
   int estimate = centre_;
+  int edge_estimate = -1;
   if (!crop.edges.empty()) {
     const Eigen::VectorXf logits = gln_->Logits(executor_.Stack(gln_->config().stack), ToLocalizerGraph(*topo_, crop));
     const Eigen::VectorXf p = (logits.array() - logits.maxCoeff()).exp().matrix();
     const Eigen::VectorXf prob = p / p.sum();
+    Eigen::Index best = 0;
+    prob.maxCoeff(&best);  // the first of equal maxima: the smaller edge index
+    edge_estimate = crop.edges[static_cast<size_t>(best)];
     if (filter_) {
       std::vector<double> edge_p(topo_->edges.size(), 0.0);
       for (size_t k = 0; k < crop.edges.size(); ++k) edge_p[crop.edges[k]] = prob[static_cast<Eigen::Index>(k)];
@@ -71,9 +75,7 @@ Action GraphNavAgent::Act(const Observation& o) {
       filter_->Update(ParticleFilter::NodeLikelihood(*topo_, edge_p));
       estimate = filter_->Estimate();
     } else {
-      Eigen::Index best = 0;
-      prob.maxCoeff(&best);  // the first of equal maxima: the smaller edge index
-      estimate = topo_->edges[crop.edges[static_cast<size_t>(best)]].source;
+      estimate = topo_->edges[edge_estimate].source;
     }
     if (record_) {
       rec.edges = crop.edges;
@@ -86,6 +88,8 @@ Action GraphNavAgent::Act(const Observation& o) {
   behavior_ = b;
   Action a;
   a.behavior = b;
+  a.node_estimate = estimate;
+  a.edge_estimate = edge_estimate;
   const auto c = executor_.Run(b);
   a.v = c.v;
   a.w = c.w;

@@ -42,6 +42,8 @@ proto::EpisodeResult EncodeEpisode(const EpisodeRecord& r, int index) {
     ps->set_true_behavior(s.true_behavior);
     ps->set_label_v(s.label_v);
     ps->set_label_w(s.label_w);
+    if (s.agent_node >= 0) ps->set_agent_node(s.agent_node);
+    if (s.agent_edge >= 0) ps->set_agent_edge(s.agent_edge);
   }
   p.set_wall_time(r.wall_time);
   return p;
@@ -85,6 +87,8 @@ EpisodeRecord DecodeEpisode(const proto::EpisodeResult& p) {
     s.true_behavior = ps.true_behavior();
     s.label_v = ps.label_v();
     s.label_w = ps.label_w();
+    s.agent_node = ps.has_agent_node() ? ps.agent_node() : -1;
+    s.agent_edge = ps.has_agent_edge() ? ps.agent_edge() : -1;
     r.trace.push_back(s);
   }
   r.wall_time = p.wall_time();
