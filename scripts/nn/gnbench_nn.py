@@ -391,6 +391,29 @@ def add_training_args(ap):
     ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
 
 
+def parse_epochs(spec, names):
+    """--epochs: N for every network of `names`, or NAME=N,... (what makes a run reproducible)."""
+    if "=" in spec:
+        return {k: int(v) for k, v in (kv.split("=") for kv in spec.split(","))}
+    return {n: int(spec) for n in names}
+
+
+class BestCheckpoint:
+    """The weights of the epoch with the lowest validation loss so far (a NaN loss, when there is no
+    validation data, always replaces them: the last epoch is kept)."""
+
+    def __init__(self):
+        self.loss, self.epoch, self.state = float("inf"), 0, None
+
+    def offer(self, model, loss, epoch):
+        if not (loss >= self.loss):
+            self.loss, self.epoch = loss, epoch
+            self.state = {k: t.clone() for k, t in model.state_dict().items()}
+
+    def restore(self, model):
+        model.load_state_dict(self.state)
+
+
 def load_datasets(folders):
     """Several dataset folders: (their manifests, all their trajectories)."""
     manifests, trajs = [], []

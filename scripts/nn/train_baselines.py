@@ -145,10 +145,7 @@ def main():
     manifests, train_trajs = G.load_datasets(args.train)
     val_manifest, val_trajs = G.load_dataset(args.val)
     xt, xv = frames(train_trajs, cfg), frames(val_trajs, cfg)
-    if "=" in args.epochs:
-        epochs_of = {k: int(v) for k, v in (kv.split("=") for kv in args.epochs.split(","))}
-    else:
-        epochs_of = {n: int(args.epochs) for n in ("phasenet", "behavrnn")}
+    epochs_of = G.parse_epochs(args.epochs, ("phasenet", "behavrnn"))
     manifest_path = os.path.join(args.out, "manifest.json")
     for name in args.networks.split(","):
         seed = args.seed + (11 if name == "phasenet" else 12)
@@ -179,7 +176,7 @@ def main():
         else:
             raise SystemExit(f"train_baselines: unknown network '{name}' (phasenet, behavrnn)")
         opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-        rows, best, best_state, best_epoch, steps = [], float("inf"), None, 0, 0
+        rows, best, steps = [], G.BestCheckpoint(), 0
         t0 = time.time()
         print(f"{name}: {len(tr_items)} training sequences, {len(va_items)} validation", flush=True)
         for epoch in range(1, epochs_of.get(name, 1) + 1):
@@ -210,18 +207,16 @@ def main():
                 row["val_acc"] = val_of.accuracy
             rows.append(row)
             print(f"{name} epoch {epoch}: " + " ".join(f"{k} {v:.4f}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()), flush=True)
-            if not (v >= best):
-                best, best_epoch = v, epoch
-                best_state = {k: t.clone() for k, t in model.state_dict().items()}
+            best.offer(model, v, epoch)
             if args.max_steps and steps >= args.max_steps:
                 break
-        model.load_state_dict(best_state)
-        meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": best, "train_items": len(tr_items),
+        best.restore(model)
+        meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": best.loss, "train_items": len(tr_items),
                 "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         if name == "phasenet":
             meta["switch_at"], meta["switch_error_frames"] = choose_threshold(model, xv, va_items, cfg)
         else:
-            meta["val_accuracy"] = rows[best_epoch - 1]["val_acc"]
+            meta["val_accuracy"] = rows[best.epoch - 1]["val_acc"]
         model.eval()
         G.write_weights(os.path.join(args.out, f"{name}.gnw"), name, model.kind, args.profile, G.state_tensors(model), meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 777)

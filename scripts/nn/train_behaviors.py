@@ -152,10 +152,7 @@ def main():
     if os.path.exists(manifest_path):
         with open(manifest_path) as f:
             summary["networks"] = json.load(f).get("networks", {})
-    if "=" in args.epochs:
-        epochs_of = {k: int(v) for k, v in (kv.split("=") for kv in args.epochs.split(","))}
-    else:
-        epochs_of = {n: int(args.epochs) for n in G.BEHAVIORS}
+    epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
     summary["training"]["epochs"] = epochs_of
     for name in args.behaviors.split(","):
         b = G.BEHAVIORS.index(name)
@@ -174,7 +171,7 @@ def main():
         va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
         model = G.make_network(name, args.profile)
         opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-        rows, best, best_state, steps = [], float("inf"), None, 0
+        rows, best, steps = [], G.BestCheckpoint(), 0
         t0 = time.time()
         print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
         for epoch in range(1, epochs_of.get(name, 1) + 1):
@@ -196,12 +193,11 @@ def main():
             v = evaluate(model, val, va_items, rec) if va_items else float("nan")
             rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
             print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
-            if not (v >= best):  # the first epoch, an improvement, or no validation data
-                best, best_state, best_epoch = v, {k: t.clone() for k, t in model.state_dict().items()}, epoch
+            best.offer(model, v, epoch)
             if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
                 break
-        model.load_state_dict(best_state)
-        meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": None if best != best else best,
+        best.restore(model)
+        meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
                 "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)

@@ -173,7 +173,7 @@ def main():
     va_centres = pick(val, va_items)
     model = G.GraphLocalizer(args.profile)
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-    rows, best, best_state, best_epoch, steps = [], float("inf"), None, 0, 0
+    rows, best, steps = [], G.BestCheckpoint(), 0
     t0 = time.time()
     print(f"gln: {len(train.items)} training frames, {len(va_items)} validation; areas {', '.join(areas)}", flush=True)
     for epoch in range(1, args.epochs + 1):
@@ -196,22 +196,20 @@ def main():
                      "seconds": round(time.time() - t0, 1)})
         print(f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
               f"({rows[-1]['seconds']} s)", flush=True)
-        if not (v >= best):
-            best, best_epoch = v, epoch
-            best_state = {k: t.clone() for k, t in model.state_dict().items()}
+        best.offer(model, v, epoch)
         if args.max_steps and steps >= args.max_steps:
             break
-    model.load_state_dict(best_state)
+    best.restore(model)
     table = {}
     if not args.no_table:
         tr_items = [train.items[k] for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[:args.val_samples]]
         tr_centres = pick(train, tr_items)
         _, tr_acc = evaluate(model, train, tr_items, tr_centres)
         table = {"sampled_centre": {"train": {"frames": len(tr_items), "accuracy": tr_acc},
-                                    "val": {"frames": len(va_items), "accuracy": rows[best_epoch - 1]["val_acc"]}},
+                                    "val": {"frames": len(va_items), "accuracy": rows[best.epoch - 1]["val_acc"]}},
                  "sequential": {"train": sequential_accuracy(model, train), "val": sequential_accuracy(model, val)}}
         print("gln Table II:", json.dumps(table), flush=True)
-    meta = {"epochs": len(rows), "best_epoch": best_epoch, "val_loss": best, "train_items": len(train.items),
+    meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": best.loss, "train_items": len(train.items),
             "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
     model.eval()
     G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
