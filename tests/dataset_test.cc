@@ -16,6 +16,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Runs a numpy script over a dataset folder (Debian's python3-numpy) and parses what it prints.
+nlohmann::json RunPython(const testing::TempDir& tmp, const std::string& script, const fs::path& folder) {
+  const fs::path py = tmp.path() / "read.py";
+  std::ofstream(py) << script;
+  const auto r = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + folder.string(), false);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return r.exit_code == 0 ? nlohmann::json::parse(r.output) : nlohmann::json();
+}
+
 TEST(Npy, HeaderIsNumpyVersionOneAlignedTo64) {
   const std::vector<float> v = {1, 2, 3, 4, 5, 6};
   const std::string b = NpyBytes("<f4", v.data(), 24, {2, 3});
@@ -71,11 +80,8 @@ for t in m['trajectories']:
         out['nodes_labelled'] = int((z['node'] >= 0).sum()); out['T0'] = T
 print(json.dumps(out))
 )PY";
-  const fs::path py = tmp.path() / "read.py";
-  std::ofstream(py) << script;
-  const auto r = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + (tmp.path() / "a").string(), false);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json j = nlohmann::json::parse(r.output);
+  const nlohmann::json j = RunPython(tmp, script, tmp.path() / "a");
+  ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["files"], 6);
   EXPECT_EQ(j["frames"].get<long>(), s.frames);
   // The heuristics label turns within 2 m of a room transition and find-door until the first
@@ -120,11 +126,8 @@ m = json.load(open(d + '/manifest.json'))
 n = sum(int(np.load(d + '/' + t['file'])['driver'].sum()) for t in m['trajectories'])
 print(json.dumps({'learner': n, 'frames': m['frames'], 'manifest': m['collection']['learner_frames']}))
 )PY";
-  const fs::path py = tmp.path() / "read.py";
-  std::ofstream(py) << script;
-  const auto p = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + (tmp.path() / "d").string(), false);
-  ASSERT_EQ(p.exit_code, 0) << p.output;
-  const nlohmann::json j = nlohmann::json::parse(p.output);
+  const nlohmann::json j = RunPython(tmp, script, tmp.path() / "d");
+  ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["learner"], j["manifest"]);
   const double share = j["learner"].get<double>() / j["frames"].get<double>();
   std::printf("the learner drove %.1f%% of %d frames\n", 100 * share, j["frames"].get<int>());
@@ -134,6 +137,54 @@ print(json.dumps({'learner': n, 'frames': m['frames'], 'manifest': m['collection
                                        (tmp.path() / "never").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("nobody"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "never"));
+}
+
+// --starts room: trajectories begin anywhere clear in their start room (as the authors' tasks), not
+// on the room node, finding the door first; the manifest says so; a bad value is refused.
+TEST(Dataset, RoomStartsBeginInsideTheStartRoom) {
+  testing::TempDir tmp;
+  const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
+  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 6 --seed 2 --workers 2 --starts room --out " +
+                                     (tmp.path() / "d").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json m = nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
+  EXPECT_EQ(m["collection"]["starts"], "room");
+  const std::string script = R"PY(
+import json, sys, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/manifest.json'))
+out = []
+for t in m['trajectories']:
+    z = np.load(d + '/' + t['file'])
+    out.append({'pose': [float(x) for x in z['pose'][0]], 'behavior': int(z['plan_behavior'][0]), 'node': int(z['node'][0])})
+print(json.dumps(out))
+)PY";
+  const nlohmann::json first = RunPython(tmp, script, tmp.path() / "d");
+  ASSERT_FALSE(first.is_null());
+  ASSERT_EQ(first.size(), 6u);
+  const Area area = LoadArea(testing::DemoYaml());
+  int off_node = 0, find_door = 0;
+  for (const auto& f : first) {
+    const Eigen::Vector2d at(f["pose"][0].get<double>(), f["pose"][1].get<double>());
+    const Room* room = area.RoomAt(at);
+    ASSERT_NE(room, nullptr) << at.transpose();
+    EXPECT_GE(area.ClearanceAt(at), 0.30 - 1e-6) << at.transpose();
+    // Annotated as the room's node (finding the door first) or, near the door, as its door node.
+    const int node = f["node"].get<int>();
+    ASSERT_GE(node, 0) << at.transpose();
+    EXPECT_EQ(area.topo.nodes[node].room, room->name) << at.transpose();
+    find_door += f["behavior"] == static_cast<int>(Behavior::kFindDoor);
+    off_node += (at - area.topo.nodes[room->node].world).norm() > 0.2;
+  }
+  EXPECT_GE(off_node, 5) << "room starts should rarely fall on the room node";
+  EXPECT_GE(find_door, 3);
+  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " + (tmp.path() / "n").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadFile(tmp.path() / "n" / "manifest.json"))["collection"]["starts"], "node");
+  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --starts door --out " + (tmp.path() / "never").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("--starts: 'node' or 'room', got 'door'"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
 }
 

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -58,6 +59,54 @@ TEST(EvalCli, RandomTasksReplayFromTheirFile) {
   EXPECT_EQ(Slurp(a / "tasks.json"), Slurp(b / "tasks.json"));
 }
 
+// --traces: a row per step of every episode, the first at the task's start pose; --random-starts
+// room moves the starts off the room nodes (and the episodes with them).
+TEST(EvalCli, TracesHoldEveryStepAndRoomStartsMoveTheStart) {
+  testing::TempDir tmp;
+  const fs::path node = tmp.path() / "node", room = tmp.path() / "room";
+  auto r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --no-pictures --traces --out " + node.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --random-starts room --no-pictures --traces --out " +
+                          room.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(Slurp(node / "tasks.json"), Slurp(room / "tasks.json"));
+  const auto tasks = nlohmann::json::parse(Slurp(room / "tasks.json"))["tasks"];
+  std::map<int, int> steps;  // task -> steps in episodes.csv
+  {
+    std::istringstream csv(Slurp(room / "episodes.csv"));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      ASSERT_EQ(f.size(), 14u) << line;
+      steps[std::stoi(f[0])] = std::stoi(f[10]);
+    }
+  }
+  ASSERT_EQ(steps.size(), 6u);
+  std::istringstream tr(Slurp(room / "traces.csv"));
+  std::string line;
+  std::getline(tr, line);
+  EXPECT_EQ(line, "task_id,step,x,y,yaw,v,w,node,plan_index,agent_behavior,true_behavior");
+  std::map<int, int> rows;
+  while (std::getline(tr, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 11u) << line;
+    const int task = std::stoi(f[0]), step = std::stoi(f[1]);
+    EXPECT_EQ(step, rows[task]) << "steps in order, none missing";
+    if (step == 0) {
+      EXPECT_NEAR(std::stod(f[2]), tasks[task]["start"]["x"].get<double>(), 1e-4) << line;
+      EXPECT_NEAR(std::stod(f[3]), tasks[task]["start"]["y"].get<double>(), 1e-4) << line;
+      EXPECT_EQ(f[9], "-") << "the expert runs no behaviour network";
+    }
+    rows[task]++;
+  }
+  EXPECT_EQ(rows, steps);
+}
+
 TEST(EvalCli, BadInputIsOneClearLine) {
   testing::TempDir tmp;
   const std::string out = " --out " + (tmp.path() / "x").string();
@@ -73,6 +122,7 @@ TEST(EvalCli, BadInputIsOneClearLine) {
       {"--area demo --max-steps 0", "max-steps"},
       {"--area demo --workers 0", "workers"},
       {"--area demo --protocol other", "protocol"},
+      {"--area demo --tasks random:3 --random-starts door", "--random-starts: 'node' or 'room', got 'door'"},
   };
   for (const Case& c : cases) {
     const auto r = testing::RunCommand(Tool() + " " + c.args + out);

@@ -36,6 +36,12 @@ assert 0.5 <= n["phasenet"]["switch_at"] <= 0.95, n["phasenet"]
 PY
 "$bin/bench_nn" --parity --dir "$tmp/models" | tee "$tmp/parity.txt"
 [[ $(grep -c "relative error" "$tmp/parity.txt") -ge 7 ]] || { echo "expected at least 7 networks in the parity check"; exit 1; }
+# The LSTM behaviours on whole runs (--sequences runs): trains, exports, and the C++ loader matches.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/runs" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --sequences runs >/dev/null
+grep -q '"sequences": "runs"' "$tmp/runs/manifest.json" || { echo "manifest lacks sequences: runs"; exit 1; }
+"$bin/bench_nn" --parity --dir "$tmp/runs" | tee "$tmp/parity_runs.txt"
+[[ $(grep -c "relative error" "$tmp/parity_runs.txt") -ge 1 ]] || { echo "no parity check of the whole-run tl"; exit 1; }
 # Seeded: a second run gives the same weights.
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/again" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl >/dev/null

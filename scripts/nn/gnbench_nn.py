@@ -84,9 +84,19 @@ class BehaviorLSTM(nn.Module):
         self.lstm = nn.LSTM(cfg["feature"], cfg["hidden"], num_layers=2, batch_first=True)
         self.fc = nn.Linear(cfg["hidden"], 2)
 
-    def forward(self, x, state=None):
+    def forward(self, x, state=None, mask=None):
+        """mask [N, T] (optional): only the frames where it is set go through the encoder (padding
+        neither costs a pass nor enters the batch-norm statistics); the others get zero features."""
         n, t = x.shape[:2]
-        f = self.encoder(x.reshape(n * t, *x.shape[2:])).reshape(n, t, -1)
+        flat = x.reshape(n * t, *x.shape[2:])
+        if mask is None:
+            f = self.encoder(flat).reshape(n, t, -1)
+        else:
+            keep = mask.reshape(-1) > 0
+            enc = self.encoder(flat[keep])
+            f = enc.new_zeros((n * t, enc.shape[1]))
+            f[keep] = enc
+            f = f.reshape(n, t, -1)
         y, state = self.lstm(f, state)
         return self.fc(y), state
 

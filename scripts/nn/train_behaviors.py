@@ -26,6 +26,7 @@ import gnbench_nn as G  # noqa: E402
 
 
 LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
+WHOLE_RUNS = False  # --sequences runs
 
 
 def frames_of(trajs, b):
@@ -34,7 +35,8 @@ def frames_of(trajs, b):
 
 def segments_of(trajs, b, seq_len, stride):
     """Windows (traj, start, length) inside contiguous runs of behaviour b, starting at the run's
-    start and every `stride` frames after it."""
+    start and every `stride` frames after it; seq_len 0: each whole run from its start (what the
+    agent runs: the LSTM state reset where the behaviour begins, kept to its end)."""
     out = []
     for i, tr in enumerate(trajs):
         lab = tr[LABELS] == b
@@ -47,8 +49,11 @@ def segments_of(trajs, b, seq_len, stride):
             e = t
             while e < n and lab[e]:
                 e += 1
-            for s in range(t, e, stride):
-                out.append((i, s, min(seq_len, e - s)))
+            if seq_len == 0:
+                out.append((i, t, e - t))
+            else:
+                for s in range(t, e, stride):
+                    out.append((i, s, min(seq_len, e - s)))
             t = e
     return out
 
@@ -84,7 +89,7 @@ class Data:
 def loss_of(model, data, batch, recurrent):
     if recurrent:
         x, y, m = data.seq_batch(batch)
-        out, _ = model(x)
+        out, _ = model(x, mask=m) if WHOLE_RUNS else model(x)
         err = ((out - y) ** 2).sum(-1) * m
         return err.sum() / (2 * m.sum())
     x, y = data.stack_batch(batch)
@@ -129,8 +134,12 @@ def main():
     ap.add_argument("--labels", default="plan", choices=["plan", "heuristic"],
                     help="which behaviour label picks a network's frames: the plan edge's (what GTL runs it on) "
                          "or the annotation heuristics'")
+    ap.add_argument("--sequences", default="windows", choices=["windows", "runs"],
+                    help="what the LSTM behaviours train on: 20-frame windows every 10 frames of a run, each from a "
+                         "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
     args = ap.parse_args()
-    global LABELS
+    global LABELS, WHOLE_RUNS
+    WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
@@ -146,7 +155,7 @@ def main():
                                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "threads": args.threads,
-                            "epoch_samples": args.epoch_samples},
+                            "epoch_samples": args.epoch_samples, "sequences": args.sequences},
                "networks": {}}
     manifest_path = os.path.join(args.out, "manifest.json")
     if os.path.exists(manifest_path):
@@ -160,8 +169,12 @@ def main():
         rng = np.random.default_rng(args.seed + b)
         torch.manual_seed(args.seed + b)
         if rec:
-            tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
-            va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
+            if WHOLE_RUNS:
+                tr_items = segments_of(train_trajs, b, 0, 0)
+                va_items = segments_of(val_trajs, b, 0, 0)
+            else:
+                tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
+                va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
         else:
             tr_items = frames_of(train_trajs, b)
             va_items = frames_of(val_trajs, b)
@@ -176,7 +189,10 @@ def main():
         print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
         for epoch in range(1, epochs_of.get(name, 1) + 1):
             order = rng.permutation(len(tr_items))
-            per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
+            if rec and WHOLE_RUNS:  # as many runs as make epoch_samples frames on average
+                per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n in tr_items))
+            else:
+                per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
             order = order[:max(args.batch, per_epoch)]
             tot, n = 0.0, 0
             for k in range(0, len(order), args.batch):

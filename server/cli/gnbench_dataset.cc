@@ -39,8 +39,13 @@ int main(int argc, char** argv) {
                  "drives a share of each episode, the expert labels every frame");
   app.add_option("--learner-share", options.relabel.learner_share, "share of 2 s blocks the learner drives")
       ->check(CLI::Range(0.0, 1.0));
+  std::string starts = "node";
+  app.add_option("--starts", starts,
+                 "where trajectories start: node (the start room's node) or room (a clear cell anywhere in the start "
+                 "room, as the authors' tasks)");
   CLI11_PARSE(app, argc, argv);
   try {
+    options.starts = StartPlacementFromName(starts, "--starts");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     RegisterNavAgents();
     if (!options.learner.empty()) {

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   std::string area_name = "demo", agent = "expert", tasks_spec = "authors", out_dir, difficulty;
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
-  bool no_pictures = false;
+  bool no_pictures = false, traces = false;
   std::string protocol = "authors";
   app.add_option("--maps", maps_dirs, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
@@ -63,7 +63,12 @@ int main(int argc, char** argv) {
   app.add_option("--protocol", protocol,
                  "authors (the paper's evaluation) or neighbour (adds the dataset annotator's neighbour rule)")
       ->check(CLI::IsMember({"authors", "neighbour"}));
+  std::string random_starts = "node";
+  app.add_option("--random-starts", random_starts,
+                 "with random:N, where starts lie: node (the start room's node) or room (anywhere clear in the room, as "
+                 "the authors' tasks)");
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
+  app.add_flag("--traces", traces, "also write traces.csv: every step's pose, command, node and behaviours");
   CLI11_PARSE(app, argc, argv);
   RegisterNavAgents();
   try {
@@ -84,6 +89,7 @@ int main(int argc, char** argv) {
       }
       if (n < 1 || n > 100000) throw std::invalid_argument("--tasks: random:N needs 1 <= N <= 100000");
       RandomTaskFilter filter;
+      filter.start = StartPlacementFromName(random_starts, "--random-starts");
       if (difficulty == "I") filter.difficulty = Difficulty::kI;
       if (difficulty == "II") filter.difficulty = Difficulty::kII;
       if (difficulty == "III") filter.difficulty = Difficulty::kIII;
@@ -126,6 +132,7 @@ int main(int argc, char** argv) {
     Write(fs::path(out_dir) / "episodes.csv", CsvReport(tasks, records));
     Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
     Write(fs::path(out_dir) / "timings.json", TimingsJson(records));
+    if (traces) Write(fs::path(out_dir) / "traces.csv", TraceCsv(area, records));
     if (!no_pictures) {
       const EpisodePainter painter(area);
       std::vector<RgbImage> pictures;

@@ -35,6 +35,7 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   const unsigned seed = options.seed * 1000003u + static_cast<unsigned>(index);
   RandomTaskFilter filter;
   filter.min_plan_nodes = options.min_plan_nodes;
+  filter.start = options.starts;
   // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
   EpisodeRecord rec;
   std::vector<bool> driven_by_learner;
@@ -225,6 +226,7 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
                        {"learner_share", options.relabel.learner_share}, {"block_steps", options.relabel.block_steps},
                        {"learner_frames", s.frames_learner}};
   }
+  m["collection"]["starts"] = StartPlacementName(options.starts);
   m["behaviors"] = {"cf", "fd", "tl", "tr", "s"};
   m["areas"] = nlohmann::ordered_json::object();
   for (const Area* a : areas) {

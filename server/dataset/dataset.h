@@ -24,6 +24,7 @@
 
 #include "server/area/area.h"
 #include "server/eval/relabel.h"
+#include "server/eval/task.h"
 #include "server/sim/camera.h"
 
 namespace gnbench {
@@ -34,6 +35,9 @@ struct DatasetOptions {
   int workers = 1;
   CameraSpec camera;  // default 80 x 60 (the compact profile's input)
   int min_plan_nodes = 3;
+  // Where trajectories start: the start room's node, or anywhere clear in the start room as the
+  // authors' evaluation tasks do (server/eval/task.h).
+  StartPlacement starts = StartPlacement::kNode;
   // Empty: the expert drives with the paper's velocity noise. Else an agent name for MakeAgent
   // (e.g. "gtl"): relabelling (DAgger, server/eval/relabel.h), the learner drives a share of
   // each episode and the expert labels every frame. `learner_models` is recorded in the manifest.

@@ -204,6 +204,21 @@ std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<Episo
   return o.str();
 }
 
+std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episodes) {
+  std::ostringstream o;
+  o << "task_id,step,x,y,yaw,v,w,node,plan_index,agent_behavior,true_behavior\n";
+  auto node = [&](int n) { return n >= 0 && n < static_cast<int>(area.topo.nodes.size()) ? area.topo.nodes[n].name : std::string("-"); };
+  auto behavior = [](int b) { return b >= 0 && b < kNumBehaviors ? std::string(BehaviorName(static_cast<Behavior>(b))) : std::string("-"); };
+  for (const EpisodeRecord& e : episodes) {
+    for (const StepRecord& r : e.trace) {
+      o << e.task_id << "," << r.step << "," << Fmt("%.4f", r.pose.x) << "," << Fmt("%.4f", r.pose.y) << ","
+        << Fmt("%.4f", r.pose.yaw) << "," << Fmt("%.4f", r.v) << "," << Fmt("%.4f", r.w) << "," << node(r.node) << ","
+        << r.plan_index << "," << behavior(r.agent_behavior) << "," << behavior(r.true_behavior) << "\n";
+    }
+  }
+  return o.str();
+}
+
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
                        const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec,
                        const std::string& protocol) {

@@ -58,6 +58,10 @@ std::string RateCell(const Rate& r);
 std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& tasks,
                            const std::vector<EpisodeRecord>& episodes);
 std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<EpisodeRecord>& episodes);
+// Every step of every episode, a row each: task_id, step, pose before the action (x, y, yaw), the
+// agent's command (v, w), the ground-truth node ("-": none), the plan index so far, the behaviour
+// the agent ran and the one the ground truth implies ("-": none).
+std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episodes);
 // Complete and machine-readable; top level has summary.success_rate, summary.plan_completion,
 // summary.protocol_ceiling (fractions, null when undefined) and summary.episodes.
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
@@ -115,6 +116,14 @@ std::vector<NavTask> AuthorsTasks(const Area& area, const std::string& tasks_jso
   return out;
 }
 
+const char* StartPlacementName(StartPlacement p) { return p == StartPlacement::kRoom ? "room" : "node"; }
+
+StartPlacement StartPlacementFromName(const std::string& name, const std::string& field) {
+  if (name == "node") return StartPlacement::kNode;
+  if (name == "room") return StartPlacement::kRoom;
+  throw std::invalid_argument(field + ": 'node' or 'room', got '" + name + "'");
+}
+
 std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter) {
   if (count < 1) throw std::invalid_argument("random tasks: count must be at least 1");
   const TopoMap& topo = area.topo;
@@ -126,6 +135,23 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, con
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, rooms.size() - 1);
   std::uniform_real_distribution<double> noise(-20.0, 20.0);
+  // kRoom: the cells of each start room (by its room node) clear enough for a start, found once.
+  std::map<int, std::vector<Pixel>> cells_of;
+  auto room_cells = [&](int node) -> const std::vector<Pixel>& {
+    auto [it, fresh] = cells_of.try_emplace(node);
+    if (!fresh) return it->second;
+    for (const Room& r : area.rooms) {
+      if (r.node != node) continue;
+      for (int row = r.bbox_min.row; row <= r.bbox_max.row; ++row) {
+        for (int col = r.bbox_min.col; col <= r.bbox_max.col; ++col) {
+          if (area.semantic.at(row, col) == r.id && area.clearance.at(row, col) >= filter.start_clearance) {
+            it->second.push_back({row, col});
+          }
+        }
+      }
+    }
+    return it->second;
+  };
   std::vector<NavTask> out;
   const int max_tries = 200 * count + 1000;
   for (int tries = 0; static_cast<int>(out.size()) < count; ++tries) {
@@ -138,9 +164,15 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, con
     const int n = static_cast<int>(plan->nodes.size());
     if (n < filter.min_plan_nodes || n > filter.max_plan_nodes) continue;
     if (filter.difficulty && DifficultyOf(n) != *filter.difficulty) continue;
-    const Node& start = topo.nodes[s];
+    Eigen::Vector2d start = topo.nodes[s].world;
+    if (filter.start == StartPlacement::kRoom) {
+      const std::vector<Pixel>& cells = room_cells(s);
+      if (cells.empty()) continue;  // no cell of the room is clear enough: another draw
+      const Pixel c = cells[std::uniform_int_distribution<size_t>(0, cells.size() - 1)(rng)];
+      start = area.PixelToWorld(c.row, c.col);
+    }
     const double yaw = WrapAngle(topo.edges[plan->edges[0]].heading + yaw_noise * std::numbers::pi / 180.0);
-    out.push_back(FromPlan(area, static_cast<int>(out.size()), {start.world.x(), start.world.y(), yaw}, s, g, plan,
+    out.push_back(FromPlan(area, static_cast<int>(out.size()), {start.x(), start.y(), yaw}, s, g, plan,
                            "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size())));
   }
   return out;

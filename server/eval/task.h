@@ -40,15 +40,26 @@ Difficulty TaskDifficulty(const NavTask& t);
 // error: both are reported, not run. A malformed file throws BundleError.
 std::vector<NavTask> AuthorsTasks(const Area& area, const std::string& tasks_json);
 
+// Where a random task's start pose lies: on the start room's node (kNode), or on a uniformly drawn
+// cell of the start room with at least `start_clearance` to the nearest obstacle (kRoom), which is
+// how the authors' tasks are placed (their starts lie 1.2 to 2.8 m from the door, median per area,
+// and all but one of 400 have at least 0.30 m of clearance).
+enum class StartPlacement { kNode, kRoom };
+const char* StartPlacementName(StartPlacement p);
+// Inverse of StartPlacementName ("node", "room"); throws std::invalid_argument naming `field`.
+StartPlacement StartPlacementFromName(const std::string& name, const std::string& field);
+
 struct RandomTaskFilter {
   std::optional<Difficulty> difficulty;
   int min_plan_nodes = 2;
   int max_plan_nodes = 1000;
+  StartPlacement start = StartPlacement::kNode;
+  double start_clearance = 0.30;  // metres, kRoom only
 };
 // Seeded random tasks as the authors drew them: start and goal among room nodes outside
-// invalid_rooms, the shortest plan, the start pose in the start room facing the first edge with
-// up to 20 degrees of uniform noise. Throws std::invalid_argument when no task can satisfy the
-// filter.
+// invalid_rooms, the shortest plan, the start pose in the start room (see StartPlacement) facing
+// the first edge with up to 20 degrees of uniform noise. kNode draws the same tasks as before
+// kRoom existed. Throws std::invalid_argument when no task can satisfy the filter.
 std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter = {});
 
 // Task lists as JSON: {"area": ..., "tasks": [{"id", "start": {"x","y","yaw"}, "start_node",
