@@ -60,7 +60,7 @@ void WriteOut(const std::string& path, const std::string& text) {
 
 struct SpecFlags {
   std::vector<std::string> areas;
-  std::string agent = "expert", tasks = "authors", difficulty, protocol = "authors";
+  std::string agent = "expert", tasks = "authors", difficulty, protocol = "authors", random_starts;
   unsigned seed = 0;
   int max_steps = 0;
   void Add(CLI::App* c) {
@@ -68,6 +68,7 @@ struct SpecFlags {
     c->add_option("--agent", agent, "server agent (expert)");
     c->add_option("--tasks", tasks, "authors | random:N | FILE (a gnbench task list)");
     c->add_option("--difficulty", difficulty, "with random:N, only I, II or III");
+    c->add_option("--random-starts", random_starts, "with random:N, node (the start room's node) or room (anywhere clear in it)");
     c->add_option("--seed", seed, "seed of random tasks and of the episodes");
     c->add_option("--protocol", protocol, "authors or neighbour")->check(CLI::IsMember({"authors", "neighbour"}));
     c->add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)");
@@ -87,6 +88,7 @@ struct SpecFlags {
       if (end == tasks.c_str() + 7 || *end != '\0') throw std::invalid_argument("--tasks: random:N needs a count, got '" + tasks + "'");
       s.mutable_tasks()->mutable_random()->set_count(static_cast<int>(n));
       s.mutable_tasks()->mutable_random()->set_difficulty(difficulty);
+      s.mutable_tasks()->mutable_random()->set_starts(random_starts);
     } else {
       *s.mutable_tasks()->mutable_list() = gnbench::client::ParseTaskList(Slurp(tasks, "--tasks"), tasks);
     }

@@ -105,6 +105,15 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
   EXPECT_EQ(rc, 0) << ok;
   EXPECT_EQ(testing::ReadFile(tmp.path() / "run.json"),
             testing::ReadFile(EvalReport(tmp.path() / "eval_random", "--area demo --tasks random:6 --seed 4") / "report.json"));
+  // Room starts: the same tasks and report as gnbench-eval's.
+  Gnbench(server.address,
+          "run --area demo --tasks random:4 --random-starts room --seed 4 --format json -o " + (tmp.path() / "room.json").string(),
+          &rc);
+  EXPECT_EQ(rc, 0);
+  const std::string room_json = testing::ReadFile(tmp.path() / "room.json");
+  EXPECT_EQ(room_json, testing::ReadFile(EvalReport(tmp.path() / "eval_room", "--area demo --tasks random:4 --random-starts room --seed 4") /
+                                         "report.json"));
+  EXPECT_NE(room_json.find("\"task_spec\": \"random:4,starts=room\""), std::string::npos) << room_json.substr(0, 400);
   const std::string xml = testing::ReadFile(junit);
   EXPECT_NE(xml.find("<testsuite name=\"demo\" tests=\"6\" failures=\"0\">"), std::string::npos) << xml;
   EXPECT_NE(xml.find("name=\"task_5\""), std::string::npos) << xml;
@@ -327,6 +336,8 @@ TEST(Benchmark, BadRequestsGetTheirStatusAndAMessageNamingTheField) {
        grpc::StatusCode::RESOURCE_EXHAUSTED, "tasks.random.count: 51 tasks, the limit per job is 50"},
       {"bad difficulty", [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_difficulty("IV"); },
        grpc::StatusCode::INVALID_ARGUMENT, "tasks.random.difficulty: 'IV' is not I, II or III"},
+      {"bad starts", [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_starts("door"); },
+       grpc::StatusCode::INVALID_ARGUMENT, "tasks.random.starts: 'door' is not node or room"},
       {"negative max_steps", [](proto::JobSpec& s) { s.set_max_steps(-1); }, grpc::StatusCode::INVALID_ARGUMENT,
        "max_steps: negative"},
       {"empty list", [](proto::JobSpec& s) { s.mutable_tasks()->mutable_list(); }, grpc::StatusCode::INVALID_ARGUMENT,

@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
       if (difficulty == "II") filter.difficulty = Difficulty::kII;
       if (difficulty == "III") filter.difficulty = Difficulty::kIII;
       tasks = RandomTasks(area, n, seed, filter);
+      tasks_spec = RandomTaskSpec(n, filter.start);
     } else {
       const std::string text = Slurp(tasks_spec);
       if (text.find("\"start_px\"") != std::string::npos) {

@@ -124,6 +124,10 @@ StartPlacement StartPlacementFromName(const std::string& name, const std::string
   throw std::invalid_argument(field + ": 'node' or 'room', got '" + name + "'");
 }
 
+std::string RandomTaskSpec(int count, StartPlacement start) {
+  return "random:" + std::to_string(count) + (start == StartPlacement::kRoom ? ",starts=room" : "");
+}
+
 std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter) {
   if (count < 1) throw std::invalid_argument("random tasks: count must be at least 1");
   const TopoMap& topo = area.topo;

@@ -61,6 +61,8 @@ struct RandomTaskFilter {
 // the first edge with up to 20 degrees of uniform noise. kNode draws the same tasks as before
 // kRoom existed. Throws std::invalid_argument when no task can satisfy the filter.
 std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter = {});
+// How reports name a random suite: "random:N", with ",starts=room" for room starts.
+std::string RandomTaskSpec(int count, StartPlacement start);
 
 // Task lists as JSON: {"area": ..., "tasks": [{"id", "start": {"x","y","yaw"}, "start_node",
 // "goal_node", "plan": [...], "source"}]}. Load throws std::invalid_argument naming the field.

@@ -105,6 +105,9 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" && r.difficulty() != "III") {
       return Invalid("tasks.random.difficulty: '" + r.difficulty() + "' is not I, II or III");
     }
+    if (!r.starts().empty() && r.starts() != "node" && r.starts() != "room") {
+      return Invalid("tasks.random.starts: '" + r.starts() + "' is not node or room");
+    }
   }
   std::set<std::string> seen;
   for (int i = 0; i < spec.areas_size(); ++i) {
@@ -129,12 +132,13 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
         if (d == "I") filter.difficulty = Difficulty::kI;
         if (d == "II") filter.difficulty = Difficulty::kII;
         if (d == "III") filter.difficulty = Difficulty::kIII;
+        if (!ts.random().starts().empty()) filter.start = StartPlacementFromName(ts.random().starts(), "tasks.random.starts");
         try {
           at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
         } catch (const std::invalid_argument& e) {
           return Invalid(std::string("tasks.random: ") + name + ": " + e.what());
         }
-        out->task_spec = "random:" + std::to_string(ts.random().count());
+        out->task_spec = RandomTaskSpec(ts.random().count(), filter.start);
         break;
       }
       case proto::TaskSpec::kList: {
