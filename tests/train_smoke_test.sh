@@ -42,6 +42,19 @@ PY
 grep -q '"sequences": "runs"' "$tmp/runs/manifest.json" || { echo "manifest lacks sequences: runs"; exit 1; }
 "$bin/bench_nn" --parity --dir "$tmp/runs" | tee "$tmp/parity_runs.txt"
 [[ $(grep -c "relative error" "$tmp/parity_runs.txt") -ge 1 ]] || { echo "no parity check of the whole-run tl"; exit 1; }
+# --mirror: every frame also mirrored, tl and tr on each other's (the item counts add up).
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/mirror" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl --mirror >/dev/null
+/usr/bin/python3 - "$tmp/models/manifest.json" "$tmp/mirror/manifest.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["training"]["mirror"] is True, b["training"]
+n, m = a["networks"], b["networks"]
+assert m["cf"]["train_items"] == 2 * n["cf"]["train_items"], (m["cf"], n["cf"])
+assert m["tl"]["train_items"] == n["tl"]["train_items"] + n["tr"]["train_items"], (m["tl"], n["tl"], n["tr"])
+print("mirrored items: cf", m["cf"]["train_items"], "tl", m["tl"]["train_items"])
+PY
+"$bin/bench_nn" --parity --dir "$tmp/mirror" | grep -c "relative error" | grep -qx 2 || { echo "no parity check of the mirrored networks"; exit 1; }
 # Seeded: a second run gives the same weights.
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/again" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl >/dev/null

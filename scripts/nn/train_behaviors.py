@@ -29,11 +29,17 @@ LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --
 WHOLE_RUNS = False  # --sequences runs
 
 
-def frames_of(trajs, b):
-    return [(i, t) for i, tr in enumerate(trajs) for t in np.nonzero(tr[LABELS] == b)[0]]
+# --mirror: a frame seen left-right mirrored, with w negated, is a frame of the mirrored behaviour
+# (the camera is symmetric about its axis): cf, fd and s mirror into themselves, tl and tr into
+# each other.
+MIRROR_OF = {"cf": "cf", "fd": "fd", "tl": "tr", "tr": "tl", "s": "s"}
 
 
-def segments_of(trajs, b, seq_len, stride):
+def frames_of(trajs, b, mirrored=False):
+    return [(i, t, mirrored) for i, tr in enumerate(trajs) for t in np.nonzero(tr[LABELS] == b)[0]]
+
+
+def segments_of(trajs, b, seq_len, stride, mirrored=False):
     """Windows (traj, start, length) inside contiguous runs of behaviour b, starting at the run's
     start and every `stride` frames after it; seq_len 0: each whole run from its start (what the
     agent runs: the LSTM state reset where the behaviour begins, kept to its end)."""
@@ -50,10 +56,10 @@ def segments_of(trajs, b, seq_len, stride):
             while e < n and lab[e]:
                 e += 1
             if seq_len == 0:
-                out.append((i, t, e - t))
+                out.append((i, t, e - t, mirrored))
             else:
                 for s in range(t, e, stride):
-                    out.append((i, s, min(seq_len, e - s)))
+                    out.append((i, s, min(seq_len, e - s), mirrored))
             t = e
     return out
 
@@ -67,21 +73,26 @@ class Data:
     def stack_batch(self, items):
         c = self.cfg["stack"]
         xs, ys = [], []
-        for i, t in items:
+        for i, t, mirrored in items:
             idx = np.clip(np.arange(t - c + 1, t + 1), 0, None)
-            xs.append(self.x[i][idx])
-            ys.append(self.trajs[i]["label"][t])
+            x, y = self.x[i][idx], self.trajs[i]["label"][t]
+            if mirrored:
+                x, y = x[:, :, ::-1], y * np.array([1, -1], np.float32)
+            xs.append(np.ascontiguousarray(x))
+            ys.append(y)
         return torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys).astype(np.float32))
 
     def seq_batch(self, items):
-        L = max(n for _, _, n in items)
+        L = max(n for _, _, n, _ in items)
         h, w = self.cfg["height"], self.cfg["width"]
         x = np.zeros((len(items), L, 1, h, w), np.float32)
         y = np.zeros((len(items), L, 2), np.float32)
         m = np.zeros((len(items), L), np.float32)
-        for k, (i, s, n) in enumerate(items):
-            x[k, :n, 0] = self.x[i][s:s + n]
+        for k, (i, s, n, mirrored) in enumerate(items):
+            x[k, :n, 0] = self.x[i][s:s + n][:, :, ::-1] if mirrored else self.x[i][s:s + n]
             y[k, :n] = self.trajs[i]["label"][s:s + n]
+            if mirrored:
+                y[k, :n, 1] *= -1
             m[k, :n] = 1
         return torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)
 
@@ -137,6 +148,8 @@ def main():
     ap.add_argument("--sequences", default="windows", choices=["windows", "runs"],
                     help="what the LSTM behaviours train on: 20-frame windows every 10 frames of a run, each from a "
                          "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
+    ap.add_argument("--mirror", action="store_true",
+                    help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
@@ -149,13 +162,15 @@ def main():
     train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
     summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(),
                "dataset": {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
+                                     "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
                                      "frames": sum(m["frames"] for m in train_manifests),
                                      "areas": sorted(a for m in train_manifests for a in m["areas"])},
                            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
+                                   "starts": val_manifest.get("collection", {}).get("starts", "node"),
                                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "threads": args.threads,
-                            "epoch_samples": args.epoch_samples, "sequences": args.sequences},
+                            "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror},
                "networks": {}}
     manifest_path = os.path.join(args.out, "manifest.json")
     if os.path.exists(manifest_path):
@@ -166,18 +181,25 @@ def main():
     for name in args.behaviors.split(","):
         b = G.BEHAVIORS.index(name)
         rec = name in G.RECURRENT
+        mb = G.BEHAVIORS.index(MIRROR_OF[name])
         rng = np.random.default_rng(args.seed + b)
         torch.manual_seed(args.seed + b)
         if rec:
             if WHOLE_RUNS:
                 tr_items = segments_of(train_trajs, b, 0, 0)
                 va_items = segments_of(val_trajs, b, 0, 0)
+                if args.mirror:
+                    tr_items += segments_of(train_trajs, mb, 0, 0, True)
             else:
                 tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
                 va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
+                if args.mirror:
+                    tr_items += segments_of(train_trajs, mb, cfg["seq_len"], cfg["seq_len"] // 2, True)
         else:
             tr_items = frames_of(train_trajs, b)
             va_items = frames_of(val_trajs, b)
+            if args.mirror:
+                tr_items += frames_of(train_trajs, mb, True)
         if not tr_items:
             print(f"{name}: no training frames, skipped", flush=True)
             continue
@@ -190,7 +212,7 @@ def main():
         for epoch in range(1, epochs_of.get(name, 1) + 1):
             order = rng.permutation(len(tr_items))
             if rec and WHOLE_RUNS:  # as many runs as make epoch_samples frames on average
-                per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n in tr_items))
+                per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n, _ in tr_items))
             else:
                 per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
             order = order[:max(args.batch, per_epoch)]
