@@ -58,9 +58,10 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
     EXPECT_EQ(s.prediction[b].successes, s.prediction[b].attempts) << "behaviour " << b;
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
-  // the target (every goal of the suite): models/compact measured 10 of 24 successes and
-  // 70% plan completion here (README, "Learned behaviours"); untrained or mis-wired networks
-  // reach none (they drive into the first wall).
+  // the target (every goal of the suite): models/compact measured 9 of 24 successes and
+  // 62% plan completion here (README, "Learned behaviours"; the weights before room starts and
+  // mirroring: 10 and 70%); untrained or mis-wired networks reach none (they drive into the
+  // first wall).
   EXPECT_GE(s.success.successes, 8);
   EXPECT_GE(*s.plan_completion(), 0.6);
 }
