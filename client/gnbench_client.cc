@@ -80,6 +80,9 @@ struct SpecFlags {
     s.set_seed(seed);
     s.set_max_steps(max_steps);
     s.set_protocol(protocol == "neighbour" ? gp::PROTOCOL_NEIGHBOUR : gp::PROTOCOL_AUTHORS);
+    if (!random_starts.empty() && tasks.rfind("random:", 0) != 0) {
+      throw std::invalid_argument("--random-starts: applies to --tasks random:N only, got --tasks " + tasks);
+    }
     if (tasks == "authors") {
       s.mutable_tasks()->set_authors(true);
     } else if (tasks.rfind("random:", 0) == 0) {

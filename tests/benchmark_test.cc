@@ -415,6 +415,9 @@ TEST(Benchmark, BadRequestsGetTheirStatusAndAMessageNamingTheField) {
   out = Gnbench(server.address, "submit --area demo --tasks random:x", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("--tasks: random:N needs a count, got 'random:x'"), std::string::npos) << out;
+  out = Gnbench(server.address, "submit --area demo --tasks authors --random-starts room", &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("--random-starts: applies to --tasks random:N only"), std::string::npos) << out;
   // Nothing a client sends is used as a path: an area named like a file is just unknown.
   out = Gnbench(server.address, "submit --area ../../etc/passwd", &rc);
   EXPECT_EQ(rc, 2);

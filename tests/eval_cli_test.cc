@@ -123,6 +123,7 @@ TEST(EvalCli, BadInputIsOneClearLine) {
       {"--area demo --workers 0", "workers"},
       {"--area demo --protocol other", "protocol"},
       {"--area demo --tasks random:3 --random-starts door", "--random-starts: 'node' or 'room', got 'door'"},
+      {"--area demo --tasks authors --random-starts room", "--random-starts: applies to --tasks random:N only"},
   };
   for (const Case& c : cases) {
     const auto r = testing::RunCommand(Tool() + " " + c.args + out);

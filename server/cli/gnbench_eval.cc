@@ -75,6 +75,10 @@ int main(int argc, char** argv) {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
     const std::string yaml = FindAreaYaml(maps_dirs, area_name, "--area");
     const Area area = LoadArea(yaml);
+    const StartPlacement starts = StartPlacementFromName(random_starts, "--random-starts");
+    if (starts != StartPlacement::kNode && tasks_spec.rfind("random:", 0) != 0) {
+      throw std::invalid_argument("--random-starts: applies to --tasks random:N only, got --tasks " + tasks_spec);
+    }
     std::vector<NavTask> tasks;
     if (tasks_spec == "authors") {
       const fs::path t = fs::path(yaml).parent_path() / (area_name + "_tasks.json");
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
       }
       if (n < 1 || n > 100000) throw std::invalid_argument("--tasks: random:N needs 1 <= N <= 100000");
       RandomTaskFilter filter;
-      filter.start = StartPlacementFromName(random_starts, "--random-starts");
+      filter.start = starts;
       if (difficulty == "I") filter.difficulty = Difficulty::kI;
       if (difficulty == "II") filter.difficulty = Difficulty::kII;
       if (difficulty == "III") filter.difficulty = Difficulty::kIII;
