@@ -290,6 +290,47 @@ TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
   EXPECT_GE(*s.success_within_ceiling.value(), 0.98);
 }
 
+// The pursuit law (the default) against segment tracking on the same paths, the first 40 of
+// area_3's authors' tasks: no fewer successes, and commands that change continuously (the behaviour networks'
+// labels): in-place turns and the step-to-step change of (v, w) at most half of segment
+// tracking's, which stops at every bend of the path. Most episodes are tracked by pursuit.
+TEST(Expert, PursuitKeepsThePlanWithContinuousCommands) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  const Area area = LoadArea(testing::SharedYaml("area_3"));
+  const auto scene = CompiledScene::Compile(area);
+  std::vector<NavTask> tasks = AuthorsTasks(area, testing::SharedTasks("area_3"));
+  tasks.resize(40);
+  EpisodeRunner runner(scene, area);
+  struct Tally {
+    int successes = 0, pursued = 0, steps = 0, in_place = 0;
+    double change = 0;
+  };
+  auto run = [&](bool pursuit) {
+    ExpertAgent expert({}, true, pursuit);
+    Tally t;
+    for (const NavTask& task : tasks) {
+      const EpisodeRecord r = runner.Run(task, expert, 0);
+      t.successes += r.outcome == Outcome::kSuccess;
+      t.pursued += expert.pursuit();
+      for (size_t i = 0; i < r.trace.size(); ++i) {
+        ++t.steps;
+        t.in_place += r.trace[i].v < 0.05 && std::abs(r.trace[i].w) > 0.3;
+        if (i > 0) t.change += std::abs(r.trace[i].v - r.trace[i - 1].v) + std::abs(r.trace[i].w - r.trace[i - 1].w);
+      }
+    }
+    std::printf("area_3 expert, %s: %d/%zu successes, %d pursued, %d steps, in place %.3f, mean change %.3f\n",
+                pursuit ? "pursuit" : "segments", t.successes, tasks.size(), t.pursued, t.steps,
+                static_cast<double>(t.in_place) / t.steps, t.change / t.steps);
+    return t;
+  };
+  const Tally p = run(true), s = run(false);
+  EXPECT_EQ(s.pursued, 0);
+  EXPECT_GE(p.pursued, static_cast<int>(tasks.size() * 8 / 10));
+  EXPECT_GE(p.successes, s.successes);
+  EXPECT_LE(static_cast<double>(p.in_place) / p.steps, 0.5 * s.in_place / s.steps);
+  EXPECT_LE(p.change / p.steps, 0.5 * s.change / s.steps);
+}
+
 TEST_F(DemoEval, RandomTasksAreSeededFilteredAndReplayable) {
   const auto a = RandomTasks(area_, 12, 5);
   const auto b = RandomTasks(area_, 12, 5);

@@ -227,6 +227,9 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
                        {"learner_frames", s.frames_learner}};
   }
   m["collection"]["starts"] = StartPlacementName(options.starts);
+  // The expert's controller, whose commands are the labels: pursuit along the smoothed path
+  // (segment tracking, with a stop at every bend, where pursuit would leave the plan).
+  m["collection"]["expert"] = "pursuit";
   m["behaviors"] = {"cf", "fd", "tl", "tr", "s"};
   m["areas"] = nlohmann::ordered_json::object();
   for (const Area* a : areas) {

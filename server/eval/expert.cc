@@ -416,7 +416,8 @@ std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eige
   return band;
 }
 
-ExpertAgent::ExpertAgent(const PathSearchOptions& options, bool smooth) : options_(options), smooth_(smooth) {}
+ExpertAgent::ExpertAgent(const PathSearchOptions& options, bool smooth, bool pursuit)
+    : options_(options), smooth_(smooth), try_pursuit_(pursuit) {}
 
 void ExpertAgent::Reset(const EpisodeContext& ctx) {
   if (!ctx.annotator) throw std::logic_error("expert: needs the annotator");
@@ -443,16 +444,24 @@ void ExpertAgent::Reset(const EpisodeContext& ctx) {
     if (raw) turns_ = r.turns;
     target_ = 1;
   };
-  // Prefer the Ceres-smoothed band when a dry run of the controller along it keeps the plan;
-  // else the lattice path as it is.
+  // Prefer the Ceres-smoothed band tracked by pursuit, whose commands change continuously with
+  // the state (what the behaviour networks learn from), then the band by segment tracking, when
+  // a dry run of the controller along it keeps the plan; else the lattice path as it is.
+  pursuit_ = false;
   if (smooth_) {
-    for (double anchor : {0.3, 1.0}) {
-      use(SmoothPath(*ctx.area, r.points, anchor), false);
-      if (DryRun(ctx, plan_index)) {
-        smoothed_ = true;
-        break;
+    for (bool pursuit : {true, false}) {
+      if (pursuit && !try_pursuit_) continue;
+      for (double anchor : {0.3, 1.0}) {
+        use(SmoothPath(*ctx.area, r.points, anchor), false);
+        pursuit_ = pursuit;
+        if (DryRun(ctx, plan_index)) {
+          smoothed_ = true;
+          break;
+        }
       }
+      if (smoothed_) break;
     }
+    if (!smoothed_) pursuit_ = false;
   }
   if (!smoothed_) use(r.points, true);
 }
@@ -494,37 +503,79 @@ Action ExpertAgent::Act(const Observation& obs) {
   return Track(*obs.pose);
 }
 
+bool ExpertAgent::NextSegment(const Eigen::Vector2d& pos, bool behind_is_start) {
+  for (; target_ < path_.size(); ++target_) {
+    const Eigen::Vector2d s0 = path_[target_ - 1], s1 = path_[target_];
+    const double len = (s1 - s0).norm();
+    if (len < 1e-9) continue;
+    const double along = (pos - s0).dot((s1 - s0) / len);
+    if (len - (behind_is_start ? std::max(0.0, along) : along) >= 0.01) return true;
+  }
+  return false;
+}
+
+Action ExpertAgent::Pursue(const Pose2& p) {
+  Action a;
+  const Eigen::Vector2d pos(p.x, p.y);
+  const double T = RobotSpec::kControlPeriod;
+  const double kLookahead = 0.35, kStop = 45.0 * M_PI / 180.0;
+  auto clamp_w = [&](double w) { return std::clamp(w, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular); };
+  if (!NextSegment(pos, true)) {  // at the end: face the final heading
+    a.w = clamp_w(WrapAngle(final_heading_ - p.yaw) / T);
+    return a;
+  }
+  const double along = std::max(0.0, (pos - path_[target_ - 1]).dot((path_[target_] - path_[target_ - 1]).normalized()));
+  // The point kLookahead along the path from the robot's projection on the current segment, and
+  // the path length left to the end.
+  Eigen::Vector2d look = path_.back();
+  double left = 0;
+  {
+    const Eigen::Vector2d s0 = path_[target_ - 1], s1 = path_[target_];
+    const Eigen::Vector2d u = (s1 - s0).normalized();
+    Eigen::Vector2d from = s0 + u * along;
+    double need = kLookahead;
+    bool found = false;
+    for (size_t i = target_; i < path_.size(); ++i) {
+      const double d = (path_[i] - from).norm();
+      if (!found && d >= need) {
+        look = from + (path_[i] - from) * (need / d);
+        found = true;
+      }
+      if (!found) need -= d;
+      left += d;
+      from = path_[i];
+    }
+  }
+  const Eigen::Vector2d to = look - pos;
+  double err = to.norm() < 1e-6 ? WrapAngle(final_heading_ - p.yaw) : WrapAngle(std::atan2(to.y(), to.x()) - p.yaw);
+  if (std::abs(err) > kStop) {
+    // Turn in place, the way the search turned at this point when that is the long way round.
+    const int hint = turns_[target_ - 1];
+    if (hint != 0 && (err > 0) != (hint > 0) && std::abs(err) > M_PI / 2) err += hint > 0 ? 2 * M_PI : -2 * M_PI;
+    a.w = clamp_w(err / T);
+    return a;
+  }
+  a.v = std::min({RobotSpec::kMaxLinear * (1.0 - std::abs(err) / kStop), left / T});
+  a.w = clamp_w(2.5 * err);
+  return a;
+}
+
 Action ExpertAgent::Track(const Pose2& p) {
+  if (pursuit_) return Pursue(p);
   Action a;
   const Eigen::Vector2d pos(p.x, p.y);
   const double T = RobotSpec::kControlPeriod;
   const double kTurnInPlace = 12.0 * M_PI / 180.0;
   auto clamp_w = [&](double w) { return std::clamp(w, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular); };
-  // Segment following: path_[target_ - 1] -> path_[target_]; a segment is done within 1 cm of
-  // its end (or past it).
-  Eigen::Vector2d u;
-  double remaining = 0, cross = 0;
-  for (;;) {
-    if (target_ >= path_.size()) {  // at the end: face the final heading
-      a.w = clamp_w(WrapAngle(final_heading_ - p.yaw) / T);
-      return a;
-    }
-    const Eigen::Vector2d s0 = path_[target_ - 1], s1 = path_[target_];
-    const double len = (s1 - s0).norm();
-    if (len < 1e-9) {
-      ++target_;
-      continue;
-    }
-    u = (s1 - s0) / len;
-    const double along = (pos - s0).dot(u);
-    remaining = len - along;
-    cross = u.x() * (pos - s0).y() - u.y() * (pos - s0).x();  // > 0: left of the segment
-    if (remaining < 0.01) {
-      ++target_;
-      continue;
-    }
-    break;
+  // Segment following: path_[target_ - 1] -> path_[target_].
+  if (!NextSegment(pos, false)) {  // at the end: face the final heading
+    a.w = clamp_w(WrapAngle(final_heading_ - p.yaw) / T);
+    return a;
   }
+  const Eigen::Vector2d s0 = path_[target_ - 1], s1 = path_[target_];
+  const Eigen::Vector2d u = (s1 - s0).normalized();
+  const double remaining = (s1 - s0).norm() - (pos - s0).dot(u);
+  const double cross = u.x() * (pos - s0).y() - u.y() * (pos - s0).x();  // > 0: left of the segment
   const double seg_heading = std::atan2(u.y(), u.x());
   // Steer back onto the segment, by at most 8 degrees.
   const double desired = seg_heading - std::clamp(std::atan2(cross, 0.25), -0.14, 0.14);

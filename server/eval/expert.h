@@ -88,7 +88,8 @@ std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eige
 
 class ExpertAgent : public Agent {
  public:
-  explicit ExpertAgent(const PathSearchOptions& options = {}, bool smooth = true);
+  // smooth: try the Ceres-smoothed band; pursuit: try the pursuit law on it (see Track).
+  explicit ExpertAgent(const PathSearchOptions& options = {}, bool smooth = true, bool pursuit = true);
   std::string name() const override { return "expert"; }
   AgentNeeds needs() const override { return {false, true, false}; }
   void Reset(const EpisodeContext& context) override;
@@ -97,19 +98,32 @@ class ExpertAgent : public Agent {
   // The path being tracked (for pictures and tests).
   const std::vector<Eigen::Vector2d>& path() const { return path_; }
   bool smoothed() const { return smoothed_; }
+  // Whether the pursuit law tracks it (else segment tracking).
+  bool pursuit() const { return pursuit_; }
 
  private:
-  // The controller: (v, w) for the robot at `pose` along path_, advancing target_.
+  // The controller: (v, w) for the robot at `pose` along path_, advancing target_. Two laws:
+  // pursuit (pursuit_ true): steer towards the point 0.35 m ahead along the path, the speed
+  // falling linearly to zero as the heading error grows to 45 degrees, turning in place only
+  // beyond; segment tracking: drive along the segment, turning in place where the heading error
+  // exceeds 12 degrees (every bend of the path a stop).
   Action Track(const Pose2& pose);
+  Action Pursue(const Pose2& pose);
+  // Advances target_ past zero-length segments and those whose end the robot at `pos` has passed
+  // or is within 1 cm of (measured from the segment's start when the robot is behind it and
+  // behind_is_start); false at the end of the path.
+  bool NextSegment(const Eigen::Vector2d& pos, bool behind_is_start);
   // Drives the controller on the robot's kinematics (what Sim::Step integrates) from `start`
   // until the annotator says goal: true when every step stays on the plan with clearance.
   bool DryRun(const EpisodeContext& ctx, const std::vector<int>& plan_index);
   PathSearchOptions options_;
   bool smooth_;
+  bool try_pursuit_;
   const Area* area_ = nullptr;
   std::unique_ptr<PlanConsistentSearch> search_;
   std::optional<bool> found_;
   bool smoothed_ = false;
+  bool pursuit_ = false;
   bool neighbour_ = false;
   std::vector<Eigen::Vector2d> path_;
   std::vector<int> turns_;    // per path point: the direction the search turned in place there
