@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
@@ -185,6 +186,45 @@ print(json.dumps(out))
   const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --starts door --out " + (tmp.path() / "never").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("--starts: 'node' or 'room', got 'door'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "never"));
+}
+
+// --expert: the manifest names the controller whose commands are the labels; on the same seeds,
+// segment tracking's labels stop to turn in place (v = 0, |w| > 0.3) on more frames than
+// pursuit's; another name is refused, naming the flag, before anything is written.
+TEST(Dataset, TheExpertsControllerIsChosenAndRecorded) {
+  testing::TempDir tmp;
+  const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
+  const std::string script = R"PY(
+import json, sys, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/manifest.json'))
+frames = in_place = 0
+for t in m['trajectories']:
+    l = np.load(d + '/' + t['file'])['label']
+    frames += len(l)
+    in_place += int(np.sum((l[:, 0] < 0.05) & (np.abs(l[:, 1]) > 0.3)))
+print(json.dumps({'expert': m['collection']['expert'], 'frames': frames, 'in_place': in_place}))
+)PY";
+  std::map<std::string, nlohmann::json> got;
+  for (const std::string controller : {"pursuit", "segments"}) {
+    const auto r = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 5 --workers 2 --starts room --expert " +
+                                       controller + " --out " + (tmp.path() / controller).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    got[controller] = RunPython(tmp, script, tmp.path() / controller);
+    ASSERT_FALSE(got[controller].is_null());
+    EXPECT_EQ(got[controller]["expert"], controller);
+  }
+  const double pursuit = got["pursuit"]["in_place"].get<double>() / got["pursuit"]["frames"].get<double>();
+  const double segments = got["segments"]["in_place"].get<double>() / got["segments"]["frames"].get<double>();
+  std::printf("in-place label frames: pursuit %.3f, segments %.3f\n", pursuit, segments);
+  EXPECT_LT(pursuit, segments);
+  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " + (tmp.path() / "p").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadFile(tmp.path() / "p" / "manifest.json"))["collection"]["expert"], "pursuit");
+  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --expert teleop --out " + (tmp.path() / "never").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("--expert"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
 }
 

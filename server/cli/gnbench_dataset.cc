@@ -43,7 +43,13 @@ int main(int argc, char** argv) {
   app.add_option("--starts", starts,
                  "where trajectories start: node (the start room's node) or room (a clear cell anywhere in the start "
                  "room, as the authors' tasks)");
+  std::string expert = "pursuit";
+  app.add_option("--expert", expert,
+                 "the expert's controller: pursuit (where it keeps the plan, else segment tracking) or segments "
+                 "(segment tracking only, a stop at every bend; the data of the committed GLN and baselines)")
+      ->check(CLI::IsMember({"pursuit", "segments"}));
   CLI11_PARSE(app, argc, argv);
+  options.pursuit = expert == "pursuit";
   try {
     options.starts = StartPlacementFromName(starts, "--starts");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);

@@ -45,9 +45,10 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
     task.id = index;
     std::unique_ptr<Agent> agent;
     if (options.learner.empty()) {
-      agent = std::make_unique<NoisyAgent>(MakeAgent("expert"));
+      agent = std::make_unique<NoisyAgent>(std::make_unique<ExpertAgent>(PathSearchOptions{}, true, options.pursuit));
     } else {
-      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(), MakeAgent(options.learner),
+      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(PathSearchOptions{}, true, options.pursuit),
+                                             MakeAgent(options.learner),
                                              options.relabel);
     }
     rec = runner.Run(task, *agent, s);
@@ -227,9 +228,9 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
                        {"learner_frames", s.frames_learner}};
   }
   m["collection"]["starts"] = StartPlacementName(options.starts);
-  // The expert's controller, whose commands are the labels: pursuit along the smoothed path
-  // (segment tracking, with a stop at every bend, where pursuit would leave the plan).
-  m["collection"]["expert"] = "pursuit";
+  // The expert's controller, whose commands are the labels: "pursuit" along the smoothed path
+  // (segment tracking where pursuit would leave the plan), or "segments", segment tracking only.
+  m["collection"]["expert"] = options.pursuit ? "pursuit" : "segments";
   m["behaviors"] = {"cf", "fd", "tl", "tr", "s"};
   m["areas"] = nlohmann::ordered_json::object();
   for (const Area* a : areas) {

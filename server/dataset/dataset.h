@@ -38,6 +38,10 @@ struct DatasetOptions {
   // Where trajectories start: the start room's node, or anywhere clear in the start room as the
   // authors' evaluation tasks do (server/eval/task.h).
   StartPlacement starts = StartPlacement::kNode;
+  // The expert's controller (server/eval/expert.h): pursuit where it keeps the plan (the
+  // default), or segment tracking only (the controller before pursuit, with a stop at every bend
+  // of the path; what the committed GLN and baselines learned from).
+  bool pursuit = true;
   // Empty: the expert drives with the paper's velocity noise. Else an agent name for MakeAgent
   // (e.g. "gtl"): relabelling (DAgger, server/eval/relabel.h), the learner drives a share of
   // each episode and the expert labels every frame. `learner_models` is recorded in the manifest.
