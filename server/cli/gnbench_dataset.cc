@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   std::string expert = "pursuit";
   app.add_option("--expert", expert,
                  "the expert's controller: pursuit (where it keeps the plan, else segment tracking) or segments "
-                 "(segment tracking only, a stop at every bend; the data of the committed phasenet and behavrnn)")
+                 "(segment tracking only, a stop at every bend; as gnbench-dataset collected before pursuit)")
       ->check(CLI::IsMember({"pursuit", "segments"}));
   CLI11_PARSE(app, argc, argv);
   options.pursuit = expert == "pursuit";

@@ -40,7 +40,7 @@ struct DatasetOptions {
   StartPlacement starts = StartPlacement::kNode;
   // The expert's controller (server/eval/expert.h): pursuit where it keeps the plan (the
   // default), or segment tracking only (the controller before pursuit, with a stop at every bend
-  // of the path; what the committed phasenet and behavrnn learned from).
+  // of the path; scripts/train collects the DAgger experiment's data with it).
   bool pursuit = true;
   // Empty: the expert drives with the paper's velocity noise. Else an agent name for MakeAgent
   // (e.g. "gtl"): relabelling (DAgger, server/eval/relabel.h), the learner drives a share of
