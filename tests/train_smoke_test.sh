@@ -68,4 +68,26 @@ for n in ("cf", "tl"):
     assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), f"{n}: a second run gave other weights"
 print("a second run gave the same weights")
 PY
+# Each network is seeded on its own: tl trained alone equals tl trained beside the others. A later
+# call that trains one network on more folders records them in that network's entry; the others'
+# entries, the top-level dataset and their epochs stay as the first call wrote them.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/alone" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --train "$tmp/val" --val "$tmp/val" \
+  --out "$tmp/again" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs 2 >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/models" "$tmp/alone" "$tmp/again/manifest.json" <<'PY'
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+_, a = G.read_weights(f"{sys.argv[2]}/tl.gnw")
+_, b = G.read_weights(f"{sys.argv[3]}/tl.gnw")
+assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "tl alone gave other weights than tl beside the others"
+m = json.load(open(sys.argv[4]))
+n = m["networks"]
+assert n["tl"]["dataset"]["train"]["trajectories"] == 6 and n["tl"]["dataset"]["train"]["seeds"] == [11, 12], n["tl"]["dataset"]
+assert n["cf"]["dataset"]["train"]["trajectories"] == 4, n["cf"]["dataset"]
+assert m["dataset"]["train"]["trajectories"] == 4, m["dataset"]
+assert m["training"]["epochs"]["tl"] == 2 and "cf" in m["training"]["epochs"], m["training"]["epochs"]
+print("per-network datasets recorded; tl alone equals tl beside the others")
+PY
 echo "training smoke test: ok"

@@ -160,27 +160,34 @@ def main():
     train_manifests, train_trajs = G.load_datasets(args.train)
     val_manifest, val_trajs = G.load_dataset(args.val)
     train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
-    summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(),
-               "dataset": {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
-                                     "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
-                                     "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
-                                     "frames": sum(m["frames"] for m in train_manifests),
-                                     "areas": sorted(a for m in train_manifests for a in m["areas"])},
-                           "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
-                                   "starts": val_manifest.get("collection", {}).get("starts", "node"),
-                                   "expert": val_manifest.get("collection", {}).get("expert", "segments"),
-                                   "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}},
+    dataset = {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
+                         "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
+                         "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
+                         "frames": sum(m["frames"] for m in train_manifests),
+                         "areas": sorted(a for m in train_manifests for a in m["areas"])},
+               "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
+                       "starts": val_manifest.get("collection", {}).get("starts", "node"),
+                       "expert": val_manifest.get("collection", {}).get("expert", "segments"),
+                       "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}}
+    # Each network records the folders it learned from (a later call may train some networks on more data);
+    # the top-level "dataset" is the one the networks without their own entry learned from.
+    summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(), "dataset": dataset,
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "threads": args.threads,
                             "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror},
                "networks": {}}
     manifest_path = os.path.join(args.out, "manifest.json")
+    previous = None
     if os.path.exists(manifest_path):
         with open(manifest_path) as f:
-            summary["networks"] = json.load(f).get("networks", {})
+            previous = json.load(f)
+        summary["networks"] = previous.get("networks", {})
+        summary["dataset"] = previous.get("dataset", dataset)
     epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
-    summary["training"]["epochs"] = epochs_of
-    for name in args.behaviors.split(","):
+    names = args.behaviors.split(",")
+    summary["training"]["epochs"] = dict(previous.get("training", {}).get("epochs", {}) if previous else {},
+                                         **{n: epochs_of[n] for n in names if n in epochs_of})
+    for name in names:
         b = G.BEHAVIORS.index(name)
         rec = name in G.RECURRENT
         mb = G.BEHAVIORS.index(MIRROR_OF[name])
@@ -238,7 +245,8 @@ def main():
                 break
         best.restore(model)
         meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
-                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
+                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"],
+                "dataset": dataset}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
         with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
