@@ -23,7 +23,7 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 44.6% of the demo suite's steps with the
+// graphnav_pf's estimate equals the annotator's node on 43.7% of the demo suite's steps with the
 // committed models/compact (random GLN weights: 6.9%); a guard a little below the measurement.
 constexpr double kDemoLocalisationFloor = 0.30;
 
@@ -58,10 +58,10 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
     EXPECT_EQ(s.prediction[b].successes, s.prediction[b].attempts) << "behaviour " << b;
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
-  // the target (every goal of the suite): models/compact measured 15 of 24 successes and
-  // 70% plan completion here (README, "Learned behaviours"; the weights before the pursuit
-  // expert's labels: 9 and 62%, before room starts and mirroring: 10 and 70%); untrained or
-  // mis-wired networks reach none (they drive into the first wall).
+  // the target (every goal of the suite): models/compact measured 14 of 24 successes and
+  // 69.5% plan completion here (README, "Learned behaviours"; before tl's extra data: 15 and 70%;
+  // the weights before the pursuit expert's labels: 9 and 62%, before room starts and mirroring:
+  // 10 and 70%); untrained or mis-wired networks reach none (they drive into the first wall).
   EXPECT_GE(s.success.successes, 8);
   EXPECT_GE(*s.plan_completion(), 0.6);
 }
