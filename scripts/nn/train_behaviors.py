@@ -245,8 +245,7 @@ def main():
                 break
         best.restore(model)
         meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
-                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"],
-                "dataset": dataset}
+                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
         with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
@@ -254,7 +253,7 @@ def main():
             w.writeheader()
             w.writerows(rows)
         G.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})", [("train", "val", "MSE on (v, w)")])
-        summary["networks"][name] = meta
+        summary["networks"][name] = dict(meta, dataset=dataset)  # the manifest's only: NAME.gnw stays as before
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
             f.write("\n")
