@@ -90,4 +90,11 @@ assert m["dataset"]["train"]["trajectories"] == 4, m["dataset"]
 assert m["training"]["epochs"]["tl"] == 2 and "cf" in m["training"]["epochs"], m["training"]["epochs"]
 print("per-network datasets recorded; tl alone equals tl beside the others")
 PY
+# A network or an epochs entry that does not exist is refused by name before anything is written.
+for bad in "--behaviors tl,left" "--epochs tl=2,tll=3"; do
+  if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+      --out "$tmp/bad" $bad 2>"$tmp/bad.txt"; then echo "$bad was accepted"; exit 1; fi
+  grep -q -- "${bad%% *}: unknown network" "$tmp/bad.txt" || { echo "$bad: no error naming it"; cat "$tmp/bad.txt"; exit 1; }
+  [[ ! -e "$tmp/bad" ]] || { echo "$bad: wrote $tmp/bad"; exit 1; }
+done
 echo "training smoke test: ok"

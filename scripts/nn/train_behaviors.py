@@ -151,6 +151,17 @@ def main():
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
+    names = args.behaviors.split(",")
+    unknown = [n for n in names if n not in G.BEHAVIORS]
+    if unknown:
+        ap.error(f"--behaviors: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+    try:
+        epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
+    except ValueError:
+        ap.error(f"--epochs: '{args.epochs}' is neither N nor NAME=N,...")
+    unknown = [n for n in epochs_of if n not in G.BEHAVIORS]
+    if unknown:
+        ap.error(f"--epochs: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
@@ -183,8 +194,6 @@ def main():
             previous = json.load(f)
         summary["networks"] = previous.get("networks", {})
         summary["dataset"] = previous.get("dataset", dataset)
-    epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
-    names = args.behaviors.split(",")
     summary["training"]["epochs"] = dict(previous.get("training", {}).get("epochs", {}) if previous else {},
                                          **{n: epochs_of[n] for n in names if n in epochs_of})
     for name in names:
