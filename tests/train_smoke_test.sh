@@ -90,8 +90,50 @@ assert m["dataset"]["train"]["trajectories"] == 4, m["dataset"]
 assert m["training"]["epochs"]["tl"] == 2 and "cf" in m["training"]["epochs"], m["training"]["epochs"]
 print("per-network datasets recorded; tl alone equals tl beside the others")
 PY
+# --checkpoints: every epoch's weights and validation loss; --keep NAME: the last epoch's weights kept,
+# equal to that epoch's checkpoint (an epoch chosen by driving, reproduced by training that many epochs);
+# select_checkpoint.py runs gtl (the committed networks, tl replaced by each checkpoint) on the demo area
+# and names the one with the most successes.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/ckmodels" --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs tl=3 --checkpoints "$tmp/ck" >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/keep" --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs tl=2 --keep tl >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/ck" "$tmp/ckmodels" "$tmp/keep" <<'PY'
+import csv, json, os, sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+ck, models, keep = sys.argv[2:]
+assert sorted(f for f in os.listdir(ck) if f.endswith(".gnw")) == ["tl.e01.gnw", "tl.e02.gnw", "tl.e03.gnw"], os.listdir(ck)
+val = json.load(open(f"{ck}/tl_val.json"))
+rows = list(csv.DictReader(open(f"{models}/tl_loss.csv")))
+assert [int(k) for k in val] == [1, 2, 3] and all(abs(val[r["epoch"]] - float(r["val"])) < 1e-9 for r in rows), (val, rows)
+_, a = G.read_weights(f"{ck}/tl.e02.gnw")
+_, b = G.read_weights(f"{keep}/tl.gnw")
+assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "--keep tl --epochs tl=2 differs from checkpoint 2"
+_, c = G.read_weights(f"{ck}/tl.e01.gnw")
+assert any((a[k] != c[k]).any() for k in a), "checkpoints 1 and 2 are the same weights"
+e = json.load(open(f"{keep}/manifest.json"))["networks"]["tl"]
+assert e["kept"] == "last" and e["best_epoch"] == 2, e
+print("checkpoints written; --keep reproduces checkpoint 2")
+PY
+mkdir -p "$tmp/ck2" && cp "$tmp/ck/tl.e0"[12].gnw "$tmp/ck/tl_val.json" "$tmp/ck2/"
+/usr/bin/python3 "$src/scripts/nn/select_checkpoint.py" --models "$src/models/compact" --checkpoints "$tmp/ck2" --network tl \
+  --area demo --tasks random:2 --seed 3 --workers 2 --eval "$bin/gnbench-eval" --out "$tmp/select.json" | tee "$tmp/select.txt"
+/usr/bin/python3 - "$tmp/select.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert [r["epoch"] for r in s["rows"]] == [1, 2] and all(r["episodes"] == 2 == r["areas"]["demo"]["episodes"] for r in s["rows"]), s
+best = max(r["successes"] for r in s["rows"])
+assert s["chosen"] in [r["epoch"] for r in s["rows"] if r["successes"] == best], s
+PY
+grep -q "^chosen: epoch" "$tmp/select.txt" || { echo "select_checkpoint.py named no epoch"; exit 1; }
+for bad in "--network left" "--checkpoints $tmp/nowhere"; do
+  if /usr/bin/python3 "$src/scripts/nn/select_checkpoint.py" --models "$src/models/compact" --checkpoints "$tmp/ck2" --network tl \
+      --area demo $bad 2>"$tmp/bad.txt" >/dev/null; then echo "select_checkpoint.py $bad was accepted"; exit 1; fi
+  grep -q -- "${bad%% *}" "$tmp/bad.txt" || { echo "select_checkpoint.py $bad: no error naming it"; cat "$tmp/bad.txt"; exit 1; }
+done
 # A network or an epochs entry that does not exist is refused by name before anything is written.
-for bad in "--behaviors tl,left" "--epochs tl=2,tll=3"; do
+for bad in "--behaviors tl,left" "--epochs tl=2,tll=3" "--keep left"; do
   if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
       --out "$tmp/bad" $bad 2>"$tmp/bad.txt"; then echo "$bad was accepted"; exit 1; fi
   grep -q -- "${bad%% *}: unknown network" "$tmp/bad.txt" || { echo "$bad: no error naming it"; cat "$tmp/bad.txt"; exit 1; }

@@ -420,6 +420,11 @@ class BestCheckpoint:
             self.loss, self.epoch = loss, epoch
             self.state = {k: t.clone() for k, t in model.state_dict().items()}
 
+    def keep(self, model, loss, epoch):
+        """Unconditionally: the last epoch offered is the one kept."""
+        self.loss, self.epoch = loss, epoch
+        self.state = {k: t.clone() for k, t in model.state_dict().items()}
+
     def restore(self, model):
         model.load_state_dict(self.state)
 

@@ -148,6 +148,11 @@ def main():
     ap.add_argument("--sequences", default="windows", choices=["windows", "runs"],
                     help="what the LSTM behaviours train on: 20-frame windows every 10 frames of a run, each from a "
                          "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
+    ap.add_argument("--checkpoints", default="",
+                    help="also export every epoch's weights to DIR/NAME.eNN.gnw (for scripts/nn/select_checkpoint.py)")
+    ap.add_argument("--keep", default="",
+                    help="NAME,... : keep these networks' last epoch instead of the one with the lowest validation loss "
+                         "(an epoch chosen by driving, scripts/nn/select_checkpoint.py)")
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
@@ -162,6 +167,10 @@ def main():
     unknown = [n for n in epochs_of if n not in G.BEHAVIORS]
     if unknown:
         ap.error(f"--epochs: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+    keep_last = [n for n in args.keep.split(",") if n]
+    unknown = [n for n in keep_last if n not in G.BEHAVIORS]
+    if unknown:
+        ap.error(f"--keep: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
@@ -249,11 +258,20 @@ def main():
             v = evaluate(model, val, va_items, rec) if va_items else float("nan")
             rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
             print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
-            best.offer(model, v, epoch)
+            if name in keep_last:
+                best.keep(model, v, epoch)
+            else:
+                best.offer(model, v, epoch)
+            if args.checkpoints:
+                os.makedirs(args.checkpoints, exist_ok=True)
+                G.export(model, os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"), name, args.profile,
+                         {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)})
+                with open(os.path.join(args.checkpoints, f"{name}_val.json"), "w") as f:
+                    json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
             if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
                 break
         best.restore(model)
-        meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
+        meta = {"epochs": len(rows), "best_epoch": best.epoch, "kept": "last" if name in keep_last else "lowest val", "val_loss": None if best.loss != best.loss else best.loss,
                 "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
