@@ -108,8 +108,9 @@ val = json.load(open(f"{ck}/tl_val.json"))
 rows = list(csv.DictReader(open(f"{models}/tl_loss.csv")))
 assert [int(k) for k in val] == [1, 2, 3] and all(abs(val[r["epoch"]] - float(r["val"])) < 1e-9 for r in rows), (val, rows)
 _, a = G.read_weights(f"{ck}/tl.e02.gnw")
-_, b = G.read_weights(f"{keep}/tl.gnw")
+h, b = G.read_weights(f"{keep}/tl.gnw")
 assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "--keep tl --epochs tl=2 differs from checkpoint 2"
+assert "kept" not in h["meta"], h["meta"]  # the manifest's only: NAME.gnw headers stay as before
 _, c = G.read_weights(f"{ck}/tl.e01.gnw")
 assert any((a[k] != c[k]).any() for k in a), "checkpoints 1 and 2 are the same weights"
 e = json.load(open(f"{keep}/manifest.json"))["networks"]["tl"]

@@ -271,7 +271,7 @@ def main():
             if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
                 break
         best.restore(model)
-        meta = {"epochs": len(rows), "best_epoch": best.epoch, "kept": "last" if name in keep_last else "lowest val", "val_loss": None if best.loss != best.loss else best.loss,
+        meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
                 "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
@@ -280,7 +280,8 @@ def main():
             w.writeheader()
             w.writerows(rows)
         G.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})", [("train", "val", "MSE on (v, w)")])
-        summary["networks"][name] = dict(meta, dataset=dataset)  # the manifest's only: NAME.gnw stays as before
+        # the manifest's only: NAME.gnw stays as before
+        summary["networks"][name] = dict(meta, dataset=dataset, **({"kept": "last"} if name in keep_last else {}))
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
             f.write("\n")
