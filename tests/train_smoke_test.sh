@@ -128,7 +128,7 @@ best = max(r["successes"] for r in s["rows"])
 assert s["chosen"] in [r["epoch"] for r in s["rows"] if r["successes"] == best], s
 PY
 grep -q "^chosen: epoch" "$tmp/select.txt" || { echo "select_checkpoint.py named no epoch"; exit 1; }
-for bad in "--network left" "--checkpoints $tmp/nowhere"; do
+for bad in "--network left" "--checkpoints $tmp/nowhere" "--area ,"; do
   if /usr/bin/python3 "$src/scripts/nn/select_checkpoint.py" --models "$src/models/compact" --checkpoints "$tmp/ck2" --network tl \
       --area demo $bad 2>"$tmp/bad.txt" >/dev/null; then echo "select_checkpoint.py $bad was accepted"; exit 1; fi
   grep -q -- "${bad%% *}" "$tmp/bad.txt" || { echo "select_checkpoint.py $bad: no error naming it"; cat "$tmp/bad.txt"; exit 1; }

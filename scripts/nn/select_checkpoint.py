@@ -21,6 +21,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gnbench_nn as G  # noqa: E402
+
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
 
@@ -33,7 +36,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", required=True, help="a folder of weights (every network gtl needs)")
     ap.add_argument("--checkpoints", required=True, help="train_behaviors.py --checkpoints DIR")
-    ap.add_argument("--network", required=True, help="cf, fd, tl, tr or s")
+    ap.add_argument("--network", required=True, help="one of the behaviour networks: " + ",".join(G.BEHAVIORS))
     ap.add_argument("--maps", default="", help="the folder of the areas' maps (the demo area is always there)")
     ap.add_argument("--area", default="area_3", help="the validation area, or AREA,AREA,...: successes summed over them")
     ap.add_argument("--tasks", default="random:400")
@@ -43,8 +46,11 @@ def main():
     ap.add_argument("--eval", default=os.path.join(ROOT, "build", "gnbench-eval"))
     ap.add_argument("--out", default="", help="also write the table as JSON here")
     args = ap.parse_args()
-    if args.network not in ("cf", "fd", "tl", "tr", "s"):
-        fail(f"--network: unknown network '{args.network}' (the networks: cf,fd,tl,tr,s)")
+    if args.network not in G.BEHAVIORS:
+        fail(f"--network: unknown network '{args.network}' (the networks: {','.join(G.BEHAVIORS)})")
+    areas = [a for a in args.area.split(",") if a]
+    if not areas:
+        fail("--area: no area given")
     if not os.path.isfile(os.path.join(args.models, f"{args.network}.gnw")):
         fail(f"--models: {args.models} has no {args.network}.gnw")
     pat = re.compile(rf"^{re.escape(args.network)}\.e(\d+)\.gnw$")
@@ -59,7 +65,6 @@ def main():
     if os.path.exists(val_path):
         with open(val_path) as f:
             val_of = {int(k): v for k, v in json.load(f).items()}
-    areas = [a for a in args.area.split(",") if a]
     rows = []
     print(f"{args.network}: {len(found)} checkpoints, gtl on {args.area} {args.tasks} ({args.starts} starts, seed {args.seed})",
           flush=True)

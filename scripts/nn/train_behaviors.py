@@ -156,21 +156,20 @@ def main():
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
+    def refuse_unknown(flag, given):
+        unknown = [n for n in given if n not in G.BEHAVIORS]
+        if unknown:
+            ap.error(f"{flag}: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+
     names = args.behaviors.split(",")
-    unknown = [n for n in names if n not in G.BEHAVIORS]
-    if unknown:
-        ap.error(f"--behaviors: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+    refuse_unknown("--behaviors", names)
     try:
         epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
     except ValueError:
         ap.error(f"--epochs: '{args.epochs}' is neither N nor NAME=N,...")
-    unknown = [n for n in epochs_of if n not in G.BEHAVIORS]
-    if unknown:
-        ap.error(f"--epochs: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+    refuse_unknown("--epochs", epochs_of)
     keep_last = [n for n in args.keep.split(",") if n]
-    unknown = [n for n in keep_last if n not in G.BEHAVIORS]
-    if unknown:
-        ap.error(f"--keep: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
+    refuse_unknown("--keep", keep_last)
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
