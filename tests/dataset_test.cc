@@ -236,5 +236,43 @@ TEST(Dataset, UnknownAreaAndBadCountsAreRefused) {
   EXPECT_FALSE(fs::exists("/tmp/never-written"));
 }
 
+// --max-plan-nodes N: every trajectory follows a plan of at most N nodes (the expert keeps its
+// plan, so its annotated nodes are plan nodes), recorded in the manifest; without the flag the same
+// seed draws longer plans too; a value below the shortest plan (3 nodes) is refused by name.
+TEST(Dataset, MaxPlanNodesKeepsPlansShort) {
+  testing::TempDir tmp;
+  const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
+  const std::string script = R"PY(
+import json, sys, numpy as np
+d = sys.argv[1]
+m = json.load(open(d + '/manifest.json'))
+print(json.dumps({'max_plan_nodes': m['collection'].get('max_plan_nodes'),
+                  'nodes': [len({int(n) for n in np.load(d + '/' + t['file'])['node'] if n >= 0}) for t in m['trajectories']]}))
+)PY";
+  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --max-plan-nodes 4 --out " +
+                                     (tmp.path() / "s").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json s = RunPython(tmp, script, tmp.path() / "s");
+  ASSERT_FALSE(s.is_null());
+  EXPECT_EQ(s["max_plan_nodes"], 4);
+  ASSERT_EQ(s["nodes"].size(), 8u);
+  for (const auto& n : s["nodes"]) {
+    EXPECT_GE(n.get<int>(), 2);
+    EXPECT_LE(n.get<int>(), 4);
+  }
+  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --out " + (tmp.path() / "p").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const nlohmann::json p = RunPython(tmp, script, tmp.path() / "p");
+  ASSERT_FALSE(p.is_null());
+  EXPECT_TRUE(p["max_plan_nodes"].is_null());
+  int longer = 0;
+  for (const auto& n : p["nodes"]) longer += n.get<int>() > 4;
+  EXPECT_GE(longer, 1) << "without the flag the demo's plans should not all be this short";
+  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --max-plan-nodes 2 --out " + (tmp.path() / "never").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("--max-plan-nodes"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "never"));
+}
+
 }  // namespace
 }  // namespace gnbench

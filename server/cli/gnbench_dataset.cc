@@ -3,6 +3,7 @@
 //
 //   gnbench-dataset --maps DIR --areas area_1,area_5b,area_6 --trajectories N --seed S --out DIR
 //                   [--workers K] [--width 80 --height 60] [--learner gtl --learner-share 0.5]
+//                   [--starts room] [--max-plan-nodes N]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
                  "drives a share of each episode, the expert labels every frame");
   app.add_option("--learner-share", options.relabel.learner_share, "share of 2 s blocks the learner drives")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--max-plan-nodes", options.max_plan_nodes,
+                 "plans of at most N nodes (default: any length); short plans are mostly leaving and entering rooms")
+      ->check(CLI::Range(options.min_plan_nodes, 1000000));
   std::string starts = "node";
   app.add_option("--starts", starts,
                  "where trajectories start: node (the start room's node) or room (a clear cell anywhere in the start "

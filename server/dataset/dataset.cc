@@ -35,6 +35,7 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   const unsigned seed = options.seed * 1000003u + static_cast<unsigned>(index);
   RandomTaskFilter filter;
   filter.min_plan_nodes = options.min_plan_nodes;
+  if (options.max_plan_nodes > 0) filter.max_plan_nodes = options.max_plan_nodes;
   filter.start = options.starts;
   // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
   EpisodeRecord rec;
@@ -228,6 +229,7 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
                        {"learner_frames", s.frames_learner}};
   }
   m["collection"]["starts"] = StartPlacementName(options.starts);
+  if (options.max_plan_nodes > 0) m["collection"]["max_plan_nodes"] = options.max_plan_nodes;
   // The expert's controller, whose commands are the labels: "pursuit" along the smoothed path
   // (segment tracking where pursuit would leave the plan), or "segments", segment tracking only.
   m["collection"]["expert"] = options.pursuit ? "pursuit" : "segments";

@@ -35,6 +35,9 @@ struct DatasetOptions {
   int workers = 1;
   CameraSpec camera;  // default 80 x 60 (the compact profile's input)
   int min_plan_nodes = 3;
+  // Plans of at most this many nodes (0: no limit). Short plans spend their frames leaving the
+  // start room and entering the goal room (find door, the turns) rather than following corridors.
+  int max_plan_nodes = 0;
   // Where trajectories start: the start room's node, or anywhere clear in the start room as the
   // authors' evaluation tasks do (server/eval/task.h).
   StartPlacement starts = StartPlacement::kNode;
