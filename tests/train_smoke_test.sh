@@ -140,4 +140,31 @@ for bad in "--behaviors tl,left" "--epochs tl=2,tll=3" "--keep left"; do
   grep -q -- "${bad%% *}: unknown network" "$tmp/bad.txt" || { echo "$bad: no error naming it"; cat "$tmp/bad.txt"; exit 1; }
   [[ ! -e "$tmp/bad" ]] || { echo "$bad: wrote $tmp/bad"; exit 1; }
 done
+# train_gln.py --checkpoints: every epoch's GLN and its validation loss and accuracy; --keep-last keeps
+# the last epoch (with --epochs K: checkpoint K), said in the manifest only.
+gln_args=(--profile compact --train "$tmp/train" --val "$tmp/val" --maps "$src/maps/demo" --gnbench-maps "$bin/gnbench-maps"
+  --epoch-samples 64 --val-samples 64 --threads 1 --no-table)
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnck" --epochs 3 --checkpoints "$tmp/gck" >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnkeep" --epochs 2 --keep-last >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/gck" "$tmp/glnck" "$tmp/glnkeep" <<'PY'
+import csv, json, os, sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+ck, models, keep = sys.argv[2:]
+assert sorted(f for f in os.listdir(ck) if f.endswith(".gnw")) == ["gln.e01.gnw", "gln.e02.gnw", "gln.e03.gnw"], os.listdir(ck)
+val = json.load(open(f"{ck}/gln_val.json"))
+rows = list(csv.DictReader(open(f"{models}/gln_loss.csv")))
+assert [int(k) for k in val] == [1, 2, 3], val
+assert all(abs(val[r["epoch"]]["loss"] - float(r["val"])) < 1e-9 and abs(val[r["epoch"]]["accuracy"] - float(r["val_acc"])) < 1e-9
+           for r in rows), (val, rows)
+_, a = G.read_weights(f"{ck}/gln.e02.gnw")
+h, b = G.read_weights(f"{keep}/gln.gnw")
+assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "--keep-last --epochs 2 differs from checkpoint 2"
+assert "kept" not in h["meta"], h["meta"]
+_, c = G.read_weights(f"{ck}/gln.e01.gnw")
+assert any((a[k] != c[k]).any() for k in a), "GLN checkpoints 1 and 2 are the same weights"
+e = json.load(open(f"{keep}/manifest.json"))["networks"]["gln"]
+assert e["kept"] == "last" and e["best_epoch"] == 2, e
+print("GLN checkpoints written; --keep-last reproduces checkpoint 2")
+PY
 echo "training smoke test: ok"

@@ -152,6 +152,12 @@ def main():
     ap.add_argument("--val-samples", type=int, default=3000)
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--no-table", action="store_true", help="skip the sequential accuracy (smoke tests)")
+    ap.add_argument("--checkpoints", default="",
+                    help="also export every epoch's weights to DIR/gln.eNN.gnw and the validation figures to DIR/gln_val.json "
+                         "(for choosing an epoch by driving)")
+    ap.add_argument("--keep-last", action="store_true",
+                    help="keep the last epoch instead of the one with the lowest validation loss (with --epochs K: "
+                         "checkpoint K, an epoch chosen by driving)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)
@@ -196,7 +202,19 @@ def main():
                      "seconds": round(time.time() - t0, 1)})
         print(f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
               f"({rows[-1]['seconds']} s)", flush=True)
-        best.offer(model, v, epoch)
+        if args.keep_last:
+            best.keep(model, v, epoch)
+        else:
+            best.offer(model, v, epoch)
+        if args.checkpoints:
+            os.makedirs(args.checkpoints, exist_ok=True)
+            model.eval()
+            G.write_weights(os.path.join(args.checkpoints, f"gln.e{epoch:02d}.gnw"), "gln", "gln", args.profile,
+                            G.state_tensors(model), {"epoch": epoch, "val_loss": v, "val_acc": vacc},
+                            dict(cfg, **G.GLN_SIZES[args.profile]))
+            model.train()
+            with open(os.path.join(args.checkpoints, "gln_val.json"), "w") as f:
+                json.dump({r["epoch"]: {"loss": r["val"], "accuracy": r["val_acc"]} for r in rows}, f, indent=1)
         if args.max_steps and steps >= args.max_steps:
             break
     best.restore(model)
@@ -234,7 +252,9 @@ def main():
     with open(os.path.join(args.out, "gln_accuracy.json"), "w") as f:
         json.dump(table, f, indent=1, sort_keys=True)
         f.write("\n")
-    G.update_manifest(os.path.join(args.out, "manifest.json"), "gln", dict(meta, date=datetime.date.today().isoformat(), training={
+    # "kept" goes into the manifest only, so gln.gnw's header stays as before.
+    kept = {"kept": "last"} if args.keep_last else {}
+    G.update_manifest(os.path.join(args.out, "manifest.json"), "gln", dict(meta, **kept, date=datetime.date.today().isoformat(), training={
         "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
         "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
         "train_seeds": [m["seed"] for m in manifests], "train_trajectories": len(train_trajs), "val_seed": val_manifest["seed"]}))
