@@ -98,25 +98,34 @@ PY
   --out "$tmp/ckmodels" --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs tl=3 --checkpoints "$tmp/ck" >/dev/null
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/keep" --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs tl=2 --keep tl >/dev/null
-/usr/bin/python3 - "$src/scripts/nn" "$tmp/ck" "$tmp/ckmodels" "$tmp/keep" <<'PY'
+# Checks one network's --checkpoints folder against its loss CSV and a kept-last run of 2 epochs
+# (train_behaviors.py --keep NAME, train_gln.py --keep-last): NAME CHECKPOINTS MODELS KEEP.
+cat >"$tmp/check_checkpoints.py" <<'PY'
 import csv, json, os, sys
 sys.path.insert(0, sys.argv[1])
 import gnbench_nn as G
-ck, models, keep = sys.argv[2:]
-assert sorted(f for f in os.listdir(ck) if f.endswith(".gnw")) == ["tl.e01.gnw", "tl.e02.gnw", "tl.e03.gnw"], os.listdir(ck)
-val = json.load(open(f"{ck}/tl_val.json"))
-rows = list(csv.DictReader(open(f"{models}/tl_loss.csv")))
-assert [int(k) for k in val] == [1, 2, 3] and all(abs(val[r["epoch"]] - float(r["val"])) < 1e-9 for r in rows), (val, rows)
-_, a = G.read_weights(f"{ck}/tl.e02.gnw")
-h, b = G.read_weights(f"{keep}/tl.gnw")
-assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "--keep tl --epochs tl=2 differs from checkpoint 2"
+name, ck, models, keep = sys.argv[2:]
+assert sorted(f for f in os.listdir(ck) if f.endswith(".gnw")) == [f"{name}.e0{k}.gnw" for k in (1, 2, 3)], os.listdir(ck)
+val = json.load(open(f"{ck}/{name}_val.json"))
+rows = list(csv.DictReader(open(f"{models}/{name}_loss.csv")))
+assert [int(k) for k in val] == [1, 2, 3], val
+for r in rows:  # the GLN's entries also hold the validation accuracy
+    v = val[r["epoch"]]
+    loss = v["loss"] if isinstance(v, dict) else v
+    assert abs(loss - float(r["val"])) < 1e-9, (val, rows)
+    if isinstance(v, dict):
+        assert abs(v["accuracy"] - float(r["val_acc"])) < 1e-9, (val, rows)
+_, a = G.read_weights(f"{ck}/{name}.e02.gnw")
+h, b = G.read_weights(f"{keep}/{name}.gnw")
+assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), f"{name} kept after 2 epochs differs from checkpoint 2"
 assert "kept" not in h["meta"], h["meta"]  # the manifest's only: NAME.gnw headers stay as before
-_, c = G.read_weights(f"{ck}/tl.e01.gnw")
-assert any((a[k] != c[k]).any() for k in a), "checkpoints 1 and 2 are the same weights"
-e = json.load(open(f"{keep}/manifest.json"))["networks"]["tl"]
+_, c = G.read_weights(f"{ck}/{name}.e01.gnw")
+assert any((a[k] != c[k]).any() for k in a), f"{name} checkpoints 1 and 2 are the same weights"
+e = json.load(open(f"{keep}/manifest.json"))["networks"][name]
 assert e["kept"] == "last" and e["best_epoch"] == 2, e
-print("checkpoints written; --keep reproduces checkpoint 2")
+print(f"{name} checkpoints written; keeping the last of 2 epochs reproduces checkpoint 2")
 PY
+/usr/bin/python3 "$tmp/check_checkpoints.py" "$src/scripts/nn" tl "$tmp/ck" "$tmp/ckmodels" "$tmp/keep"
 mkdir -p "$tmp/ck2" && cp "$tmp/ck/tl.e0"[12].gnw "$tmp/ck/tl_val.json" "$tmp/ck2/"
 /usr/bin/python3 "$src/scripts/nn/select_checkpoint.py" --models "$src/models/compact" --checkpoints "$tmp/ck2" --network tl \
   --area demo --tasks random:2 --seed 3 --workers 2 --eval "$bin/gnbench-eval" --out "$tmp/select.json" | tee "$tmp/select.txt"
@@ -146,25 +155,5 @@ gln_args=(--profile compact --train "$tmp/train" --val "$tmp/val" --maps "$src/m
   --epoch-samples 64 --val-samples 64 --threads 1 --no-table)
 /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnck" --epochs 3 --checkpoints "$tmp/gck" >/dev/null
 /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnkeep" --epochs 2 --keep-last >/dev/null
-/usr/bin/python3 - "$src/scripts/nn" "$tmp/gck" "$tmp/glnck" "$tmp/glnkeep" <<'PY'
-import csv, json, os, sys
-sys.path.insert(0, sys.argv[1])
-import gnbench_nn as G
-ck, models, keep = sys.argv[2:]
-assert sorted(f for f in os.listdir(ck) if f.endswith(".gnw")) == ["gln.e01.gnw", "gln.e02.gnw", "gln.e03.gnw"], os.listdir(ck)
-val = json.load(open(f"{ck}/gln_val.json"))
-rows = list(csv.DictReader(open(f"{models}/gln_loss.csv")))
-assert [int(k) for k in val] == [1, 2, 3], val
-assert all(abs(val[r["epoch"]]["loss"] - float(r["val"])) < 1e-9 and abs(val[r["epoch"]]["accuracy"] - float(r["val_acc"])) < 1e-9
-           for r in rows), (val, rows)
-_, a = G.read_weights(f"{ck}/gln.e02.gnw")
-h, b = G.read_weights(f"{keep}/gln.gnw")
-assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "--keep-last --epochs 2 differs from checkpoint 2"
-assert "kept" not in h["meta"], h["meta"]
-_, c = G.read_weights(f"{ck}/gln.e01.gnw")
-assert any((a[k] != c[k]).any() for k in a), "GLN checkpoints 1 and 2 are the same weights"
-e = json.load(open(f"{keep}/manifest.json"))["networks"]["gln"]
-assert e["kept"] == "last" and e["best_epoch"] == 2, e
-print("GLN checkpoints written; --keep-last reproduces checkpoint 2")
-PY
+/usr/bin/python3 "$tmp/check_checkpoints.py" "$src/scripts/nn" gln "$tmp/gck" "$tmp/glnck" "$tmp/glnkeep"
 echo "training smoke test: ok"
