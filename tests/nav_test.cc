@@ -23,9 +23,9 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 36.9% of the demo suite's steps with the
-// committed models/compact (43.7% with the GLN before its 520 more trajectories; random GLN
-// weights: 6.9%); a guard below the measurement.
+// graphnav_pf's estimate equals the annotator's node on 36.0% of the demo suite's steps with the
+// committed models/compact (the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
+// guard below the measurement.
 constexpr double kDemoLocalisationFloor = 0.30;
 
 struct DemoRun {

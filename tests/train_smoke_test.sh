@@ -156,4 +156,49 @@ gln_args=(--profile compact --train "$tmp/train" --val "$tmp/val" --maps "$src/m
 /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnck" --epochs 3 --checkpoints "$tmp/gck" >/dev/null
 /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnkeep" --epochs 2 --keep-last >/dev/null
 /usr/bin/python3 "$tmp/check_checkpoints.py" "$src/scripts/nn" gln "$tmp/gck" "$tmp/glnck" "$tmp/glnkeep"
+# --average FIRST-LAST keeps the mean of those epochs' weights and batch-norm statistics, said in the
+# manifest; a range outside the epochs, or beside --keep-last, is refused by name with nothing written.
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnavg" --epochs 3 --average 2-3 \
+  --checkpoints "$tmp/gcka" >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/gcka" "$tmp/glnavg" <<'PY'
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+ck, out = sys.argv[2:]
+_, a = G.read_weights(f"{ck}/gln.e02.gnw")
+_, b = G.read_weights(f"{ck}/gln.e03.gnw")
+h, m = G.read_weights(f"{out}/gln.gnw")
+assert a.keys() == m.keys(), (a.keys(), m.keys())
+for k in m:
+    want = ((a[k].astype(np.float64) + b[k]) / 2).astype(np.float32)
+    assert np.array_equal(m[k], want), f"{k}: the kept GLN is not the mean of epochs 2 and 3"
+assert any((a[k] != b[k]).any() for k in a) and any((m[k] != a[k]).any() for k in a), "nothing was averaged"
+e = json.load(open(f"{out}/manifest.json"))["networks"]["gln"]
+assert e["kept"] == "average of epochs 2-3" and e["averaged_epochs"] == [2, 3] and e["best_epoch"] is None, e
+assert "kept" not in h["meta"] and h["meta"]["averaged_epochs"] == [2, 3], h["meta"]
+print("gln --average 2-3 keeps the mean of checkpoints 2 and 3")
+PY
+# Reproducible on two threads too: two runs, the same weights (without deterministic algorithms the
+# GN blocks' index_add_ makes three such runs end at three different training losses).
+for run in 1 2; do
+  /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --threads 2 --epoch-samples 640 --out "$tmp/glnrep$run" \
+    --epochs 1 >/dev/null
+done
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/glnrep1/gln.gnw" "$tmp/glnrep2/gln.gnw" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+_, a = G.read_weights(sys.argv[2])
+_, b = G.read_weights(sys.argv[3])
+assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "two runs of train_gln.py --threads 2 differ"
+print("train_gln.py on two threads: two runs, the same weights")
+PY
+for bad in "--average 3-2" "--average 2-4" "--average two" "--average 1-2 --keep-last"; do
+  if /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/badavg" --epochs 3 $bad 2>"$tmp/bad.txt"; then
+    echo "train_gln.py $bad was accepted"; exit 1
+  fi
+  grep -q -- "--average" "$tmp/bad.txt" || { echo "train_gln.py $bad: no error naming --average"; cat "$tmp/bad.txt"; exit 1; }
+  [[ ! -e "$tmp/badavg" ]] || { echo "train_gln.py $bad: wrote $tmp/badavg"; exit 1; }
+done
 echo "training smoke test: ok"

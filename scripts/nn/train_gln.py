@@ -38,7 +38,7 @@ def find_yaml(folders, area):
 class Data:
     def __init__(self, trajs, cfg, topos):
         self.trajs, self.cfg, self.topos = trajs, cfg, topos
-        self.x = [G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs]
+        self.x = [G.to_input(G.resize_nearest(tr.pop("depth"), cfg["width"], cfg["height"])) for tr in trajs]  # raw depth freed
         self.items = [(i, int(t)) for i, tr in enumerate(trajs) for t in np.nonzero(tr["edge"] >= 0)[0]]
         self._centres = {}
 
@@ -76,6 +76,38 @@ class Data:
         cat = lambda a: torch.from_numpy(np.concatenate(a).astype(np.int64))  # noqa: E731
         return (torch.from_numpy(np.stack(stacks)), cat(kinds), cat(ekinds), cat(snd), cat(rcv), cat(ng), cat(eg),
                 torch.tensor(target), sizes)
+
+
+def parse_average(spec, epochs):
+    """'FIRST-LAST' -> (FIRST, LAST), 1 <= FIRST <= LAST <= epochs."""
+    try:
+        first, last = (int(x) for x in spec.split("-"))
+    except ValueError:
+        raise SystemExit(f"train_gln: --average '{spec}': expected FIRST-LAST, e.g. 10-20")
+    if not 1 <= first <= last <= epochs:
+        raise SystemExit(f"train_gln: --average '{spec}': needs 1 <= FIRST <= LAST <= --epochs ({epochs})")
+    return first, last
+
+
+class WeightAverage:
+    """The running mean (float64) of every tensor of the state dict over the epochs added; batch
+    norm's step counter keeps the last value."""
+
+    def __init__(self):
+        self.count, self.sums = 0, None
+
+    def add(self, model):
+        state = model.state_dict()
+        if self.sums is None:
+            self.sums = {k: torch.zeros_like(t, dtype=torch.float64) for k, t in state.items() if t.is_floating_point()}
+        for k, acc in self.sums.items():
+            acc += state[k].double()
+        self.count += 1
+
+    def restore(self, model):
+        state = model.state_dict()
+        model.load_state_dict({k: (self.sums[k] / self.count).to(t.dtype) if k in self.sums else t
+                               for k, t in state.items()})
 
 
 def per_graph(logits, sizes):
@@ -158,8 +190,17 @@ def main():
     ap.add_argument("--keep-last", action="store_true",
                     help="keep the last epoch instead of the one with the lowest validation loss (with --epochs K: "
                          "checkpoint K, an epoch chosen by driving)")
+    ap.add_argument("--average", default="",
+                    help="FIRST-LAST: keep the mean of the weights (and batch-norm statistics) of epochs FIRST to LAST "
+                         "instead of one epoch (stochastic weight averaging)")
     args = ap.parse_args()
+    average = parse_average(args.average, args.epochs) if args.average else None
+    if average and args.keep_last:
+        raise SystemExit("train_gln: --average and --keep-last each choose the weights kept; give one")
     torch.set_num_threads(args.threads)
+    # index_add_ (the GN blocks' sums) is not reproducible across runs with more than one thread;
+    # the deterministic algorithms are, so a rerun gives the same weights.
+    torch.use_deterministic_algorithms(True)
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
     cfg = G.PROFILES[args.profile]
@@ -179,7 +220,7 @@ def main():
     va_centres = pick(val, va_items)
     model = G.GraphLocalizer(args.profile)
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-    rows, best, steps = [], G.BestCheckpoint(), 0
+    rows, best, steps, averaged = [], G.BestCheckpoint(), 0, WeightAverage()
     t0 = time.time()
     print(f"gln: {len(train.items)} training frames, {len(va_items)} validation; areas {', '.join(areas)}", flush=True)
     for epoch in range(1, args.epochs + 1):
@@ -206,6 +247,8 @@ def main():
             best.keep(model, v, epoch)
         else:
             best.offer(model, v, epoch)
+        if average and average[0] <= epoch <= average[1]:
+            averaged.add(model)
         if args.checkpoints:
             os.makedirs(args.checkpoints, exist_ok=True)
             model.eval()
@@ -218,16 +261,24 @@ def main():
         if args.max_steps and steps >= args.max_steps:
             break
     best.restore(model)
+    if average:
+        if averaged.count != average[1] - average[0] + 1:
+            raise SystemExit(f"train_gln: --average {args.average}: training stopped after epoch {len(rows)}")
+        averaged.restore(model)
+        v, vacc = evaluate(model, val, va_items, va_centres)
+        print(f"gln average of epochs {average[0]}-{average[1]}: val {v:.4f} ({vacc:.3f})", flush=True)
     table = {}
     if not args.no_table:
         tr_items = [train.items[k] for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[:args.val_samples]]
         tr_centres = pick(train, tr_items)
         _, tr_acc = evaluate(model, train, tr_items, tr_centres)
         table = {"sampled_centre": {"train": {"frames": len(tr_items), "accuracy": tr_acc},
-                                    "val": {"frames": len(va_items), "accuracy": rows[best.epoch - 1]["val_acc"]}},
+                                    "val": {"frames": len(va_items),
+                                            "accuracy": vacc if average else rows[best.epoch - 1]["val_acc"]}},
                  "sequential": {"train": sequential_accuracy(model, train), "val": sequential_accuracy(model, val)}}
         print("gln Table II:", json.dumps(table), flush=True)
-    meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": best.loss, "train_items": len(train.items),
+    meta = {"epochs": len(rows), "best_epoch": None if average else best.epoch, "val_loss": v if average else best.loss,
+            **({"averaged_epochs": list(average)} if average else {}), "train_items": len(train.items),
             "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
     model.eval()
     G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
@@ -253,7 +304,7 @@ def main():
         json.dump(table, f, indent=1, sort_keys=True)
         f.write("\n")
     # "kept" goes into the manifest only, so gln.gnw's header stays as before.
-    kept = {"kept": "last"} if args.keep_last else {}
+    kept = {"kept": "last"} if args.keep_last else {"kept": f"average of epochs {average[0]}-{average[1]}"} if average else {}
     G.update_manifest(os.path.join(args.out, "manifest.json"), "gln", dict(meta, **kept, date=datetime.date.today().isoformat(), training={
         "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
         "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
