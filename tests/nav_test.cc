@@ -23,8 +23,9 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 36.0% of the demo suite's steps with the
-// committed models/compact (the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
+// graphnav_pf's estimate equals the annotator's node on 37.0% of the demo suite's steps with the
+// committed models/compact (36.0% before the LSTM behaviours ran within their training windows;
+// the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
 // guard below the measurement.
 constexpr double kDemoLocalisationFloor = 0.30;
 
@@ -60,7 +61,8 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
   // the target (every goal of the suite): models/compact measured 14 of 24 successes and
-  // 69.5% plan completion here (README, "Learned behaviours"; before tl's extra data: 15 and 70%;
+  // 69.9% plan completion here (README, "Learned behaviours"; with one LSTM state from a
+  // behaviour's start, not windows: 14 and 69.5%; before tl's extra data: 15 and 70%;
   // the weights before the pursuit expert's labels: 9 and 62%, before room starts and mirroring:
   // 10 and 70%); untrained or mis-wired networks reach none (they drive into the first wall).
   EXPECT_GE(s.success.successes, 8);
@@ -215,6 +217,47 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   EXPECT_EQ(j["localization"]["edge"]["attempts"], edge_steps);
   // gtl is told its node: it reports no estimate, and the report says so.
   EXPECT_TRUE(nlohmann::json::parse(RunDemo("gtl").json)["localization"].is_null());
+}
+
+// The committed tl learnt from 20-frame windows starting at a run's start and every 10 frames
+// after it, each from a zero state. At every step of a long turn the executor's command is what a
+// fresh copy of tl gives over the frames of the earliest such window that still holds the step;
+// one state kept from the turn's start would differ once the turn runs past 20 steps.
+TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
+  const BehaviorNets nets = BehaviorNets::Load(DefaultModelsDir());
+  const NetConfig& c = nets.nets[static_cast<int>(Behavior::kTurnLeft)]->config();
+  ASSERT_EQ(c.seq_len, 20);
+  BehaviorExecutor executor(nets);
+  executor.Reset();
+  std::vector<FeatureMap> frames;
+  std::vector<BehaviorExecutor::Command> got;
+  const int steps = 57;
+  for (int k = 0; k < steps; ++k) {
+    DepthImage d;
+    d.Resize(c.width, c.height);
+    for (int v = 0; v < c.height; ++v) {
+      for (int u = 0; u < c.width; ++u) d.at(u, v) = 0.4f + 2.5f * (0.5f + 0.5f * std::sin(0.11f * u + 0.07f * v + 0.3f * k));
+    }
+    executor.Push(d);
+    frames.push_back(executor.frame());
+    got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
+  }
+  BehaviorNet one(*nets.nets[static_cast<int>(Behavior::kTurnLeft)]);
+  one.Reset();
+  int differs = 0;
+  for (int k = 0; k < steps; ++k) {
+    int start = 0;
+    while (k - start >= c.seq_len) start += c.seq_len / 2;
+    BehaviorNet fresh(*nets.nets[static_cast<int>(Behavior::kTurnLeft)]);
+    fresh.Reset();
+    Eigen::Vector2f want = Eigen::Vector2f::Zero();
+    for (int j = start; j <= k; ++j) want = fresh.Step(frames[j]);
+    EXPECT_NEAR(got[k].v, std::clamp(static_cast<double>(want[0]), -0.5, 0.5), 1e-5) << "step " << k << ", window from " << start;
+    EXPECT_NEAR(got[k].w, std::clamp(static_cast<double>(want[1]), -1.5, 1.5), 1e-5) << "step " << k << ", window from " << start;
+    const Eigen::Vector2f unbounded = one.Step(frames[k]);
+    if (k >= c.seq_len && std::abs(unbounded[1] - want[1]) > 1e-3) ++differs;
+  }
+  EXPECT_GT(differs, 0) << "one state from the turn's start gave the same commands: the test cannot tell the two apart";
 }
 
 // A GLN of another profile (paper, 320x240x20) beside the compact behaviour networks, or a

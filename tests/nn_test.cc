@@ -92,6 +92,26 @@ TEST(WeightFile, TruncatedOrCorruptedFilesNameTheTensor) {
   }
 }
 
+// The agents keep an LSTM's state within its training windows (config.seq_len); a window of one
+// frame in the header is refused naming the file and field.
+TEST(BehaviorNet, AnLstmWindowOfOneFrameIsRefusedNamingTheField) {
+  const fs::path src = testing::BinaryDir() / "nn_fixtures" / "compact" / "tl.gnw";
+  std::string bytes = testing::ReadFile(src);
+  EXPECT_EQ(BehaviorNet::Load(src.string())->config().seq_len, 20);
+  const size_t at = bytes.find("\"seq_len\": 20");
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at, 13, "\"seq_len\":  1");  // same length: the header's size stays right
+  testing::TempDir tmp;
+  const fs::path bad = tmp.path() / "tl.gnw";
+  std::ofstream(bad, std::ios::binary) << bytes;
+  try {
+    BehaviorNet::Load(bad.string());
+    FAIL() << "a one-frame LSTM window loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.string() + ": config: seq_len: 1 (0, or at least 2)"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gnbench
 

@@ -34,8 +34,12 @@ FeatureMap DepthFrame(const DepthImage& depth) {
 }
 
 BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
-  for (int b = 0; b < kNumBehaviors; ++b) nets_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
+  for (int b = 0; b < kNumBehaviors; ++b) {
+    nets_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
+    if (nets_[b]->recurrent()) twins_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
+  }
   config_ = nets_[0]->config();
+
 }
 
 void BehaviorExecutor::Reset() {
@@ -75,8 +79,32 @@ BehaviorExecutor::Command BehaviorExecutor::Run(int behavior) {
   BehaviorNet& net = *nets_[behavior];
   Eigen::Vector2f vw;
   if (net.recurrent()) {
-    if (behavior != running_) net.Reset();
-    vw = net.Step(frames_.back());
+    const int len = net.config().seq_len;
+    if (behavior != running_) {
+      net.Reset();
+      twins_[behavior]->Reset();
+      steps_ = 0;
+    }
+    if (len < 2) {
+      vw = net.Step(frames_.back());
+    } else {
+      // The LSTM learnt from windows of `len` frames that start where the behaviour starts and
+      // every len / 2 frames after it, each from a zero state, so it never ran longer than `len`
+      // steps. Two copies whose states restart every `len` steps, half a window apart, keep the
+      // command within that: the first copy's for the first `len` steps, then whichever copy has
+      // run for len / 2 to len - 1 steps.
+      const int half = len / 2;
+      BehaviorNet& twin = *twins_[behavior];
+      const Eigen::VectorXf f = net.Encode(frames_.back());
+      if (steps_ > 0 && steps_ % len == 0) net.Reset();
+      if (steps_ >= half && (steps_ - half) % len == 0) twin.Reset();
+      vw = net.StepEncoded(f);
+      if (steps_ >= half) {
+        const Eigen::Vector2f t = twin.StepEncoded(f);
+        if (steps_ >= len && steps_ % len < half) vw = t;
+      }
+    }
+    ++steps_;
   } else {
     vw = net.Forward(Stack(config_.stack));
   }

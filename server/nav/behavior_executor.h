@@ -1,7 +1,8 @@
 #pragma once
 // What every learned agent shares once it has chosen a behaviour: the five behaviour networks of
 // a profile, the episode's depth history (normalised as the networks take it), an LSTM's state
-// reset when its behaviour starts, and the command capped like the robot.
+// reset when its behaviour starts and kept within the length of the windows it learnt from, and
+// the command capped like the robot.
 #include <deque>
 #include <memory>
 #include <string>
@@ -41,8 +42,11 @@ class BehaviorExecutor {
 
  private:
   std::unique_ptr<BehaviorNet> nets_[kNumBehaviors];  // own copies: an LSTM keeps state
+  // A second copy of each LSTM behaviour, its state started seq_len / 2 steps after the first's.
+  std::unique_ptr<BehaviorNet> twins_[kNumBehaviors];
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
+  int steps_ = 0;     // Runs of the running behaviour before this one
   std::deque<FeatureMap> frames_;  // newest last
 };
 

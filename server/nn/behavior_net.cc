@@ -19,6 +19,8 @@ NetConfig NetConfig::FromHeader(const WeightFile& w) {
     if (head.size() != 2 || c.channels.size() != c.kernels.size() || c.channels.empty()) {
       throw std::runtime_error("inconsistent layer lists");
     }
+    c.seq_len = j.value("seq_len", 0);
+    if (c.seq_len < 0 || c.seq_len == 1) throw std::runtime_error("seq_len: " + std::to_string(c.seq_len) + " (0, or at least 2)");
     c.head_h = head[0];
     c.head_w = head[1];
   } catch (const std::exception& e) {
@@ -76,7 +78,17 @@ void BehaviorNet::Reset() {
 
 Eigen::Vector2f BehaviorNet::Step(const FeatureMap& frame) {
   if (!lstm_) throw std::logic_error(name_ + " is not recurrent: use Forward");
-  return fc_->Forward(lstm_->Step(cnn_->Forward(frame)));
+  return StepEncoded(Encode(frame));
+}
+
+Eigen::VectorXf BehaviorNet::Encode(const FeatureMap& frame) const {
+  if (!lstm_) throw std::logic_error(name_ + " is not recurrent: use Forward");
+  return cnn_->Forward(frame);
+}
+
+Eigen::Vector2f BehaviorNet::StepEncoded(const Eigen::VectorXf& feature) {
+  if (!lstm_) throw std::logic_error(name_ + " is not recurrent: use Forward");
+  return fc_->Forward(lstm_->Step(feature));
 }
 
 }  // namespace gnbench

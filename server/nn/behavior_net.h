@@ -17,6 +17,9 @@ struct NetConfig {
   int width = 0, height = 0, stack = 0, feature = 0, hidden = 0;
   std::vector<int> channels, kernels;
   int head_h = 0, head_w = 0;
+  // The LSTM behaviours' training windows (frames; 0 where the header has none): windows of
+  // seq_len frames starting at a run's start and every seq_len / 2 frames after it.
+  int seq_len = 0;
   static NetConfig FromHeader(const WeightFile& w);  // throws naming the file and field
 };
 
@@ -43,6 +46,9 @@ class BehaviorNet {
   // tl, tr, s: one frame (1 channel); Reset() at the start of the behaviour.
   void Reset();
   Eigen::Vector2f Step(const FeatureMap& frame);
+  // Step split in two, so that copies with their own state can share one encoding of a frame.
+  Eigen::VectorXf Encode(const FeatureMap& frame) const;
+  Eigen::Vector2f StepEncoded(const Eigen::VectorXf& feature);
 
  private:
   std::string name_;
