@@ -160,25 +160,39 @@ gln_args=(--profile compact --train "$tmp/train" --val "$tmp/val" --maps "$src/m
 # manifest; a range outside the epochs, or beside --keep-last, is refused by name with nothing written.
 /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnavg" --epochs 3 --average 2-3 \
   --checkpoints "$tmp/gcka" >/dev/null
-/usr/bin/python3 - "$src/scripts/nn" "$tmp/gcka" "$tmp/glnavg" <<'PY'
+# Checks that a network kept by --average 2-3 is the mean of its checkpoints 2 and 3: NAME CHECKPOINTS OUT.
+cat >"$tmp/check_average.py" <<'PY'
 import json, sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
 import gnbench_nn as G
-ck, out = sys.argv[2:]
-_, a = G.read_weights(f"{ck}/gln.e02.gnw")
-_, b = G.read_weights(f"{ck}/gln.e03.gnw")
-h, m = G.read_weights(f"{out}/gln.gnw")
+name, ck, out = sys.argv[2:]
+_, a = G.read_weights(f"{ck}/{name}.e02.gnw")
+_, b = G.read_weights(f"{ck}/{name}.e03.gnw")
+h, m = G.read_weights(f"{out}/{name}.gnw")
 assert a.keys() == m.keys(), (a.keys(), m.keys())
 for k in m:
     want = ((a[k].astype(np.float64) + b[k]) / 2).astype(np.float32)
-    assert np.array_equal(m[k], want), f"{k}: the kept GLN is not the mean of epochs 2 and 3"
+    assert np.array_equal(m[k], want), f"{k}: the kept {name} is not the mean of epochs 2 and 3"
 assert any((a[k] != b[k]).any() for k in a) and any((m[k] != a[k]).any() for k in a), "nothing was averaged"
-e = json.load(open(f"{out}/manifest.json"))["networks"]["gln"]
+e = json.load(open(f"{out}/manifest.json"))["networks"][name]
 assert e["kept"] == "average of epochs 2-3" and e["averaged_epochs"] == [2, 3] and e["best_epoch"] is None, e
 assert "kept" not in h["meta"] and h["meta"]["averaged_epochs"] == [2, 3], h["meta"]
-print("gln --average 2-3 keeps the mean of checkpoints 2 and 3")
+print(f"{name} --average 2-3 keeps the mean of checkpoints 2 and 3")
 PY
+/usr/bin/python3 "$tmp/check_average.py" "$src/scripts/nn" gln "$tmp/gcka" "$tmp/glnavg"
+# train_behaviors.py --average NAME=FIRST-LAST: the same mean for a behaviour network; a range outside
+# its epochs, a network that does not exist, or --keep of the same network is refused by name.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/tlavg" --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --epochs tl=3 --average tl=2-3 \
+  --checkpoints "$tmp/tlcka" >/dev/null
+/usr/bin/python3 "$tmp/check_average.py" "$src/scripts/nn" tl "$tmp/tlcka" "$tmp/tlavg"
+for bad in "--average tl=2-4" "--average tl=3-2" "--average tl=two" "--average left=1-2" "--average tl=1-2 --keep tl"; do
+  if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+      --out "$tmp/bad" --behaviors tl --epochs tl=3 $bad 2>"$tmp/bad.txt"; then echo "$bad was accepted"; exit 1; fi
+  grep -q -- "--average" "$tmp/bad.txt" || { echo "$bad: no error naming --average"; cat "$tmp/bad.txt"; exit 1; }
+  [[ ! -e "$tmp/bad" ]] || { echo "$bad: wrote $tmp/bad"; exit 1; }
+done
 # Reproducible on two threads too: two runs, the same weights (without deterministic algorithms the
 # GN blocks' index_add_ makes three such runs end at three different training losses).
 for run in 1 2; do

@@ -429,6 +429,39 @@ class BestCheckpoint:
         model.load_state_dict(self.state)
 
 
+def parse_average(spec, epochs, what, limit):
+    """'FIRST-LAST' -> (FIRST, LAST), 1 <= FIRST <= LAST <= epochs; errors begin with `what` and
+    name `limit` (where the epochs come from)."""
+    try:
+        first, last = (int(x) for x in spec.split("-"))
+    except ValueError:
+        raise SystemExit(f"{what} '{spec}': expected FIRST-LAST, e.g. 10-20")
+    if not 1 <= first <= last <= epochs:
+        raise SystemExit(f"{what} '{spec}': needs 1 <= FIRST <= LAST <= {limit} ({epochs})")
+    return first, last
+
+
+class WeightAverage:
+    """The running mean (float64) of every tensor of the state dict over the epochs added; batch
+    norm's step counter keeps the last value (stochastic weight averaging)."""
+
+    def __init__(self):
+        self.count, self.sums = 0, None
+
+    def add(self, model):
+        state = model.state_dict()
+        if self.sums is None:
+            self.sums = {k: torch.zeros_like(t, dtype=torch.float64) for k, t in state.items() if t.is_floating_point()}
+        for k, acc in self.sums.items():
+            acc += state[k].double()
+        self.count += 1
+
+    def restore(self, model):
+        state = model.state_dict()
+        model.load_state_dict({k: (self.sums[k] / self.count).to(t.dtype) if k in self.sums else t
+                               for k, t in state.items()})
+
+
 def load_datasets(folders):
     """Several dataset folders: (their manifests, all their trajectories)."""
     manifests, trajs = [], []

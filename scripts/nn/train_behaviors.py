@@ -153,6 +153,9 @@ def main():
     ap.add_argument("--keep", default="",
                     help="NAME,... : keep these networks' last epoch instead of the one with the lowest validation loss "
                          "(an epoch chosen by driving, scripts/nn/select_checkpoint.py)")
+    ap.add_argument("--average", default="",
+                    help="NAME=FIRST-LAST,... : keep the mean of the weights (and batch-norm statistics) of these "
+                         "networks' epochs FIRST to LAST instead of one epoch (stochastic weight averaging)")
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
@@ -170,6 +173,16 @@ def main():
     refuse_unknown("--epochs", epochs_of)
     keep_last = [n for n in args.keep.split(",") if n]
     refuse_unknown("--keep", keep_last)
+    average = {}
+    for kv in (x for x in args.average.split(",") if x):
+        if "=" not in kv:
+            ap.error(f"--average: '{kv}' is not NAME=FIRST-LAST")
+        name, spec = kv.split("=", 1)
+        refuse_unknown("--average", [name])
+        if name in keep_last:
+            ap.error(f"--average and --keep each choose the weights of {name} kept; give one")
+        average[name] = G.parse_average(spec, epochs_of.get(name, 1), f"train_behaviors: --average {name}:",
+                                        f"the epochs of {name}")
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
@@ -232,7 +245,7 @@ def main():
         va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
         model = G.make_network(name, args.profile)
         opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-        rows, best, steps = [], G.BestCheckpoint(), 0
+        rows, best, steps, averaged = [], G.BestCheckpoint(), 0, G.WeightAverage()
         t0 = time.time()
         print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
         for epoch in range(1, epochs_of.get(name, 1) + 1):
@@ -257,6 +270,8 @@ def main():
             v = evaluate(model, val, va_items, rec) if va_items else float("nan")
             rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
             print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
+            if name in average and average[name][0] <= epoch <= average[name][1]:
+                averaged.add(model)
             if name in keep_last:
                 best.keep(model, v, epoch)
             else:
@@ -269,9 +284,19 @@ def main():
                     json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
             if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
                 break
-        best.restore(model)
-        meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss,
-                "train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
+        if name in average:
+            first, last = average[name]
+            if averaged.count != last - first + 1:
+                raise SystemExit(f"train_behaviors: --average {name}={first}-{last}: training stopped after epoch {len(rows)}")
+            averaged.restore(model)
+            v = evaluate(model, val, va_items, rec) if va_items else float("nan")
+            print(f"{name} average of epochs {first}-{last}: val {v:.5f}", flush=True)
+            meta = {"epochs": len(rows), "best_epoch": None, "val_loss": None if v != v else v,
+                    "averaged_epochs": [first, last]}
+        else:
+            best.restore(model)
+            meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
+        meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
         G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
         with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
@@ -280,7 +305,10 @@ def main():
             w.writerows(rows)
         G.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})", [("train", "val", "MSE on (v, w)")])
         # the manifest's only: NAME.gnw stays as before
-        summary["networks"][name] = dict(meta, dataset=dataset, **({"kept": "last"} if name in keep_last else {}))
+        kept = {"kept": "last"} if name in keep_last else {}
+        if name in average:
+            kept = {"kept": f"average of epochs {average[name][0]}-{average[name][1]}"}
+        summary["networks"][name] = dict(meta, dataset=dataset, **kept)
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
             f.write("\n")

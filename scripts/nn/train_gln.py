@@ -78,38 +78,6 @@ class Data:
                 torch.tensor(target), sizes)
 
 
-def parse_average(spec, epochs):
-    """'FIRST-LAST' -> (FIRST, LAST), 1 <= FIRST <= LAST <= epochs."""
-    try:
-        first, last = (int(x) for x in spec.split("-"))
-    except ValueError:
-        raise SystemExit(f"train_gln: --average '{spec}': expected FIRST-LAST, e.g. 10-20")
-    if not 1 <= first <= last <= epochs:
-        raise SystemExit(f"train_gln: --average '{spec}': needs 1 <= FIRST <= LAST <= --epochs ({epochs})")
-    return first, last
-
-
-class WeightAverage:
-    """The running mean (float64) of every tensor of the state dict over the epochs added; batch
-    norm's step counter keeps the last value."""
-
-    def __init__(self):
-        self.count, self.sums = 0, None
-
-    def add(self, model):
-        state = model.state_dict()
-        if self.sums is None:
-            self.sums = {k: torch.zeros_like(t, dtype=torch.float64) for k, t in state.items() if t.is_floating_point()}
-        for k, acc in self.sums.items():
-            acc += state[k].double()
-        self.count += 1
-
-    def restore(self, model):
-        state = model.state_dict()
-        model.load_state_dict({k: (self.sums[k] / self.count).to(t.dtype) if k in self.sums else t
-                               for k, t in state.items()})
-
-
 def per_graph(logits, sizes):
     """[sum(sizes)] -> [B, max(sizes)] padded with -inf."""
     out = torch.full((len(sizes), max(sizes)), float("-inf"))
@@ -194,7 +162,7 @@ def main():
                     help="FIRST-LAST: keep the mean of the weights (and batch-norm statistics) of epochs FIRST to LAST "
                          "instead of one epoch (stochastic weight averaging)")
     args = ap.parse_args()
-    average = parse_average(args.average, args.epochs) if args.average else None
+    average = G.parse_average(args.average, args.epochs, "train_gln: --average", "--epochs") if args.average else None
     if average and args.keep_last:
         raise SystemExit("train_gln: --average and --keep-last each choose the weights kept; give one")
     torch.set_num_threads(args.threads)
@@ -220,7 +188,7 @@ def main():
     va_centres = pick(val, va_items)
     model = G.GraphLocalizer(args.profile)
     opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-    rows, best, steps, averaged = [], G.BestCheckpoint(), 0, WeightAverage()
+    rows, best, steps, averaged = [], G.BestCheckpoint(), 0, G.WeightAverage()
     t0 = time.time()
     print(f"gln: {len(train.items)} training frames, {len(va_items)} validation; areas {', '.join(areas)}", flush=True)
     for epoch in range(1, args.epochs + 1):
