@@ -23,8 +23,9 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 37.0% of the demo suite's steps with the
-// committed models/compact (36.0% before the LSTM behaviours ran within their training windows;
+// graphnav_pf's estimate equals the annotator's node on 37.6% of the demo suite's steps with the
+// committed models/compact (37.0% with tl's epoch 17 before its weight averaging, 36.0% before the
+// LSTM behaviours ran within their training windows;
 // the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
 // guard below the measurement.
 constexpr double kDemoLocalisationFloor = 0.30;
@@ -60,9 +61,10 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
     EXPECT_EQ(s.prediction[b].successes, s.prediction[b].attempts) << "behaviour " << b;
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
-  // the target (every goal of the suite): models/compact measured 14 of 24 successes and
-  // 69.9% plan completion here (README, "Learned behaviours"; with one LSTM state from a
-  // behaviour's start, not windows: 14 and 69.5%; before tl's extra data: 15 and 70%;
+  // the target (every goal of the suite): models/compact measured 15 of 24 successes and
+  // 70.3% plan completion here (README, "Learned behaviours"; with tl's epoch 17: 14 and 69.9%;
+  // with one LSTM state from a behaviour's start, not windows: 14 and 69.5%; before tl's extra
+  // data: 15 and 70%;
   // the weights before the pursuit expert's labels: 9 and 62%, before room starts and mirroring:
   // 10 and 70%); untrained or mis-wired networks reach none (they drive into the first wall).
   EXPECT_GE(s.success.successes, 8);
