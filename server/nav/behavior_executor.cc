@@ -39,7 +39,6 @@ BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
     if (nets_[b]->recurrent()) twins_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
   }
   config_ = nets_[0]->config();
-
 }
 
 void BehaviorExecutor::Reset() {
