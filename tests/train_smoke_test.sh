@@ -193,6 +193,38 @@ for bad in "--average tl=2-4" "--average tl=3-2" "--average tl=two" "--average l
   grep -q -- "--average" "$tmp/bad.txt" || { echo "$bad: no error naming --average"; cat "$tmp/bad.txt"; exit 1; }
   [[ ! -e "$tmp/bad" ]] || { echo "$bad: wrote $tmp/bad"; exit 1; }
 done
+# train_gln.py --mirror: a mirrored sample is its stack flipped left-right and its crop's tl and tr
+# edges swapped, the rest of the crop and the true edge as they were; the run says so in its manifest.
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/glnmirror" --epochs 1 --mirror >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/train" "$src/maps/demo/demo.yaml" "$bin/gnbench-maps" "$tmp/glnmirror" <<'PY'
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+import train_gln as T
+_, trajs = G.load_dataset(sys.argv[2])
+cfg = G.PROFILES["compact"]
+data = T.Data(trajs, cfg, {"demo": G.Topo.load(sys.argv[4], sys.argv[3])})
+tl, tr = G.BEHAVIOR_ENUM.index("BEHAVIOR_TL"), G.BEHAVIOR_ENUM.index("BEHAVIOR_TR")
+# Items whose crops hold both turns, so that the swap shows.
+centre = lambda it: data.centres("demo", int(trajs[it[0]]["edge"][it[1]]))[0]  # noqa: E731
+items = [it for it in data.items if {tl, tr} <= set(data.topos["demo"].crop(centre(it))["edge_kind"].tolist())][:2]
+assert len(items) == 2, "no frames whose crop holds both a tl and a tr edge"
+centres = [centre(it) for it in items]
+plain = data.batch(items, centres)
+mirr = data.batch(items, centres, [True, False])
+n0 = plain[8][0]  # graph 0's edges come first
+assert np.array_equal(mirr[0][0].numpy(), plain[0][0].numpy()[:, :, ::-1]), "the mirrored stack is not flipped"
+assert np.array_equal(mirr[0][1].numpy(), plain[0][1].numpy()), "the unmirrored item changed"
+ek0, ekm = plain[2][:n0].numpy(), mirr[2][:n0].numpy()
+want = np.where(ek0 == tl, tr, np.where(ek0 == tr, tl, ek0))
+assert np.array_equal(ekm, want) and (ekm != ek0).any(), (ek0, ekm)
+assert np.array_equal(mirr[2][n0:].numpy(), plain[2][n0:].numpy()), "the unmirrored item's edges changed"
+for k in (1, 3, 4, 5, 6, 7):
+    assert np.array_equal(mirr[k].numpy(), plain[k].numpy()), f"batch field {k} changed by mirroring"
+assert json.load(open(sys.argv[5] + "/manifest.json"))["networks"]["gln"]["mirror"] is True
+print("train_gln.py --mirror: stacks flipped, tl and tr swapped, crops and targets kept")
+PY
 # Reproducible on two threads too: two runs, the same weights (without deterministic algorithms the
 # GN blocks' index_add_ makes three such runs end at three different training losses).
 for run in 1 2; do

@@ -35,6 +35,13 @@ def find_yaml(folders, area):
     raise SystemExit(f"train_gln: no {area}.yaml in any --maps folder ({', '.join(folders)})")
 
 
+# The behaviour of each edge kind (G.BEHAVIOR_ENUM) in the left-right mirrored area: tl and tr swap,
+# cf, fd and s are their own mirror (the camera is symmetric about its axis, as for the behaviours'
+# --mirror); the crop's nodes, edges and the true edge stay the same.
+MIRROR_OF = {"BEHAVIOR_TL": "BEHAVIOR_TR", "BEHAVIOR_TR": "BEHAVIOR_TL"}
+MIRROR_KIND = np.array([G.BEHAVIOR_ENUM.index(MIRROR_OF.get(b, b)) for b in G.BEHAVIOR_ENUM], np.int64)
+
+
 class Data:
     def __init__(self, trajs, cfg, topos):
         self.trajs, self.cfg, self.topos = trajs, cfg, topos
@@ -54,17 +61,19 @@ class Data:
             self._centres[key] = [c for c in topo.nearby(int(topo.src[e])) if e in set(topo.crop(c)["edges"].tolist())]
         return self._centres[key]
 
-    def batch(self, items, centres):
+    def batch(self, items, centres, mirrored=None):
         """Concatenated subgraphs of (traj, frame) items cropped at `centres`; the true edge's index
-        within each graph."""
+        within each graph. mirrored[g]: item g's stack left-right mirrored and its crop's tl and tr
+        edges swapped, a frame of the mirrored area (--mirror)."""
         stacks, kinds, ekinds, snd, rcv, ng, eg, target, sizes = [], [], [], [], [], [], [], [], []
         off = 0
         for g, ((i, t), c) in enumerate(zip(items, centres)):
             tr = self.trajs[i]
             crop = self.topos[tr["area"]].crop(c)
-            stacks.append(self.stack(i, t))
+            m = mirrored is not None and mirrored[g]
+            stacks.append(self.stack(i, t)[:, :, ::-1] if m else self.stack(i, t))
             kinds.append(crop["node_kind"])
-            ekinds.append(crop["edge_kind"])
+            ekinds.append(MIRROR_KIND[crop["edge_kind"]] if m else crop["edge_kind"])
             snd.append(crop["senders"] + off)
             rcv.append(crop["receivers"] + off)
             ng.append(np.full(len(crop["nodes"]), g))
@@ -88,8 +97,8 @@ def per_graph(logits, sizes):
     return out
 
 
-def loss_and_hits(model, data, items, centres):
-    stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items, centres)
+def loss_and_hits(model, data, items, centres, mirrored=None):
+    stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items, centres, mirrored)
     logits = per_graph(model.forward_batch(stack, nk, ek, s, r, ng, eg), sizes)
     loss = torch.nn.functional.cross_entropy(logits, target)
     hits = int((logits.argmax(1) == target).sum())
@@ -152,6 +161,10 @@ def main():
     ap.add_argument("--val-samples", type=int, default=3000)
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--no-table", action="store_true", help="skip the sequential accuracy (smoke tests)")
+    ap.add_argument("--mirror", action="store_true",
+                    help="train on each sample left-right mirrored with probability 1/2 (its stack flipped, tl and tr "
+                         "edges swapped); drawn from a generator of its own, so the samples and centres are those of a "
+                         "run without it")
     ap.add_argument("--checkpoints", default="",
                     help="also export every epoch's weights to DIR/gln.eNN.gnw and the validation figures to DIR/gln_val.json "
                          "(for choosing an epoch by driving)")
@@ -171,6 +184,7 @@ def main():
     torch.use_deterministic_algorithms(True)
     torch.manual_seed(args.seed)
     rng = np.random.default_rng(args.seed)
+    mirror_rng = np.random.default_rng([args.seed, 2])
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
     manifests, train_trajs = G.load_datasets(args.train)
@@ -196,7 +210,9 @@ def main():
         tot, hits, n = 0.0, 0, 0
         for k in range(0, len(order), args.batch):
             items = [train.items[j] for j in order[k:k + args.batch]]
-            loss, h = loss_and_hits(model, train, items, pick(train, items))
+            centres = pick(train, items)
+            loss, h = loss_and_hits(model, train, items, centres,
+                                    mirror_rng.random(len(items)) < 0.5 if args.mirror else None)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -246,7 +262,8 @@ def main():
                  "sequential": {"train": sequential_accuracy(model, train), "val": sequential_accuracy(model, val)}}
         print("gln Table II:", json.dumps(table), flush=True)
     meta = {"epochs": len(rows), "best_epoch": None if average else best.epoch, "val_loss": v if average else best.loss,
-            **({"averaged_epochs": list(average)} if average else {}), "train_items": len(train.items),
+            **({"averaged_epochs": list(average)} if average else {}), **({"mirror": True} if args.mirror else {}),
+            "train_items": len(train.items),
             "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
     model.eval()
     G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
