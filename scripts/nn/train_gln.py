@@ -210,8 +210,7 @@ def main():
         tot, hits, n = 0.0, 0, 0
         for k in range(0, len(order), args.batch):
             items = [train.items[j] for j in order[k:k + args.batch]]
-            centres = pick(train, items)
-            loss, h = loss_and_hits(model, train, items, centres,
+            loss, h = loss_and_hits(model, train, items, pick(train, items),
                                     mirror_rng.random(len(items)) < 0.5 if args.mirror else None)
             opt.zero_grad()
             loss.backward()
