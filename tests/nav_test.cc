@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
@@ -221,19 +222,23 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   EXPECT_TRUE(nlohmann::json::parse(RunDemo("gtl").json)["localization"].is_null());
 }
 
-// The committed tl learnt from 20-frame windows starting at a run's start and every 10 frames
-// after it, each from a zero state. At every step of a long turn the executor's command is what a
-// fresh copy of tl gives over the frames of the earliest such window that still holds the step;
-// one state kept from the turn's start would differ once the turn runs past 20 steps.
-TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
-  const BehaviorNets nets = BehaviorNets::Load(DefaultModelsDir());
-  const NetConfig& c = nets.nets[static_cast<int>(Behavior::kTurnLeft)]->config();
-  ASSERT_EQ(c.seq_len, 20);
+// tl's command at each of `steps` steps of one long turn on a synthetic sequence of frames, and
+// what each of its members gives there run as it learnt (a fresh copy over the frames of the
+// earliest 20-frame window, started at the run's start and every 10 frames after it, that still
+// holds the step), and what one state kept from the turn's start gives (the first member).
+struct TurnRun {
+  std::vector<BehaviorExecutor::Command> got;
+  std::vector<std::vector<Eigen::Vector2f>> windowed;  // [member][step]
+  std::vector<Eigen::Vector2f> one_state;
+};
+
+TurnRun RunLongTurn(const BehaviorNets& nets, int steps) {
+  const auto& tl = nets.nets[static_cast<int>(Behavior::kTurnLeft)];
+  const NetConfig& c = tl[0]->config();
   BehaviorExecutor executor(nets);
   executor.Reset();
   std::vector<FeatureMap> frames;
-  std::vector<BehaviorExecutor::Command> got;
-  const int steps = 57;
+  TurnRun r;
   for (int k = 0; k < steps; ++k) {
     DepthImage d;
     d.Resize(c.width, c.height);
@@ -242,24 +247,85 @@ TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
     }
     executor.Push(d);
     frames.push_back(executor.frame());
-    got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
+    r.got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
   }
-  BehaviorNet one(*nets.nets[static_cast<int>(Behavior::kTurnLeft)]);
+  for (const auto& member : tl) {
+    std::vector<Eigen::Vector2f> w;
+    for (int k = 0; k < steps; ++k) {
+      int start = 0;
+      while (k - start >= c.seq_len) start += c.seq_len / 2;
+      BehaviorNet fresh(*member);
+      fresh.Reset();
+      Eigen::Vector2f want = Eigen::Vector2f::Zero();
+      for (int j = start; j <= k; ++j) want = fresh.Step(frames[j]);
+      w.push_back(want);
+    }
+    r.windowed.push_back(std::move(w));
+  }
+  BehaviorNet one(*tl[0]);
   one.Reset();
-  int differs = 0;
-  for (int k = 0; k < steps; ++k) {
-    int start = 0;
-    while (k - start >= c.seq_len) start += c.seq_len / 2;
-    BehaviorNet fresh(*nets.nets[static_cast<int>(Behavior::kTurnLeft)]);
-    fresh.Reset();
+  for (int k = 0; k < steps; ++k) r.one_state.push_back(one.Step(frames[k]));
+  return r;
+}
+
+// The executor's command is the mean of the members' windowed commands, capped like the robot.
+void ExpectMeanOfWindowedMembers(const TurnRun& r) {
+  for (std::size_t k = 0; k < r.got.size(); ++k) {
     Eigen::Vector2f want = Eigen::Vector2f::Zero();
-    for (int j = start; j <= k; ++j) want = fresh.Step(frames[j]);
-    EXPECT_NEAR(got[k].v, std::clamp(static_cast<double>(want[0]), -0.5, 0.5), 1e-5) << "step " << k << ", window from " << start;
-    EXPECT_NEAR(got[k].w, std::clamp(static_cast<double>(want[1]), -1.5, 1.5), 1e-5) << "step " << k << ", window from " << start;
-    const Eigen::Vector2f unbounded = one.Step(frames[k]);
-    if (k >= c.seq_len && std::abs(unbounded[1] - want[1]) > 1e-3) ++differs;
+    for (const auto& w : r.windowed) want += w[k];
+    want /= static_cast<float>(r.windowed.size());
+    EXPECT_NEAR(r.got[k].v, std::clamp(static_cast<double>(want[0]), -0.5, 0.5), 1e-5) << "step " << k;
+    EXPECT_NEAR(r.got[k].w, std::clamp(static_cast<double>(want[1]), -1.5, 1.5), 1e-5) << "step " << k;
+  }
+}
+
+// The committed tl learnt from 20-frame windows starting at a run's start and every 10 frames
+// after it, each from a zero state. At every step of a long turn the executor's command is what a
+// fresh copy of tl gives over the frames of the earliest such window that still holds the step;
+// one state kept from the turn's start would differ once the turn runs past 20 steps.
+TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
+  const BehaviorNets nets = BehaviorNets::Load(DefaultModelsDir());
+  ASSERT_EQ(nets.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().seq_len, 20);
+  const int steps = 57;
+  const TurnRun r = RunLongTurn(nets, steps);
+  ExpectMeanOfWindowedMembers(r);
+  int differs = 0;
+  for (int k = 20; k < steps; ++k) {
+    if (std::abs(r.one_state[k][1] - r.windowed[0][k][1]) > 1e-3) ++differs;
   }
   EXPECT_GT(differs, 0) << "one state from the turn's start gave the same commands: the test cannot tell the two apart";
+}
+
+// A behaviour with a second member (tl.2.gnw: a tl of the same input with other weights) runs
+// both, each in its windows, and commands their mean, which is neither member's alone.
+TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
+  testing::TempDir tmp;
+  for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
+    if (e.path().extension() == ".gnw") std::filesystem::copy_file(e.path(), tmp.path() / e.path().filename());
+  }
+  const int k = static_cast<int>(BehaviorNets::Load(tmp.path().string()).nets[static_cast<int>(Behavior::kTurnLeft)].size());
+  std::filesystem::copy_file(testing::BinaryDir() / "nn_fixtures" / "compact" / "tl.gnw",
+                             tmp.path() / ("tl." + std::to_string(k + 1) + ".gnw"));
+  const BehaviorNets nets = BehaviorNets::Load(tmp.path().string());
+  ASSERT_EQ(static_cast<int>(nets.nets[static_cast<int>(Behavior::kTurnLeft)].size()), k + 1);
+  const TurnRun r = RunLongTurn(nets, 33);
+  ExpectMeanOfWindowedMembers(r);
+  int apart = 0;
+  for (std::size_t s = 0; s < r.got.size(); ++s) {
+    if (std::abs(r.windowed.back()[s][1] - r.windowed[0][s][1]) > 1e-3) ++apart;
+  }
+  EXPECT_GT(apart, 0) << "the members agree everywhere: the test cannot tell a mean from either";
+  // A member of another input (the paper profile's tl) is refused, naming the file.
+  std::filesystem::copy_file(testing::BinaryDir() / "nn_fixtures" / "paper" / "tl.gnw",
+                             tmp.path() / ("tl." + std::to_string(k + 2) + ".gnw"));
+  try {
+    BehaviorNets::Load(tmp.path().string());
+    FAIL() << "a paper-profile member was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tl." + std::to_string(k + 2) + ".gnw: an ensemble member must take the input of"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A GLN of another profile (paper, 320x240x20) beside the compact behaviour networks, or a

@@ -43,12 +43,16 @@ TEST(BehaviorNet, CommittedCompactWeightsMatchPyTorch) {
   const fs::path dir = testing::SourceDir() / "models" / "compact";
   int found = 0;
   for (const char* n : kNets) {
-    const fs::path w = dir / (std::string(n) + ".gnw");
-    if (!fs::exists(w)) continue;
-    ++found;
-    const double rel = Parity(w, dir / (std::string(n) + ".fixture.gnw"));
-    std::printf("trained compact %s: relative error %.2e\n", n, rel);
-    EXPECT_LE(rel, 1e-4) << n;
+    // NAME.gnw, then the ensemble's further members NAME.2.gnw, NAME.3.gnw, ... (each with its fixture)
+    for (int k = 1;; ++k) {
+      const std::string stem = std::string(n) + (k == 1 ? "" : "." + std::to_string(k));
+      const fs::path w = dir / (stem + ".gnw");
+      if (!fs::exists(w)) break;
+      found += k == 1;
+      const double rel = Parity(w, dir / (stem + ".fixture.gnw"));
+      std::printf("trained compact %s: relative error %.2e\n", stem.c_str(), rel);
+      EXPECT_LE(rel, 1e-4) << stem;
+    }
   }
   EXPECT_EQ(found, 5) << "models/compact should hold the five trained behaviour networks";
 }

@@ -90,6 +90,33 @@ assert m["dataset"]["train"]["trajectories"] == 4, m["dataset"]
 assert m["training"]["epochs"]["tl"] == 2 and "cf" in m["training"]["epochs"], m["training"]["epochs"]
 print("per-network datasets recorded; tl alone equals tl beside the others")
 PY
+# --member 2: a further member of tl's ensemble, tl.2.gnw beside tl.gnw, its own manifest entry and
+# fixture; the same weights as a plain run of its seed (the member number only names the files).
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/alone" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --seed 5 --member 2 >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/seed5" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --seed 5 >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/alone" "$tmp/seed5" <<'PY'
+import json, os, sys
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+d, s5 = sys.argv[2], sys.argv[3]
+for f in ("tl.2.gnw", "tl.2.fixture.gnw", "tl.2_loss.csv", "tl.2_loss.png"):
+    assert os.path.getsize(f"{d}/{f}") > 0, f
+h, a = G.read_weights(f"{d}/tl.2.gnw")
+_, b = G.read_weights(f"{s5}/tl.gnw")
+_, c = G.read_weights(f"{d}/tl.gnw")
+assert h["network"] == "tl", h["network"]
+assert all((a[k] == b[k]).all() for k in a), "member 2 differs from a plain run of its seed"
+assert any((a[k] != c[k]).any() for k in a), "member 2 has the first member's weights"
+n = json.load(open(f"{d}/manifest.json"))["networks"]
+assert n["tl.2"]["seed"] == 7 and n["tl"]["seed"] == 2, (n["tl.2"], n["tl"])
+print("tl.2 written beside tl, the weights of a plain run of seed 5")
+PY
+"$bin/bench_nn" --parity --dir "$tmp/alone" | grep -c "relative error" | grep -qx 2 || { echo "no parity check of tl.2"; exit 1; }
+if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/bad" --member 0 2>"$tmp/member.err"; then echo "--member 0 accepted"; exit 1; fi
+grep -q -- "--member: 0 is not a member number" "$tmp/member.err" || { cat "$tmp/member.err"; exit 1; }
 # --checkpoints: every epoch's weights and validation loss; --keep NAME: the last epoch's weights kept,
 # equal to that epoch's checkpoint (an epoch chosen by driving, reproduced by training that many epochs);
 # select_checkpoint.py runs gtl (the committed networks, tl replaced by each checkpoint) on the demo area

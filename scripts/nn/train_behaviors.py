@@ -8,7 +8,10 @@ epoch, best checkpoint kept. cf and fd see a stack of the most recent frames; tl
 sequences of up to 20 frames from the start of their behaviour's segment (an LSTM with its state
 reset when the behaviour changes, as the agent runs it). Writes per network NAME.gnw (weights),
 NAME.fixture.gnw (a fixed input and PyTorch's output, for the C++ parity test), NAME_loss.csv and
-NAME_loss.png, and manifest.json.
+NAME_loss.png, and manifest.json. --member K (K >= 2) writes NAME.K.gnw, NAME.K.fixture.gnw,
+NAME.K_loss.csv and NAME.K_loss.png instead, the manifest's entry NAME.K: a further member of the
+behaviour's ensemble (the agents command the mean of a behaviour's members), trained like the
+first from another --seed.
 """
 import argparse
 import csv
@@ -156,6 +159,9 @@ def main():
     ap.add_argument("--average", default="",
                     help="NAME=FIRST-LAST,... : keep the mean of the weights (and batch-norm statistics) of these "
                          "networks' epochs FIRST to LAST instead of one epoch (stochastic weight averaging)")
+    ap.add_argument("--member", type=int, default=1,
+                    help="K >= 2: write each network as member K of its behaviour's ensemble (NAME.K.gnw, ...) "
+                         "instead of NAME.gnw; train it from another --seed")
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
     args = ap.parse_args()
@@ -183,6 +189,9 @@ def main():
             ap.error(f"--average and --keep each choose the weights of {name} kept; give one")
         average[name] = G.parse_average(spec, epochs_of.get(name, 1), f"train_behaviors: --average {name}:",
                                         f"the epochs of {name}")
+    if args.member < 1:
+        ap.error(f"--member: {args.member} is not a member number (1 for NAME.gnw, K >= 2 for NAME.K.gnw)")
+    stem_of = {n: n if args.member == 1 else f"{n}.{args.member}" for n in G.BEHAVIORS}
     global LABELS, WHOLE_RUNS
     WHOLE_RUNS = args.sequences == "runs"
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
@@ -216,7 +225,7 @@ def main():
         summary["networks"] = previous.get("networks", {})
         summary["dataset"] = previous.get("dataset", dataset)
     summary["training"]["epochs"] = dict(previous.get("training", {}).get("epochs", {}) if previous else {},
-                                         **{n: epochs_of[n] for n in names if n in epochs_of})
+                                         **{stem_of[n]: epochs_of[n] for n in names if n in epochs_of})
     for name in names:
         b = G.BEHAVIORS.index(name)
         rec = name in G.RECURRENT
@@ -297,18 +306,19 @@ def main():
             best.restore(model)
             meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
         meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
-        G.export(model, os.path.join(args.out, f"{name}.gnw"), name, args.profile, meta)
-        fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 1234 + b)
-        with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
+        stem = stem_of[name]
+        G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta)
+        fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b)
+        with open(os.path.join(args.out, f"{stem}_loss.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
             w.writeheader()
             w.writerows(rows)
-        G.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})", [("train", "val", "MSE on (v, w)")])
+        G.plot_curves(os.path.join(args.out, f"{stem}_loss.png"), rows, f"{stem} ({args.profile})", [("train", "val", "MSE on (v, w)")])
         # the manifest's only: NAME.gnw stays as before
         kept = {"kept": "last"} if name in keep_last else {}
         if name in average:
             kept = {"kept": f"average of epochs {average[name][0]}-{average[name][1]}"}
-        summary["networks"][name] = dict(meta, dataset=dataset, **kept)
+        summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, **kept)
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
             f.write("\n")

@@ -67,11 +67,14 @@ int main(int argc, char** argv) {
       int bad = 0;
       for (const auto& d : dirs) {
         for (const char* n : names) {
-          const std::string w = d + "/" + n + ".gnw";
-          if (!std::filesystem::exists(w)) continue;
-          const double rel = FixtureParity(w, d + "/" + n + ".fixture.gnw");
-          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), n, rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
-          bad += rel > 1e-4;
+          for (int k = 1;; ++k) {  // NAME.gnw, then an ensemble's NAME.2.gnw, NAME.3.gnw, ...
+            const std::string stem = std::string(n) + (k == 1 ? "" : "." + std::to_string(k));
+            const std::string w = d + "/" + stem + ".gnw";
+            if (!std::filesystem::exists(w)) break;
+            const double rel = FixtureParity(w, d + "/" + stem + ".fixture.gnw");
+            std::printf("%s %s: relative error %.2e%s\n", d.c_str(), stem.c_str(), rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
+            bad += rel > 1e-4;
+          }
         }
         for (const char* n : {"phasenet", "behavrnn", "gln"}) {
           const std::string w = d + "/" + n + ".gnw";

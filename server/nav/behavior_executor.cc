@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 namespace gnbench {
@@ -10,14 +11,28 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
   static const char* names[kNumBehaviors] = {"cf", "fd", "tl", "tr", "s"};
   BehaviorNets n;
   for (int b = 0; b < kNumBehaviors; ++b) {
-    n.nets[b] = BehaviorNet::Load(dir + "/" + names[b] + ".gnw");
-    if (n.nets[b]->name() != names[b]) {
-      throw std::runtime_error(dir + "/" + names[b] + ".gnw: network: '" + n.nets[b]->name() + "', expected '" + names[b] + "'");
+    for (int k = 1;; ++k) {
+      const std::string path = dir + "/" + names[b] + (k == 1 ? std::string() : "." + std::to_string(k)) + ".gnw";
+      if (k > 1 && !std::filesystem::exists(path)) break;
+      std::shared_ptr<BehaviorNet> net = BehaviorNet::Load(path);
+      if (net->name() != names[b]) {
+        throw std::runtime_error(path + ": network: '" + net->name() + "', expected '" + names[b] + "'");
+      }
+      if (k > 1) {
+        const NetConfig& f = n.nets[b][0]->config();
+        const NetConfig& o = net->config();
+        if (o.width != f.width || o.height != f.height || o.stack != f.stack || net->recurrent() != n.nets[b][0]->recurrent() ||
+            o.seq_len != f.seq_len) {
+          throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/" + names[b] +
+                                   ".gnw and be of its kind (image, stack, recurrence, seq_len)");
+        }
+      }
+      n.nets[b].push_back(std::move(net));
     }
   }
-  const NetConfig& c = n.nets[0]->config();
+  const NetConfig& c = n.nets[0][0]->config();
   for (int b = 1; b < kNumBehaviors; ++b) {
-    const NetConfig& o = n.nets[b]->config();
+    const NetConfig& o = n.nets[b][0]->config();
     if (o.width != c.width || o.height != c.height) throw std::runtime_error(dir + ": the networks take different image sizes");
   }
   return n;
@@ -35,10 +50,15 @@ FeatureMap DepthFrame(const DepthImage& depth) {
 
 BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
   for (int b = 0; b < kNumBehaviors; ++b) {
-    nets_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
-    if (nets_[b]->recurrent()) twins_[b] = std::make_unique<BehaviorNet>(*nets.nets[b]);
+    if (nets.nets[b].empty()) throw std::invalid_argument("behaviour networks: none for behaviour " + std::to_string(b));
+    for (const auto& n : nets.nets[b]) {
+      Member m;
+      m.net = std::make_unique<BehaviorNet>(*n);
+      if (n->recurrent()) m.twin = std::make_unique<BehaviorNet>(*n);
+      members_[b].push_back(std::move(m));
+    }
   }
-  config_ = nets_[0]->config();
+  config_ = members_[0][0].net->config();
 }
 
 void BehaviorExecutor::Reset() {
@@ -73,40 +93,44 @@ FeatureMap BehaviorExecutor::Stack(int n) const {
   return x;
 }
 
+Eigen::Vector2f BehaviorExecutor::RunMember(Member& m) {
+  BehaviorNet& net = *m.net;
+  if (!net.recurrent()) return net.Forward(Stack(config_.stack));
+  const int len = net.config().seq_len;
+  if (steps_ == 0) {
+    net.Reset();
+    m.twin->Reset();
+  }
+  if (len < 2) return net.Step(frames_.back());
+  // The LSTM learnt from windows of `len` frames that start where the behaviour starts and every
+  // len / 2 frames after it, each from a zero state, so it never ran longer than `len` steps. Two
+  // copies whose states restart every `len` steps, half a window apart, keep the command within
+  // that: the first copy's for the first `len` steps, then whichever copy has run for len / 2 to
+  // len - 1 steps.
+  const int half = len / 2;
+  BehaviorNet& twin = *m.twin;
+  const Eigen::VectorXf f = net.Encode(frames_.back());
+  if (steps_ > 0 && steps_ % len == 0) net.Reset();
+  if (steps_ >= half && (steps_ - half) % len == 0) twin.Reset();
+  Eigen::Vector2f vw = net.StepEncoded(f);
+  if (steps_ >= half) {
+    const Eigen::Vector2f t = twin.StepEncoded(f);
+    if (steps_ >= len && steps_ % len < half) vw = t;
+  }
+  return vw;
+}
+
 BehaviorExecutor::Command BehaviorExecutor::Run(int behavior) {
   if (behavior < 0 || behavior >= kNumBehaviors) throw std::invalid_argument("behaviour out of range");
-  BehaviorNet& net = *nets_[behavior];
-  Eigen::Vector2f vw;
-  if (net.recurrent()) {
-    const int len = net.config().seq_len;
-    if (behavior != running_) {
-      net.Reset();
-      twins_[behavior]->Reset();
-      steps_ = 0;
-    }
-    if (len < 2) {
-      vw = net.Step(frames_.back());
-    } else {
-      // The LSTM learnt from windows of `len` frames that start where the behaviour starts and
-      // every len / 2 frames after it, each from a zero state, so it never ran longer than `len`
-      // steps. Two copies whose states restart every `len` steps, half a window apart, keep the
-      // command within that: the first copy's for the first `len` steps, then whichever copy has
-      // run for len / 2 to len - 1 steps.
-      const int half = len / 2;
-      BehaviorNet& twin = *twins_[behavior];
-      const Eigen::VectorXf f = net.Encode(frames_.back());
-      if (steps_ > 0 && steps_ % len == 0) net.Reset();
-      if (steps_ >= half && (steps_ - half) % len == 0) twin.Reset();
-      vw = net.StepEncoded(f);
-      if (steps_ >= half) {
-        const Eigen::Vector2f t = twin.StepEncoded(f);
-        if (steps_ >= len && steps_ % len < half) vw = t;
-      }
-    }
-    ++steps_;
-  } else {
-    vw = net.Forward(Stack(config_.stack));
+  if (behavior != running_) steps_ = 0;  // a behaviour starts: its LSTMs restart
+  // An ensemble's command is the mean of its members', in member order (deterministic).
+  std::vector<Member>& members = members_[behavior];
+  Eigen::Vector2f vw = RunMember(members[0]);
+  if (members.size() > 1) {
+    for (std::size_t k = 1; k < members.size(); ++k) vw += RunMember(members[k]);
+    vw /= static_cast<float>(members.size());
   }
+  ++steps_;
   running_ = behavior;
   return {std::clamp(static_cast<double>(vw[0]), -0.5, 0.5), std::clamp(static_cast<double>(vw[1]), -1.5, 1.5)};
 }

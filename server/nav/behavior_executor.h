@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "server/area/topo_map.h"
 #include "server/nn/behavior_net.h"
@@ -13,10 +14,14 @@
 
 namespace gnbench {
 
-// The five networks of one profile (models/compact by default).
+// The five networks of one profile (models/compact by default). A behaviour may have several
+// members, networks of one architecture trained alike from different seeds (an ensemble): its
+// command is the mean of theirs.
 struct BehaviorNets {
-  std::shared_ptr<BehaviorNet> nets[kNumBehaviors];
-  // Loads DIR/{cf,fd,tl,tr,s}.gnw; throws naming the missing or bad file.
+  std::vector<std::shared_ptr<BehaviorNet>> nets[kNumBehaviors];  // at least one each
+  // Loads DIR/{cf,fd,tl,tr,s}.gnw and each behaviour's further members DIR/NAME.2.gnw,
+  // DIR/NAME.3.gnw, ... while they exist; throws naming the missing or bad file, or a member that
+  // differs from the first in input or kind.
   static BehaviorNets Load(const std::string& dir);
 };
 
@@ -41,9 +46,12 @@ class BehaviorExecutor {
   Command Run(int behavior);
 
  private:
-  std::unique_ptr<BehaviorNet> nets_[kNumBehaviors];  // own copies: an LSTM keeps state
-  // A second copy of each LSTM behaviour, its state started seq_len / 2 steps after the first's.
-  std::unique_ptr<BehaviorNet> twins_[kNumBehaviors];
+  struct Member {
+    std::unique_ptr<BehaviorNet> net;   // own copy: an LSTM keeps state
+    std::unique_ptr<BehaviorNet> twin;  // an LSTM's second copy, started seq_len / 2 steps later
+  };
+  Eigen::Vector2f RunMember(Member& m);
+  std::vector<Member> members_[kNumBehaviors];
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
   int steps_ = 0;     // Runs of the running behaviour before this one
