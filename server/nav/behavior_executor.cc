@@ -93,9 +93,9 @@ FeatureMap BehaviorExecutor::Stack(int n) const {
   return x;
 }
 
-Eigen::Vector2f BehaviorExecutor::RunMember(Member& m) {
+Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) {
   BehaviorNet& net = *m.net;
-  if (!net.recurrent()) return net.Forward(Stack(config_.stack));
+  if (!net.recurrent()) return net.Forward(stack);
   const int len = net.config().seq_len;
   if (steps_ == 0) {
     net.Reset();
@@ -125,9 +125,11 @@ BehaviorExecutor::Command BehaviorExecutor::Run(int behavior) {
   if (behavior != running_) steps_ = 0;  // a behaviour starts: its LSTMs restart
   // An ensemble's command is the mean of its members', in member order (deterministic).
   std::vector<Member>& members = members_[behavior];
-  Eigen::Vector2f vw = RunMember(members[0]);
+  FeatureMap stack;  // the members are of one kind (Load checks): one stack for all of them
+  if (!members[0].net->recurrent()) stack = Stack(config_.stack);
+  Eigen::Vector2f vw = RunMember(members[0], stack);
   if (members.size() > 1) {
-    for (std::size_t k = 1; k < members.size(); ++k) vw += RunMember(members[k]);
+    for (std::size_t k = 1; k < members.size(); ++k) vw += RunMember(members[k], stack);
     vw /= static_cast<float>(members.size());
   }
   ++steps_;

@@ -50,7 +50,8 @@ class BehaviorExecutor {
     std::unique_ptr<BehaviorNet> net;   // own copy: an LSTM keeps state
     std::unique_ptr<BehaviorNet> twin;  // an LSTM's second copy, started seq_len / 2 steps later
   };
-  Eigen::Vector2f RunMember(Member& m);
+  // One member's command; `stack` is the depth stack of a non-recurrent behaviour (unused by an LSTM).
+  Eigen::Vector2f RunMember(Member& m, const FeatureMap& stack);
   std::vector<Member> members_[kNumBehaviors];
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
