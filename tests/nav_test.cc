@@ -315,6 +315,17 @@ TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
     if (std::abs(r.windowed.back()[s][1] - r.windowed[0][s][1]) > 1e-3) ++apart;
   }
   EXPECT_GT(apart, 0) << "the members agree everywhere: the test cannot tell a mean from either";
+  // A member past a missing one is refused, naming both, rather than left out.
+  std::filesystem::copy_file(tmp.path() / "tl.gnw", tmp.path() / ("tl." + std::to_string(k + 3) + ".gnw"));
+  try {
+    BehaviorNets::Load(tmp.path().string());
+    FAIL() << "a member past a missing one was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string want = "tl." + std::to_string(k + 3) + ".gnw: ensemble member " + std::to_string(k + 3) +
+                             " without member " + std::to_string(k + 2);
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(tmp.path() / ("tl." + std::to_string(k + 3) + ".gnw"));
   // A member of another input (the paper profile's tl) is refused, naming the file.
   std::filesystem::copy_file(testing::BinaryDir() / "nn_fixtures" / "paper" / "tl.gnw",
                              tmp.path() / ("tl." + std::to_string(k + 2) + ".gnw"));

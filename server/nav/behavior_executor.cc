@@ -30,6 +30,23 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
       n.nets[b].push_back(std::move(net));
     }
   }
+  // A member past a missing one (tl.3.gnw without tl.2.gnw) would be left out silently: refuse it.
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    for (int b = 0; b < kNumBehaviors; ++b) {
+      const std::string pre = std::string(names[b]) + ".";
+      if (f.size() <= pre.size() + 4 || f.compare(0, pre.size(), pre) != 0 || f.compare(f.size() - 4, 4, ".gnw") != 0) continue;
+      const std::string k = f.substr(pre.size(), f.size() - pre.size() - 4);
+      if (k.empty() || k.size() > 6 || !std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+      const int member = std::stoi(k);
+      if (member > static_cast<int>(n.nets[b].size())) {
+        throw std::runtime_error(dir + "/" + f + ": ensemble member " + std::to_string(member) + " without member " +
+                                 std::to_string(n.nets[b].size() + 1) + " (" + dir + "/" + names[b] + "." +
+                                 std::to_string(n.nets[b].size() + 1) + ".gnw)");
+      }
+    }
+  }
   const NetConfig& c = n.nets[0][0]->config();
   for (int b = 1; b < kNumBehaviors; ++b) {
     const NetConfig& o = n.nets[b][0]->config();
