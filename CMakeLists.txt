@@ -110,7 +110,7 @@ target_link_libraries(bench_episode PRIVATE gnbench_eval gnbench_nav CLI11::CLI1
 # ---- server/nn: Eigen inference and weight files
 find_package(ZLIB REQUIRED)
 add_library(gnbench_nn server/nn/weights.cc server/nn/layers.cc server/nn/behavior_net.cc server/nn/parity.cc
-  server/nn/graph_net.cc server/nn/graph_localizer.cc server/nn/sequence_net.cc)
+  server/nn/graph_net.cc server/nn/graph_localizer.cc server/nn/sequence_net.cc server/nn/ensemble.cc)
 target_include_directories(gnbench_nn PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(gnbench_nn PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB)
 

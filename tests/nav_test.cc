@@ -164,7 +164,7 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   const Area area = LoadArea(testing::DemoYaml());
   const std::vector<NavTask> tasks = AuthorsTasks(area, testing::DemoTasks());
   const std::string models = DefaultModelsDir();
-  GraphNavAgent agent(BehaviorNets::Load(models), GraphLocalizer::Load(models + "/gln.gnw"), kGraphNavParticles);
+  GraphNavAgent agent(BehaviorNets::Load(models), LocalizerEnsemble::Load(models), kGraphNavParticles);
   agent.set_record(true);
   RunnerOptions ro;
   ro.keep_trace = true;
@@ -345,7 +345,8 @@ TEST(LearnedAgents, MismatchedNetworksAreRefusedNamingWhy) {
   const BehaviorNets nets = BehaviorNets::Load(DefaultModelsDir());
   const auto paper = testing::BinaryDir() / "nn_fixtures" / "gln_paper" / "gln.gnw";
   try {
-    GraphNavAgent agent(nets, GraphLocalizer::Load(paper.string()), kGraphNavParticles);
+    const std::shared_ptr<const GraphLocalizer> gln = GraphLocalizer::Load(paper.string());
+    GraphNavAgent agent(nets, std::make_shared<const LocalizerEnsemble>(std::vector{gln}), kGraphNavParticles);
     FAIL() << "a paper-profile GLN was accepted beside compact behaviour networks";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("gln: takes 320x240x20 stacks, the behaviour networks 80x60x8"), std::string::npos)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/nn/behavior_net.h"
+#include "server/nn/ensemble.h"
 #include "server/nn/graph_localizer.h"
 #include "server/nn/graph_net.h"
 #include "server/nn/parity.h"
@@ -292,11 +293,61 @@ TEST(GraphLocalizer, RandomWeightsOfBothProfilesMatchPyTorchOnAFixedSubgraph) {
   }
 }
 
+// Every member of the committed ensemble (gln.gnw, gln.2.gnw, ...).
 TEST(GraphLocalizer, CommittedCompactWeightsMatchPyTorchOnACropOfARealMap) {
   const auto dir = testing::SourceDir() / "models" / "compact";
-  const double rel = GlnFixtureParity((dir / "gln.gnw").string(), (dir / "gln.fixture.gnw").string());
-  std::printf("trained compact gln: relative error %.2e\n", rel);
-  EXPECT_LE(rel, 1e-4);
+  for (const std::string& w : EnsembleMemberPaths(dir.string(), "gln")) {
+    const double rel = GlnFixtureParity(w, w.substr(0, w.size() - 4) + ".fixture.gnw");
+    std::printf("trained compact %s: relative error %.2e\n", w.c_str(), rel);
+    EXPECT_LE(rel, 1e-4) << w;
+  }
+}
+
+// An ensemble's edge probabilities are the mean of its members' softmaxes (each computed here in
+// double from the member's own logits); Load takes gln.gnw, gln.2.gnw, ... in order and refuses a
+// member past a missing one, or one that takes another input, naming the file.
+TEST(LocalizerEnsemble, MeanOfTheMembersSoftmaxesAndItsMembersChecked) {
+  const fs::path trained = testing::SourceDir() / "models" / "compact" / "gln.gnw";
+  const fs::path random = testing::BinaryDir() / "nn_fixtures" / "gln_compact" / "gln.gnw";
+  const fs::path paper = testing::BinaryDir() / "nn_fixtures" / "gln_paper" / "gln.gnw";
+  testing::TempDir tmp;
+  fs::copy_file(trained, tmp.path() / "gln.gnw");
+  fs::copy_file(random, tmp.path() / "gln.2.gnw");
+  const auto ensemble = LocalizerEnsemble::Load(tmp.path().string());
+  ASSERT_EQ(ensemble->size(), 2u);
+  const auto a = GraphLocalizer::Load(trained.string()), b = GraphLocalizer::Load(random.string());
+  const NetConfig& c = ensemble->config();
+  FeatureMap stack;
+  stack.channels = c.stack;
+  stack.height = c.height;
+  stack.width = c.width;
+  stack.data.resize(c.stack, c.height * c.width);
+  for (Eigen::Index i = 0; i < stack.data.size(); ++i) stack.data.data()[i] = static_cast<float>((i * 7919) % 1000) / 1000.0f;
+  // Three nodes (room, hallway, hallway), four edges (fd, tl, tr, cf).
+  const LocalizerGraph g{{0, 1, 1}, {1, 2, 3, 0}, {0, 1, 1, 2}, {1, 0, 2, 1}};
+  const Eigen::VectorXf p = ensemble->Probabilities(stack, g);
+  ASSERT_EQ(p.size(), 4);
+  const auto softmax = [](const Eigen::VectorXf& l) {
+    Eigen::VectorXd e = (l.cast<double>().array() - l.cast<double>().maxCoeff()).exp().matrix();
+    return Eigen::VectorXd(e / e.sum());
+  };
+  const Eigen::VectorXd pa = softmax(a->Logits(stack, g)), pb = softmax(b->Logits(stack, g));
+  EXPECT_GT((pa - pb).cwiseAbs().maxCoeff(), 1e-3) << "the two members should disagree for the mean to be checked";
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(p[k], (pa[k] + pb[k]) / 2, 1e-6) << "edge " << k;
+  EXPECT_NEAR(p.sum(), 1.0f, 1e-5);
+  const auto refused = [&](const std::string& what) {
+    try {
+      LocalizerEnsemble::Load(tmp.path().string());
+      ADD_FAILURE() << "loaded an ensemble with " << what;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fs::copy_file(trained, tmp.path() / "gln.4.gnw");
+  refused((tmp.path() / "gln.4.gnw").string() + ": ensemble member 4 without member 3 (" + (tmp.path() / "gln.3.gnw").string() + ")");
+  fs::remove(tmp.path() / "gln.4.gnw");
+  fs::copy_file(paper, tmp.path() / "gln.3.gnw");
+  refused((tmp.path() / "gln.3.gnw").string() + ": an ensemble member must take the input of");
 }
 
 TEST(SequenceNet, RandomAndTrainedBaselinesMatchPyTorch) {

@@ -267,6 +267,65 @@ _, b = G.read_weights(sys.argv[3])
 assert a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a), "two runs of train_gln.py --threads 2 differ"
 print("train_gln.py on two threads: two runs, the same weights")
 PY
+# --member 2: a further member of the GLN ensemble, gln.2.gnw beside gln.gnw (left as it was), the
+# same weights as a plain run of its seed, its manifest entry with the seed and the ensemble's Table
+# II; the ensemble's scores are the log of the members' mean softmax; --member 3 without gln.2.gnw
+# is refused naming it.
+mkdir -p "$tmp/glnens"
+cp "$tmp/models/gln.gnw" "$tmp/models/gln.fixture.gnw" "$tmp/models/manifest.json" "$tmp/glnens/"
+member_args=(--profile compact --train "$tmp/train" --val "$tmp/val" --maps "$src/maps/demo" --gnbench-maps "$bin/gnbench-maps"
+  --epochs 1 --max-steps 3 --val-samples 64 --threads 1 --seed 5)
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${member_args[@]}" --out "$tmp/glnens" --member 2 >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" "${member_args[@]}" --out "$tmp/glnseed5" --no-table >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp" "$src/maps/demo/demo.yaml" "$bin/gnbench-maps" <<'PY'
+import json, sys
+import numpy as np
+import torch
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+import train_gln as T
+tmp = sys.argv[2]
+same = lambda a, b: a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a)  # noqa: E731
+first, member, plain = (G.read_weights(f"{tmp}/{p}")[1] for p in ("models/gln.gnw", "glnens/gln.2.gnw", "glnseed5/gln.gnw"))
+assert same(member, plain), "gln.2.gnw differs from a plain run of its seed"
+assert not same(member, first), "gln.2.gnw has the first member's weights"
+assert same(G.read_weights(f"{tmp}/glnens/gln.gnw")[1], first), "--member 2 changed gln.gnw"
+e = json.load(open(f"{tmp}/glnens/manifest.json"))["networks"]
+assert e["gln.2"]["seed"] == 5 and e["gln"]["seed"] == 0, (e["gln.2"]["seed"], e["gln"]["seed"])
+ens = e["gln.2"]["ensemble"]
+assert ens["members"] == 2, ens
+assert e["gln.2"]["accuracy"]["sequential"]["train"] is None, e["gln.2"]["accuracy"]
+assert ens["sequential"]["val"]["frames"] == e["gln.2"]["accuracy"]["sequential"]["val"]["frames"] > 0, ens
+assert ens["sequential"]["train"]["frames"] == e["gln"]["accuracy"]["sequential"]["train"]["frames"] > 0, ens
+for split in ("train", "val"):
+    for k in ("sampled_centre", "first_member_sampled_centre"):
+        assert 0 <= ens[k][split]["accuracy"] <= 1, ens
+for f in ("gln.2.fixture.gnw", "gln.2_loss.csv", "gln.2_loss.png", "gln.2_accuracy.json"):
+    open(f"{tmp}/glnens/{f}", "rb").close()
+# graph_scores of two members: the log of the mean of their softmaxes, per graph.
+models = [T.load_gln(f"{tmp}/glnens/{p}", "compact") for p in ("gln.gnw", "gln.2.gnw")]
+topo = G.Topo.load(sys.argv[4], sys.argv[3])
+crop = topo.crop(int(topo.src[0]))
+g = torch.Generator().manual_seed(7)
+cfg = G.PROFILES["compact"]
+stack = torch.rand((2, cfg["stack"], cfg["height"], cfg["width"]), generator=g)
+t = lambda a: torch.from_numpy(np.concatenate([a, a]))  # noqa: E731
+n, m = len(crop["node_kind"]), len(crop["edge_kind"])
+batch = (stack, t(crop["node_kind"]), t(crop["edge_kind"]), torch.from_numpy(np.concatenate([crop["senders"], crop["senders"] + n])),
+         torch.from_numpy(np.concatenate([crop["receivers"], crop["receivers"] + n])),
+         torch.tensor([0] * n + [1] * n), torch.tensor([0] * m + [1] * m))
+with torch.no_grad():
+    scores = T.graph_scores(models, *batch, [m, m])
+    want = sum(torch.softmax(T.per_graph(x.forward_batch(*batch), [m, m]), 1) for x in models) / 2
+assert torch.allclose(scores.exp(), want, atol=1e-6), (scores.exp(), want)
+print("train_gln.py --member 2: a plain run's weights, gln.gnw kept, the ensemble's Table II and mean softmax")
+PY
+"$bin/bench_nn" --parity --dir "$tmp/glnens" | tee "$tmp/glnparity.txt"
+grep -q "glnens gln.2: relative error" "$tmp/glnparity.txt" || { echo "bench_nn --parity left out gln.2.gnw"; exit 1; }
+if /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${member_args[@]}" --out "$tmp/glnseed5" --member 3 2>"$tmp/member.err"; then
+  echo "train_gln.py --member 3 without gln.2.gnw was accepted"; exit 1
+fi
+grep -q -- "--member 3: $tmp/glnseed5/gln.2.gnw is missing" "$tmp/member.err" || { cat "$tmp/member.err"; exit 1; }
 for bad in "--average 3-2" "--average 2-4" "--average two" "--average 1-2 --keep-last"; do
   if /usr/bin/python3 "$src/scripts/nn/train_gln.py" "${gln_args[@]}" --out "$tmp/badavg" --epochs 3 $bad 2>"$tmp/bad.txt"; then
     echo "train_gln.py $bad was accepted"; exit 1

@@ -10,7 +10,10 @@ checkpoint kept. Then Table II: localisation accuracy on the training and valida
 (a) per frame with a sampled centre as in training, and (b) as the agents run it: each
 trajectory from its first node, the centre of every later frame being the source node of the
 previous prediction. Writes gln.gnw, gln.fixture.gnw, gln_loss.csv/png, gln_accuracy.json and
-the manifest entry.
+the manifest entry. --member K (K >= 2) writes gln.K.gnw and the rest under gln.K: a further
+member of the GLN ensemble (the agents take the mean of its members' softmaxes), trained from
+another --seed or by another recipe, with the ensemble's Table II (members 1 to K) in its
+manifest entry.
 """
 import argparse
 import csv
@@ -105,22 +108,37 @@ def loss_and_hits(model, data, items, centres, mirrored=None):
     return loss, hits
 
 
-def evaluate(model, data, items, centres, bs=64):
-    model.eval()
+def graph_scores(models, stack, nk, ek, s, r, ng, eg, sizes):
+    """[B, max(sizes)] scores per graph (-inf padding): one model's logits, or for an ensemble the
+    log of its members' mean softmax (the agents' edge probabilities, server/nn LocalizerEnsemble)."""
+    if len(models) == 1:
+        return per_graph(models[0].forward_batch(stack, nk, ek, s, r, ng, eg), sizes)
+    lp = torch.stack([torch.log_softmax(per_graph(m.forward_batch(stack, nk, ek, s, r, ng, eg), sizes), 1) for m in models])
+    return torch.logsumexp(lp, 0) - float(np.log(len(models)))
+
+
+def evaluate(models, data, items, centres, bs=64):
+    """Cross-entropy and accuracy of a model (a list of one) or an ensemble on sampled centres."""
+    for m in models:
+        m.eval()
     total, hits = 0.0, 0
     with torch.no_grad():
         for k in range(0, len(items), bs):
-            loss, h = loss_and_hits(model, data, items[k:k + bs], centres[k:k + bs])
-            total += float(loss) * len(items[k:k + bs])
-            hits += h
-    model.train()
+            stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items[k:k + bs], centres[k:k + bs])
+            scores = graph_scores(models, stack, nk, ek, s, r, ng, eg, sizes)
+            total += float(torch.nn.functional.cross_entropy(scores, target)) * len(items[k:k + bs])
+            hits += int((scores.argmax(1) == target).sum())
+    for m in models:
+        m.train()
     return total / max(len(items), 1), hits / max(len(items), 1)
 
 
-def sequential_accuracy(model, data):
+def sequential_accuracy(models, data):
     """The agents' protocol: from the trajectory's first annotated node, the next centre is the
-    source node of the previous prediction. Accuracy over frames with an annotated edge."""
-    model.eval()
+    source node of the previous prediction (an ensemble's: the edge of highest mean softmax).
+    Accuracy over frames with an annotated edge."""
+    for m in models:
+        m.eval()
     hits = frames = 0
     with torch.no_grad():
         for i, tr in enumerate(data.trajs):
@@ -130,25 +148,42 @@ def sequential_accuracy(model, data):
                 continue
             centre = int(tr["node"][known[0]])
             T = len(tr["edge"])
-            u_all = torch.cat([model.cnn(torch.from_numpy(np.stack([data.stack(i, t) for t in range(k, min(k + 64, T))])))
-                               for k in range(0, T, 64)])
+            stacks = [torch.from_numpy(np.stack([data.stack(i, t) for t in range(k, min(k + 64, T))])) for k in range(0, T, 64)]
+            u_all = [torch.cat([m.cnn(x) for x in stacks]) for m in models]
             for t in range(T):
                 crop = topo.crop(centre)
                 if len(crop["edges"]) == 0:
                     pred = -1
                 else:
                     z = np.zeros(len(crop["nodes"]), np.int64)
-                    logits = model.graph_logits(u_all[t:t + 1], torch.from_numpy(crop["node_kind"]),
-                                                torch.from_numpy(crop["edge_kind"]), torch.from_numpy(crop["senders"]),
-                                                torch.from_numpy(crop["receivers"]), torch.from_numpy(z),
-                                                torch.zeros(len(crop["edges"]), dtype=torch.long))
-                    pred = int(crop["edges"][int(logits.argmax())])
+                    graph = (torch.from_numpy(crop["node_kind"]), torch.from_numpy(crop["edge_kind"]),
+                             torch.from_numpy(crop["senders"]), torch.from_numpy(crop["receivers"]), torch.from_numpy(z),
+                             torch.zeros(len(crop["edges"]), dtype=torch.long))
+                    if len(models) == 1:
+                        scores = models[0].graph_logits(u_all[0][t:t + 1], *graph)
+                    else:
+                        scores = sum(torch.softmax(m.graph_logits(u[t:t + 1], *graph), 0) for m, u in zip(models, u_all))
+                    pred = int(crop["edges"][int(scores.argmax())])
                     centre = int(topo.src[pred])
                 if tr["edge"][t] >= 0:
                     frames += 1
                     hits += int(pred == tr["edge"][t])
-    model.train()
+    for m in models:
+        m.train()
     return {"frames": frames, "correct": hits, "accuracy": hits / max(frames, 1)}
+
+
+def load_gln(path, profile):
+    """A GraphLocalizer of `profile` with the weights of a gln .gnw file."""
+    header, tensors = G.read_weights(path)
+    if header.get("kind") != "gln" or header.get("profile") != profile:
+        raise SystemExit(f"train_gln: {path}: not a {profile} graph localisation network")
+    model = G.GraphLocalizer(profile)
+    missing, unexpected = model.load_state_dict({k: torch.from_numpy(v.copy()) for k, v in tensors.items()}, strict=False)
+    if unexpected or any(not k.endswith("num_batches_tracked") for k in missing):
+        raise SystemExit(f"train_gln: {path}: tensors differ from the {profile} GLN's ({missing + unexpected})")
+    model.eval()
+    return model
 
 
 def main():
@@ -171,10 +206,24 @@ def main():
     ap.add_argument("--keep-last", action="store_true",
                     help="keep the last epoch instead of the one with the lowest validation loss (with --epochs K: "
                          "checkpoint K, an epoch chosen by driving)")
+    ap.add_argument("--member", type=int, default=1,
+                    help="K >= 2: write the network as member K of the GLN ensemble (gln.K.gnw, gln.K.fixture.gnw, "
+                         "gln.K_loss.csv/png, gln.K_accuracy.json, the manifest's entry gln.K), trained from another "
+                         "--seed or by another recipe; --out must hold members 1 to K-1, and the ensemble's Table II goes into "
+                         "the entry as well")
     ap.add_argument("--average", default="",
                     help="FIRST-LAST: keep the mean of the weights (and batch-norm statistics) of epochs FIRST to LAST "
                          "instead of one epoch (stochastic weight averaging)")
     args = ap.parse_args()
+    if args.member < 1:
+        ap.error(f"--member: {args.member} is not a member number (1 for gln.gnw, K >= 2 for gln.K.gnw)")
+    stem = "gln" if args.member == 1 else f"gln.{args.member}"
+    # A further member needs the earlier ones in --out (the ensemble's Table II is measured).
+    earlier = [os.path.join(args.out, "gln.gnw" if k == 1 else f"gln.{k}.gnw") for k in range(1, args.member)]
+    for p in earlier:
+        if not os.path.exists(p):
+            ap.error(f"--member {args.member}: {p} is missing (member {args.member} joins the members before it)")
+    ensemble = None
     average = G.parse_average(args.average, args.epochs, "train_gln: --average", "--epochs") if args.average else None
     if average and args.keep_last:
         raise SystemExit("train_gln: --average and --keep-last each choose the weights kept; give one")
@@ -221,7 +270,7 @@ def main():
             steps += 1
             if args.max_steps and steps >= args.max_steps:
                 break
-        v, vacc = evaluate(model, val, va_items, va_centres)
+        v, vacc = evaluate([model], val, va_items, va_centres)
         rows.append({"epoch": epoch, "train": tot / n, "train_acc": hits / n, "val": v, "val_acc": vacc,
                      "seconds": round(time.time() - t0, 1)})
         print(f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
@@ -248,24 +297,45 @@ def main():
         if averaged.count != average[1] - average[0] + 1:
             raise SystemExit(f"train_gln: --average {args.average}: training stopped after epoch {len(rows)}")
         averaged.restore(model)
-        v, vacc = evaluate(model, val, va_items, va_centres)
-        print(f"gln average of epochs {average[0]}-{average[1]}: val {v:.4f} ({vacc:.3f})", flush=True)
+        v, vacc = evaluate([model], val, va_items, va_centres)
+        print(f"{stem} average of epochs {average[0]}-{average[1]}: val {v:.4f} ({vacc:.3f})", flush=True)
     table = {}
     if not args.no_table:
         tr_items = [train.items[k] for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[:args.val_samples]]
         tr_centres = pick(train, tr_items)
-        _, tr_acc = evaluate(model, train, tr_items, tr_centres)
+        _, tr_acc = evaluate([model], train, tr_items, tr_centres)
         table = {"sampled_centre": {"train": {"frames": len(tr_items), "accuracy": tr_acc},
                                     "val": {"frames": len(va_items),
                                             "accuracy": vacc if average else rows[best.epoch - 1]["val_acc"]}},
-                 "sequential": {"train": sequential_accuracy(model, train), "val": sequential_accuracy(model, val)}}
-        print("gln Table II:", json.dumps(table), flush=True)
+                 "sequential": {
+                     # A further member's own pass over every training frame (minutes) is left out:
+                     # the ensemble's, which the agents run, is measured below.
+                     "train": sequential_accuracy([model], train) if args.member == 1 else None,
+                     "val": sequential_accuracy([model], val)}}
+        print(f"{stem} Table II:", json.dumps(table), flush=True)
+        if args.member > 1:
+            # The agents localise with the ensemble (the mean of its members' softmaxes): its Table II,
+            # and the first member's sampled-centre accuracy, on this run's samples.
+            model.eval()
+            models = [load_gln(p, args.profile) for p in earlier] + [model]
+            _, e_tr = evaluate(models, train, tr_items, tr_centres)
+            _, e_va = evaluate(models, val, va_items, va_centres)
+            _, f_tr = evaluate(models[:1], train, tr_items, tr_centres)
+            _, f_va = evaluate(models[:1], val, va_items, va_centres)
+            ensemble = {"members": len(models),
+                        "sampled_centre": {"train": {"frames": len(tr_items), "accuracy": e_tr},
+                                           "val": {"frames": len(va_items), "accuracy": e_va}},
+                        "sequential": {"train": sequential_accuracy(models, train), "val": sequential_accuracy(models, val)},
+                        "first_member_sampled_centre": {"train": {"frames": len(tr_items), "accuracy": f_tr},
+                                                        "val": {"frames": len(va_items), "accuracy": f_va}}}
+            print(f"gln ensemble of {len(models)} Table II:", json.dumps(ensemble), flush=True)
     meta = {"epochs": len(rows), "best_epoch": None if average else best.epoch, "val_loss": v if average else best.loss,
             **({"averaged_epochs": list(average)} if average else {}), **({"mirror": True} if args.mirror else {}),
+            **({"ensemble": ensemble} if ensemble else {}),
             "train_items": len(train.items),
             "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
     model.eval()
-    G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
+    G.write_weights(os.path.join(args.out, stem + ".gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
                     dict(cfg, **G.GLN_SIZES[args.profile]))
     # A fixed input on a real crop for the C++ parity test.
     g = torch.Generator().manual_seed(4321)
@@ -275,21 +345,21 @@ def main():
     t = lambda a: torch.from_numpy(a)  # noqa: E731
     with torch.no_grad():
         logits = model(stack, t(crop["node_kind"]), t(crop["edge_kind"]), t(crop["senders"]), t(crop["receivers"]))
-    G.write_weights(os.path.join(args.out, "gln.fixture.gnw"), "gln", "fixture", args.profile,
+    G.write_weights(os.path.join(args.out, stem + ".fixture.gnw"), "gln", "fixture", args.profile,
                     [("stack", stack), ("node_kind", t(crop["node_kind"]).float()), ("edge_kind", t(crop["edge_kind"]).float()),
                      ("senders", t(crop["senders"]).float()), ("receivers", t(crop["receivers"]).float()), ("logits", logits)])
-    with open(os.path.join(args.out, "gln_loss.csv"), "w", newline="") as f:
+    with open(os.path.join(args.out, stem + "_loss.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    G.plot_curves(os.path.join(args.out, "gln_loss.png"), rows, "gln",
+    G.plot_curves(os.path.join(args.out, stem + "_loss.png"), rows, stem,
                   [("train", "val", "cross-entropy"), ("train_acc", "val_acc", "edge accuracy")])
-    with open(os.path.join(args.out, "gln_accuracy.json"), "w") as f:
+    with open(os.path.join(args.out, stem + "_accuracy.json"), "w") as f:
         json.dump(table, f, indent=1, sort_keys=True)
         f.write("\n")
     # "kept" goes into the manifest only, so gln.gnw's header stays as before.
     kept = {"kept": "last"} if args.keep_last else {"kept": f"average of epochs {average[0]}-{average[1]}"} if average else {}
-    G.update_manifest(os.path.join(args.out, "manifest.json"), "gln", dict(meta, **kept, date=datetime.date.today().isoformat(), training={
+    G.update_manifest(os.path.join(args.out, "manifest.json"), stem, dict(meta, **kept, seed=args.seed, date=datetime.date.today().isoformat(), training={
         "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
         "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
         "train_seeds": [m["seed"] for m in manifests], "train_trajectories": len(train_trajs), "val_seed": val_manifest["seed"]}))

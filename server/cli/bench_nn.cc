@@ -19,6 +19,7 @@
 #include "server/nn/behavior_net.h"
 #include "server/nn/graph_localizer.h"
 #include "server/nn/sequence_net.h"
+#include "server/nn/ensemble.h"
 #include "server/nn/parity.h"
 
 using namespace gnbench;
@@ -66,23 +67,22 @@ int main(int argc, char** argv) {
     if (parity) {
       int bad = 0;
       for (const auto& d : dirs) {
-        for (const char* n : names) {
-          for (int k = 1;; ++k) {  // NAME.gnw, then an ensemble's NAME.2.gnw, NAME.3.gnw, ...
-            const std::string stem = std::string(n) + (k == 1 ? "" : "." + std::to_string(k));
-            const std::string w = d + "/" + stem + ".gnw";
-            if (!std::filesystem::exists(w)) break;
-            const double rel = FixtureParity(w, d + "/" + stem + ".fixture.gnw");
-            std::printf("%s %s: relative error %.2e%s\n", d.c_str(), stem.c_str(), rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
-            bad += rel > 1e-4;
-          }
-        }
-        for (const char* n : {"phasenet", "behavrnn", "gln"}) {
-          const std::string w = d + "/" + n + ".gnw";
-          if (!std::filesystem::exists(w)) continue;
-          const std::string fx = d + "/" + n + ".fixture.gnw";
-          const double rel = std::string(n) == "gln" ? GlnFixtureParity(w, fx) : SequenceFixtureParity(w, fx);
-          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), n, rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
+        const auto check = [&](const std::string& w, double rel) {
+          const std::string stem = std::filesystem::path(w).stem().string();
+          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), stem.c_str(), rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
           bad += rel > 1e-4;
+        };
+        const auto fixture = [](const std::string& w) { return w.substr(0, w.size() - 4) + ".fixture.gnw"; };
+        for (const char* n : names) {  // NAME.gnw, then an ensemble's NAME.2.gnw, NAME.3.gnw, ...
+          if (!std::filesystem::exists(d + "/" + n + ".gnw")) continue;
+          for (const std::string& w : EnsembleMemberPaths(d, n)) check(w, FixtureParity(w, fixture(w)));
+        }
+        for (const char* n : {"phasenet", "behavrnn"}) {
+          const std::string w = d + "/" + n + ".gnw";
+          if (std::filesystem::exists(w)) check(w, SequenceFixtureParity(w, fixture(w)));
+        }
+        if (std::filesystem::exists(d + "/gln.gnw")) {
+          for (const std::string& w : EnsembleMemberPaths(d, "gln")) check(w, GlnFixtureParity(w, fixture(w)));
         }
       }
       return bad ? 1 : 0;

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     const std::vector<NavTask> tasks = AuthorsTasks(area, tasks_json);
     const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const NavTask& t) { return t.id == task_id; });
     if (it == tasks.end()) throw std::invalid_argument("--task: no task " + std::to_string(task_id) + " in " + tasks_json);
-    GraphNavAgent nav(BehaviorNets::Load(models), GraphLocalizer::Load(models + "/gln.gnw"),
+    GraphNavAgent nav(BehaviorNets::Load(models), LocalizerEnsemble::Load(models),
                       agent == "graphnav_pf" ? kGraphNavParticles : 0);
     nav.set_record(true);
     RunnerOptions ro;

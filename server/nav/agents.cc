@@ -21,10 +21,10 @@ std::shared_ptr<const BehaviorNets> Nets() {
   return nets;
 }
 
-std::shared_ptr<const GraphLocalizer> Gln() {
-  static std::shared_ptr<const GraphLocalizer> gln;
+std::shared_ptr<const LocalizerEnsemble> Gln() {
+  static std::shared_ptr<const LocalizerEnsemble> gln;
   std::lock_guard<std::mutex> lock(load_mutex);
-  if (!gln) gln = GraphLocalizer::Load(DefaultModelsDir() + "/gln.gnw");
+  if (!gln) gln = LocalizerEnsemble::Load(DefaultModelsDir());
   return gln;
 }
 

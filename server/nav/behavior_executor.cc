@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
+
+#include "server/nn/ensemble.h"
 
 namespace gnbench {
 
@@ -11,14 +12,14 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
   static const char* names[kNumBehaviors] = {"cf", "fd", "tl", "tr", "s"};
   BehaviorNets n;
   for (int b = 0; b < kNumBehaviors; ++b) {
-    for (int k = 1;; ++k) {
-      const std::string path = dir + "/" + names[b] + (k == 1 ? std::string() : "." + std::to_string(k)) + ".gnw";
-      if (k > 1 && !std::filesystem::exists(path)) break;
+    const std::vector<std::string> paths = EnsembleMemberPaths(dir, names[b]);
+    for (size_t k = 0; k < paths.size(); ++k) {
+      const std::string& path = paths[k];
       std::shared_ptr<BehaviorNet> net = BehaviorNet::Load(path);
       if (net->name() != names[b]) {
         throw std::runtime_error(path + ": network: '" + net->name() + "', expected '" + names[b] + "'");
       }
-      if (k > 1) {
+      if (k > 0) {
         const NetConfig& f = n.nets[b][0]->config();
         const NetConfig& o = net->config();
         if (o.width != f.width || o.height != f.height || o.stack != f.stack || net->recurrent() != n.nets[b][0]->recurrent() ||
@@ -28,23 +29,6 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
         }
       }
       n.nets[b].push_back(std::move(net));
-    }
-  }
-  // A member past a missing one (tl.3.gnw without tl.2.gnw) would be left out silently: refuse it.
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string f = e.path().filename().string();
-    for (int b = 0; b < kNumBehaviors; ++b) {
-      const std::string pre = std::string(names[b]) + ".";
-      if (f.size() <= pre.size() + 4 || f.compare(0, pre.size(), pre) != 0 || f.compare(f.size() - 4, 4, ".gnw") != 0) continue;
-      const std::string k = f.substr(pre.size(), f.size() - pre.size() - 4);
-      if (k.empty() || k.size() > 6 || !std::all_of(k.begin(), k.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
-      const int member = std::stoi(k);
-      if (member > static_cast<int>(n.nets[b].size())) {
-        throw std::runtime_error(dir + "/" + f + ": ensemble member " + std::to_string(member) + " without member " +
-                                 std::to_string(n.nets[b].size() + 1) + " (" + dir + "/" + names[b] + "." +
-                                 std::to_string(n.nets[b].size() + 1) + ".gnw)");
-      }
     }
   }
   const NetConfig& c = n.nets[0][0]->config();

@@ -20,7 +20,7 @@ LocalizerGraph ToLocalizerGraph(const TopoMap& topo, const Subgraph& s) {
   return g;
 }
 
-GraphNavAgent::GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const GraphLocalizer> gln, int particles)
+GraphNavAgent::GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln, int particles)
     : executor_(nets), gln_(std::move(gln)), particles_(particles) {
   const NetConfig& g = gln_->config();
   const NetConfig& b = executor_.config();
@@ -62,9 +62,7 @@ Action GraphNavAgent::Act(const Observation& o) {
   int estimate = centre_;
   int edge_estimate = -1;
   if (!crop.edges.empty()) {
-    const Eigen::VectorXf logits = gln_->Logits(executor_.Stack(gln_->config().stack), ToLocalizerGraph(*topo_, crop));
-    const Eigen::VectorXf p = (logits.array() - logits.maxCoeff()).exp().matrix();
-    const Eigen::VectorXf prob = p / p.sum();
+    const Eigen::VectorXf prob = gln_->Probabilities(executor_.Stack(gln_->config().stack), ToLocalizerGraph(*topo_, crop));
     Eigen::Index best = 0;
     prob.maxCoeff(&best);  // the first of equal maxima: the smaller edge index
     edge_estimate = crop.edges[static_cast<size_t>(best)];

@@ -1,6 +1,7 @@
 #pragma once
 // GraphNav and GraphNavPF (the paper's Sec. V): each step the GLN scores the edges of the
-// subgraph cropped around the current centre from the depth stack. GraphNav takes the most
+// subgraph cropped around the current centre from the depth stack (the mean of an ensemble's
+// softmaxes, see LocalizerEnsemble). GraphNav takes the most
 // probable edge and is at its source node; GraphNavPF feeds the edge probabilities (summed per
 // node over its outgoing edges) to a particle filter over nodes and is at the filter's estimate.
 // That node is the next step's crop centre (the start node at the first step), and the
@@ -24,7 +25,7 @@ struct LocalizationStep {
   int step = 0;
   int centre = -1;                  // the crop centre this step
   std::vector<int> edges;           // the subgraph's edges (map indices)
-  std::vector<float> probability;   // the GLN's softmax over them
+  std::vector<float> probability;   // the GLN's softmax over them (the members' mean)
   int estimate = -1;                // the node the agent is at after this step
   int behavior = -1;
 };
@@ -35,7 +36,7 @@ LocalizerGraph ToLocalizerGraph(const TopoMap& topo, const Subgraph& s);
 class GraphNavAgent final : public Agent {
  public:
   // `particles` > 0 makes it GraphNavPF.
-  GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const GraphLocalizer> gln, int particles);
+  GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln, int particles);
   std::string name() const override { return particles_ > 0 ? "graphnav_pf" : "graphnav"; }
   AgentNeeds needs() const override;
   void Reset(const EpisodeContext& context) override;
@@ -46,7 +47,7 @@ class GraphNavAgent final : public Agent {
 
  private:
   BehaviorExecutor executor_;
-  std::shared_ptr<const GraphLocalizer> gln_;
+  std::shared_ptr<const LocalizerEnsemble> gln_;
   int particles_;
   const TopoMap* topo_ = nullptr;
   const Plan* plan_ = nullptr;

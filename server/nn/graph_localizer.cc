@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "server/nn/ensemble.h"
+
 namespace gnbench {
 
 std::unique_ptr<GraphLocalizer> GraphLocalizer::Load(const std::string& path) {
@@ -55,6 +57,46 @@ Eigen::VectorXf GraphLocalizer::Logits(const FeatureMap& stack, const LocalizerG
         h.nodes.row(lg.senders[k]), h.global.transpose();
   }
   return edge2_.Forward(in).col(0);
+}
+
+Eigen::VectorXf Softmax(const Eigen::VectorXf& logits) {
+  const Eigen::VectorXf p = (logits.array() - logits.maxCoeff()).exp().matrix();
+  return p / p.sum();
+}
+
+LocalizerEnsemble::LocalizerEnsemble(std::vector<std::shared_ptr<const GraphLocalizer>> members) : members_(std::move(members)) {
+  if (members_.empty()) throw std::invalid_argument("gln ensemble: no member");
+  const NetConfig& f = members_.front()->config();
+  for (size_t k = 1; k < members_.size(); ++k) {
+    const NetConfig& o = members_[k]->config();
+    if (o.width != f.width || o.height != f.height || o.stack != f.stack) {
+      throw std::invalid_argument("gln ensemble: member " + std::to_string(k + 1) + " takes " + std::to_string(o.width) + "x" +
+                                  std::to_string(o.height) + "x" + std::to_string(o.stack) + " stacks, the first " +
+                                  std::to_string(f.width) + "x" + std::to_string(f.height) + "x" + std::to_string(f.stack));
+    }
+  }
+}
+
+std::shared_ptr<const LocalizerEnsemble> LocalizerEnsemble::Load(const std::string& dir) {
+  std::vector<std::shared_ptr<const GraphLocalizer>> members;
+  for (const std::string& path : EnsembleMemberPaths(dir, "gln")) {
+    std::shared_ptr<const GraphLocalizer> g = GraphLocalizer::Load(path);
+    if (!members.empty()) {
+      const NetConfig& f = members.front()->config();
+      const NetConfig& o = g->config();
+      if (o.width != f.width || o.height != f.height || o.stack != f.stack) {
+        throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/gln.gnw (image, stack)");
+      }
+    }
+    members.push_back(std::move(g));
+  }
+  return std::make_shared<const LocalizerEnsemble>(std::move(members));
+}
+
+Eigen::VectorXf LocalizerEnsemble::Probabilities(const FeatureMap& stack, const LocalizerGraph& g) const {
+  Eigen::VectorXf sum = Softmax(members_.front()->Logits(stack, g));
+  for (size_t k = 1; k < members_.size(); ++k) sum += Softmax(members_[k]->Logits(stack, g));
+  return sum / static_cast<float>(members_.size());
 }
 
 }  // namespace gnbench

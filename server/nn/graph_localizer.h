@@ -34,4 +34,26 @@ class GraphLocalizer {
   Mlp edge2_;
 };
 
+// GLNs of one architecture (DIR/gln.gnw, gln.2.gnw, ...; see server/nn/ensemble.h; the committed
+// two are trained by two recipes, scripts/train gln): an edge's probability is the mean of the
+// members' softmaxes over the subgraph's edges. One member gives that member's softmax.
+class LocalizerEnsemble {
+ public:
+  // Throws std::runtime_error naming a missing or bad file, a member past a missing one, or a
+  // member that takes another input than the first.
+  static std::shared_ptr<const LocalizerEnsemble> Load(const std::string& dir);
+  // Throws std::invalid_argument when empty or when the members take different inputs.
+  explicit LocalizerEnsemble(std::vector<std::shared_ptr<const GraphLocalizer>> members);
+  const NetConfig& config() const { return members_.front()->config(); }
+  size_t size() const { return members_.size(); }
+  // The mean softmax over the edges of `g`, given the stack (config().stack frames, oldest first).
+  Eigen::VectorXf Probabilities(const FeatureMap& stack, const LocalizerGraph& g) const;
+
+ private:
+  std::vector<std::shared_ptr<const GraphLocalizer>> members_;
+};
+
+// exp(x - max) / sum: the softmax of one subgraph's logits.
+Eigen::VectorXf Softmax(const Eigen::VectorXf& logits);
+
 }  // namespace gnbench
