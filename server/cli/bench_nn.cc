@@ -17,10 +17,10 @@
 #include <map>
 
 #include "server/nn/behavior_net.h"
-#include "server/nn/graph_localizer.h"
-#include "server/nn/sequence_net.h"
 #include "server/nn/ensemble.h"
+#include "server/nn/graph_localizer.h"
 #include "server/nn/parity.h"
+#include "server/nn/sequence_net.h"
 
 using namespace gnbench;
 
