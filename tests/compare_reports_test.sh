@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# scripts/compare_reports on real reports: the expert and gtl on the same 16 random room-start tasks
+# of the demo area (gnbench-eval), the counts checked against the episodes of the two reports; the
+# exact sign test on reports whose outcomes are set to known splits; and the refusals of reports
+# that are not of the same tasks, an odd number of reports, a file that is not JSON, a missing one.
+set -euo pipefail
+bin=${GNBENCH_BINARY_DIR:?}
+src=${GNBENCH_SOURCE_DIR:?}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmp="$src/scripts/compare_reports"
+for a in expert gtl; do
+  "$bin/gnbench-eval" --area demo --agent $a --tasks random:16 --random-starts room --seed 5 --out "$tmp/$a" \
+    --no-pictures --workers 2 >/dev/null 2>&1
+done
+"$cmp" "$tmp/expert" "$tmp/gtl/report.json" >"$tmp/table.md"
+cat "$tmp/table.md"
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+e = {x["task_id"]: x["outcome"] == "success" for x in json.load(open(t + "/expert/report.json"))["episodes"]}
+g = {x["task_id"]: x["outcome"] == "success" for x in json.load(open(t + "/gtl/report.json"))["episodes"]}
+assert sorted(e) == sorted(g) and len(e) == 16, "the two runs should be of the same 16 tasks"
+only_e = sum(e[k] and not g[k] for k in e)
+only_g = sum(g[k] and not e[k] for k in e)
+assert only_e > 0, "gtl should fail some task the expert completes, or the test checks nothing"
+rows = [l.strip().strip("|").split("|") for l in open(t + "/table.md") if l.startswith("| demo")]
+assert len(rows) == 1, "one row for the demo area: %r" % rows
+r = [c.strip() for c in rows[0]]
+want = ["demo", "16", str(sum(e.values())), str(sum(g.values())), str(only_e), str(only_g)]
+assert r[:6] == want, "row %r, want %r" % (r, want)
+head = open(t + "/table.md").readline()
+assert "| expert | gtl | only expert | only gtl |" in head, head
+# Known splits: 9 tasks only A succeeded on, 1 only B: p = 2 * (1 + 10) / 2^10.
+base = json.load(open(t + "/expert/report.json"))
+def write(name, fails):
+    j = json.loads(json.dumps(base))
+    for x in j["episodes"]:
+        x["outcome"] = "collision" if x["task_id"] in fails else "success"
+    json.dump(j, open(t + "/" + name + ".json", "w"))
+ids = sorted(e)
+write("a", {ids[0]})
+write("b", set(ids[1:10]))
+write("c", set())
+PY
+"$cmp" "$tmp/a.json" "$tmp/b.json" --names A,B >"$tmp/split.md"
+grep -q "^| demo | 16 | 15 | 7 | 9 | 1 | 0.0215 |$" "$tmp/split.md" || { cat "$tmp/split.md"; echo "wrong split or sign test"; exit 1; }
+grep -q "| A | B | only A | only B |" "$tmp/split.md" || { echo "--names not used"; exit 1; }
+"$cmp" "$tmp/c.json" "$tmp/c.json" | grep -q "^| demo | 16 | 16 | 16 | 0 | 0 | 1 |$" || { echo "equal runs should give p = 1"; exit 1; }
+# Two pairs add up into a total row.
+"$cmp" "$tmp/a.json" "$tmp/b.json" "$tmp/a.json" "$tmp/b.json" | grep -q "^| demo | 32 | 30 | 14 | 18 | 2 |" ||
+  { echo "two pairs should add up"; exit 1; }
+
+refused() {  # expected message, then the arguments
+  local want=$1; shift
+  if "$cmp" "$@" >/dev/null 2>"$tmp/err"; then echo "accepted: $*"; exit 1; fi
+  grep -qF -- "$want" "$tmp/err" || { echo "error for $*: $(cat "$tmp/err"), want: $want"; exit 1; }
+}
+/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['seed']=6; json.dump(j, open(sys.argv[2], 'w'))" \
+  "$tmp/a.json" "$tmp/seed6.json"
+refused "$tmp/seed6.json: field 'seed' is 6, $tmp/a.json has 5: not the same tasks" "$tmp/a.json" "$tmp/seed6.json"
+/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['episodes']=j['episodes'][1:]; json.dump(j, open(sys.argv[2], 'w'))" \
+  "$tmp/a.json" "$tmp/short.json"
+refused "$tmp/short.json: not the same task ids as $tmp/a.json" "$tmp/a.json" "$tmp/short.json"
+/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['episodes'].append(j['episodes'][0]); json.dump(j, open(sys.argv[2], 'w'))" \
+  "$tmp/a.json" "$tmp/twice.json"
+refused "$tmp/twice.json: episodes[16]: task" "$tmp/a.json" "$tmp/twice.json"
+refused "reports in pairs, got 3" "$tmp/a.json" "$tmp/b.json" "$tmp/c.json"
+head -c 100 "$tmp/a.json" >"$tmp/cut.json"
+refused "$tmp/cut.json: not JSON" "$tmp/a.json" "$tmp/cut.json"
+refused "$tmp/none.json: cannot read" "$tmp/a.json" "$tmp/none.json"
+echo '{"agent": "x"}' >"$tmp/other.json"
+refused "$tmp/other.json: field 'area' missing" "$tmp/a.json" "$tmp/other.json"
+echo "compare_reports_test: ok"
