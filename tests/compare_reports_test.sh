@@ -50,6 +50,18 @@ grep -q "| A | B | only A | only B |" "$tmp/split.md" || { echo "--names not use
 # Two pairs add up into a total row.
 "$cmp" "$tmp/a.json" "$tmp/b.json" "$tmp/a.json" "$tmp/b.json" | grep -q "^| demo | 32 | 30 | 14 | 18 | 2 |" ||
   { echo "two pairs should add up"; exit 1; }
+# More than 1,023 discordant tasks (2^n beyond a double): the exact test still answers, 2 / 2^1070.
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+t = sys.argv[1]
+j = json.load(open(t + "/a.json"))
+for name, won in (("big_a", 1100), ("big_b", 30)):
+    k = json.loads(json.dumps(j))
+    k["episodes"] = [dict(j["episodes"][0], task_id=i, outcome="success" if i < won else "collision") for i in range(1100)]
+    json.dump(k, open(t + "/" + name + ".json", "w"))
+PY
+"$cmp" "$tmp/big_a.json" "$tmp/big_b.json" | grep -q "^| demo | 1100 | 1100 | 30 | 1070 | 0 | 1.58e-322 |$" ||
+  { "$cmp" "$tmp/big_a.json" "$tmp/big_b.json"; echo "1,070 discordant tasks"; exit 1; }
 
 refused() {  # expected message, then the arguments
   local want=$1; shift
@@ -71,4 +83,8 @@ refused "$tmp/cut.json: not JSON" "$tmp/a.json" "$tmp/cut.json"
 refused "$tmp/none.json: cannot read" "$tmp/a.json" "$tmp/none.json"
 echo '{"agent": "x"}' >"$tmp/other.json"
 refused "$tmp/other.json: field 'area' missing" "$tmp/a.json" "$tmp/other.json"
+/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['episodes']=3; json.dump(j, open(sys.argv[2], 'w'))" \
+  "$tmp/a.json" "$tmp/noeps.json"
+refused "$tmp/noeps.json: field 'episodes' is not a list" "$tmp/a.json" "$tmp/noeps.json"
+refused "--names takes NAME_A,NAME_B" "$tmp/a.json" "$tmp/b.json" --names A
 echo "compare_reports_test: ok"
