@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # scripts/compare_reports on real reports: the expert and gtl on the same 16 random room-start tasks
 # of the demo area (gnbench-eval), the counts checked against the episodes of the two reports; the
-# exact sign test on reports whose outcomes are set to known splits; and the refusals of reports
-# that are not of the same tasks, an odd number of reports, a file that is not JSON, a missing one.
+# exact sign test on reports whose outcomes are set to known splits; the --fail-if-worse gate; and
+# the refusals of reports that are not of the same tasks, an odd number of reports, a file that is
+# not JSON, a missing one, bad flag values.
 set -euo pipefail
 bin=${GNBENCH_BINARY_DIR:?}
 src=${GNBENCH_SOURCE_DIR:?}
@@ -77,7 +78,7 @@ refused "$tmp/short.json: not the same task ids as $tmp/a.json" "$tmp/a.json" "$
 /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['episodes'].append(j['episodes'][0]); json.dump(j, open(sys.argv[2], 'w'))" \
   "$tmp/a.json" "$tmp/twice.json"
 refused "$tmp/twice.json: episodes[16]: task" "$tmp/a.json" "$tmp/twice.json"
-refused "reports in pairs, got 3" "$tmp/a.json" "$tmp/b.json" "$tmp/c.json"
+refused "reports come in pairs A B [A B ...], got 3" "$tmp/a.json" "$tmp/b.json" "$tmp/c.json"
 head -c 100 "$tmp/a.json" >"$tmp/cut.json"
 refused "$tmp/cut.json: not JSON" "$tmp/a.json" "$tmp/cut.json"
 refused "$tmp/none.json: cannot read" "$tmp/a.json" "$tmp/none.json"
@@ -87,4 +88,15 @@ refused "$tmp/other.json: field 'area' missing" "$tmp/a.json" "$tmp/other.json"
   "$tmp/a.json" "$tmp/noeps.json"
 refused "$tmp/noeps.json: field 'episodes' is not a list" "$tmp/a.json" "$tmp/noeps.json"
 refused "--names takes NAME_A,NAME_B" "$tmp/a.json" "$tmp/b.json" --names A
+refused "--fail-if-worse takes a p in (0, 1], got 0.0" "$tmp/a.json" "$tmp/b.json" --fail-if-worse 0
+
+# The CI gate: B (7 of 16) against A (15), 1 task only B completed against 9 only A, p = 0.0215.
+set +e
+"$cmp" "$tmp/a.json" "$tmp/b.json" --names base,new --fail-if-worse 0.05 >/dev/null 2>"$tmp/gate"; rc=$?
+set -e
+(( rc == 1 )) || { echo "a worse candidate passed the gate (exit $rc)"; exit 1; }
+grep -qF "new completed 7 of 16 tasks against base's 15 (sign test p = 0.0215 < 0.05): worse" "$tmp/gate" ||
+  { cat "$tmp/gate"; echo "the gate's message"; exit 1; }
+"$cmp" "$tmp/a.json" "$tmp/b.json" --fail-if-worse 0.01 >/dev/null || { echo "p = 0.0215 should pass at 0.01"; exit 1; }
+"$cmp" "$tmp/b.json" "$tmp/a.json" --fail-if-worse 0.05 >/dev/null || { echo "a better candidate failed the gate"; exit 1; }
 echo "compare_reports_test: ok"
