@@ -22,7 +22,7 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
       if (k > 0) {
         const NetConfig& f = n.nets[b][0]->config();
         const NetConfig& o = net->config();
-        if (o.width != f.width || o.height != f.height || o.stack != f.stack || net->recurrent() != n.nets[b][0]->recurrent() ||
+        if (!f.SameInput(o) || net->recurrent() != n.nets[b][0]->recurrent() ||
             o.seq_len != f.seq_len) {
           throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/" + names[b] +
                                    ".gnw and be of its kind (image, stack, recurrence, seq_len)");

@@ -21,6 +21,9 @@ struct NetConfig {
   // seq_len frames starting at a run's start and every seq_len / 2 frames after it.
   int seq_len = 0;
   static NetConfig FromHeader(const WeightFile& w);  // throws naming the file and field
+  // Whether a network of `o` reads the same input (image size and stack) as this one's: the
+  // members of an ensemble must.
+  bool SameInput(const NetConfig& o) const { return width == o.width && height == o.height && stack == o.stack; }
 };
 
 // A CNN as the supplement's tables: conv k/2 blocks (folded BN, ReLU, no padding), then a conv

@@ -69,7 +69,7 @@ LocalizerEnsemble::LocalizerEnsemble(std::vector<std::shared_ptr<const GraphLoca
   const NetConfig& f = members_.front()->config();
   for (size_t k = 1; k < members_.size(); ++k) {
     const NetConfig& o = members_[k]->config();
-    if (o.width != f.width || o.height != f.height || o.stack != f.stack) {
+    if (!f.SameInput(o)) {
       throw std::invalid_argument("gln ensemble: member " + std::to_string(k + 1) + " takes " + std::to_string(o.width) + "x" +
                                   std::to_string(o.height) + "x" + std::to_string(o.stack) + " stacks, the first " +
                                   std::to_string(f.width) + "x" + std::to_string(f.height) + "x" + std::to_string(f.stack));
@@ -82,9 +82,7 @@ std::shared_ptr<const LocalizerEnsemble> LocalizerEnsemble::Load(const std::stri
   for (const std::string& path : EnsembleMemberPaths(dir, "gln")) {
     std::shared_ptr<const GraphLocalizer> g = GraphLocalizer::Load(path);
     if (!members.empty()) {
-      const NetConfig& f = members.front()->config();
-      const NetConfig& o = g->config();
-      if (o.width != f.width || o.height != f.height || o.stack != f.stack) {
+      if (!members.front()->config().SameInput(g->config())) {
         throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/gln.gnw (image, stack)");
       }
     }
