@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -24,8 +26,9 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 37.6% of the demo suite's steps with the
-// committed models/compact (37.0% with tl's epoch 17 before its weight averaging, 36.0% before the
+// graphnav_pf's estimate equals the annotator's node on 45.4% of the demo suite's steps with the
+// committed models/compact (34.4% with the tr before its burn-in, 37.6% with the fd before that,
+// 37.0% with tl's epoch 17 before its weight averaging, 36.0% before the
 // LSTM behaviours ran within their training windows;
 // the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
 // guard below the measurement.
@@ -222,24 +225,26 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   EXPECT_TRUE(nlohmann::json::parse(RunDemo("gtl").json)["localization"].is_null());
 }
 
-// tl's command at each of `steps` steps of one long turn on a synthetic sequence of frames, and
-// what each of its members gives there run as it learnt (a fresh copy over the frames of the
-// earliest 20-frame window, started at the run's start and every 10 frames after it, that still
-// holds the step), and what one state kept from the turn's start gives (the first member).
+// tl's command at each of `steps` steps of one long turn on a synthetic sequence of frames (after
+// `lead` steps of cf), and what each of its members gives there run as it learnt (a fresh copy
+// over the frames of the earliest 20-frame window, started at the run's start and every 10 frames
+// after it, that still holds the step, primed with the member's burn_in frames before the window,
+// the first frame repeated before the episode's start), and what one state kept from the turn's
+// start gives (the first member).
 struct TurnRun {
   std::vector<BehaviorExecutor::Command> got;
-  std::vector<std::vector<Eigen::Vector2f>> windowed;  // [member][step]
+  std::vector<std::vector<Eigen::Vector2f>> windowed;  // [member][step of the turn]
   std::vector<Eigen::Vector2f> one_state;
 };
 
-TurnRun RunLongTurn(const BehaviorNets& nets, int steps) {
+TurnRun RunLongTurn(const BehaviorNets& nets, int steps, int lead = 0) {
   const auto& tl = nets.nets[static_cast<int>(Behavior::kTurnLeft)];
   const NetConfig& c = tl[0]->config();
   BehaviorExecutor executor(nets);
   executor.Reset();
   std::vector<FeatureMap> frames;
   TurnRun r;
-  for (int k = 0; k < steps; ++k) {
+  for (int k = 0; k < lead + steps; ++k) {
     DepthImage d;
     d.Resize(c.width, c.height);
     for (int v = 0; v < c.height; ++v) {
@@ -247,7 +252,11 @@ TurnRun RunLongTurn(const BehaviorNets& nets, int steps) {
     }
     executor.Push(d);
     frames.push_back(executor.frame());
-    r.got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
+    if (k < lead) {
+      executor.Run(static_cast<int>(Behavior::kCorridorFollow));
+    } else {
+      r.got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
+    }
   }
   for (const auto& member : tl) {
     std::vector<Eigen::Vector2f> w;
@@ -256,15 +265,16 @@ TurnRun RunLongTurn(const BehaviorNets& nets, int steps) {
       while (k - start >= c.seq_len) start += c.seq_len / 2;
       BehaviorNet fresh(*member);
       fresh.Reset();
+      for (int j = lead + start - member->config().burn_in; j < lead + start; ++j) fresh.Step(frames[std::max(j, 0)]);
       Eigen::Vector2f want = Eigen::Vector2f::Zero();
-      for (int j = start; j <= k; ++j) want = fresh.Step(frames[j]);
+      for (int j = start; j <= k; ++j) want = fresh.Step(frames[lead + j]);
       w.push_back(want);
     }
     r.windowed.push_back(std::move(w));
   }
   BehaviorNet one(*tl[0]);
   one.Reset();
-  for (int k = 0; k < steps; ++k) r.one_state.push_back(one.Step(frames[k]));
+  for (int k = 0; k < steps; ++k) r.one_state.push_back(one.Step(frames[lead + k]));
   return r;
 }
 
@@ -336,6 +346,66 @@ TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
     EXPECT_NE(std::string(e.what()).find("tl." + std::to_string(k + 2) + ".gnw: an ensemble member must take the input of"),
               std::string::npos)
         << e.what();
+  }
+}
+
+// A copy of the weight file `src` at `dst` with its header's config.KEY set to `value`.
+void WriteWithConfig(const std::filesystem::path& src, const std::filesystem::path& dst, const std::string& key, int value) {
+  const std::string bytes = testing::ReadFile(src);
+  uint32_t n = 0;
+  std::memcpy(&n, bytes.data() + 8, 4);  // after "GNBNNW1\n"
+  nlohmann::json h = nlohmann::json::parse(bytes.substr(12, n));
+  h["config"][key] = value;
+  const std::string header = h.dump();
+  const uint32_t m = static_cast<uint32_t>(header.size());
+  std::ofstream out(dst, std::ios::binary);
+  out.write(bytes.data(), 8);
+  out.write(reinterpret_cast<const char*>(&m), 4);
+  out << header << bytes.substr(12 + n);
+}
+
+// A tl whose header says burn_in 3 (it learnt with the 3 frames before each window run first)
+// starts each window primed with the 3 frames before it: after 7 steps of cf, the turn's first
+// window with cf's last frames, its later ones with the turn's own. Its commands differ from the
+// same weights unprimed, so the test tells the two apart. A burn-in longer than the frame history
+// (cf's stack less the current frame), or on a stack network, is refused naming the file.
+TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
+  testing::TempDir tmp;
+  for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() == ".gnw" && f.rfind("tl.", 0) != 0) std::filesystem::copy_file(e.path(), tmp.path() / f);
+  }
+  std::filesystem::copy_file(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw");
+  const BehaviorNets plain = BehaviorNets::Load(tmp.path().string());
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 3);
+  const BehaviorNets primed = BehaviorNets::Load(tmp.path().string());
+  ASSERT_EQ(primed.nets[static_cast<int>(Behavior::kTurnLeft)].size(), 1u);
+  ASSERT_EQ(primed.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().burn_in, 3);
+  const TurnRun r = RunLongTurn(primed, 33, 7);
+  ExpectMeanOfWindowedMembers(r);
+  const TurnRun u = RunLongTurn(plain, 33, 7);
+  ExpectMeanOfWindowedMembers(u);
+  for (int k : {0, 10, 20, 30}) {  // each window's first step
+    EXPECT_GT(std::abs(r.got[k].w - u.got[k].w) + std::abs(r.got[k].v - u.got[k].v), 1e-4) << "step " << k;
+  }
+  const int stack = primed.nets[static_cast<int>(Behavior::kCorridorFollow)][0]->config().stack;
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", stack);
+  try {
+    BehaviorNets::Load(tmp.path().string());
+    FAIL() << "a burn-in of the whole stack was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: burn_in " + std::to_string(stack) + ": only an LSTM behaviour's, and at most " +
+                                         std::to_string(stack - 1)),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::copy_file(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", std::filesystem::copy_options::overwrite_existing);
+  WriteWithConfig(DefaultModelsDir() + "/cf.gnw", tmp.path() / "cf.gnw", "burn_in", 2);
+  try {
+    BehaviorNets::Load(tmp.path().string());
+    FAIL() << "a burn-in on cf was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cf.gnw: burn_in 2: only an LSTM behaviour's"), std::string::npos) << e.what();
   }
 }
 

@@ -150,8 +150,9 @@ def state_tensors(model):
     return [(k, v) for k, v in model.state_dict().items() if not k.endswith("num_batches_tracked")]
 
 
-def export(model, path, network, profile, meta=None):
-    write_weights(path, network, model.kind, profile, state_tensors(model), meta)
+def export(model, path, network, profile, meta=None, config=None):
+    """config: the header's configuration where it is not the profile's (e.g. with a burn_in)."""
+    write_weights(path, network, model.kind, profile, state_tensors(model), meta, config)
 
 
 # ------------------------------------------------------------------ the dataset

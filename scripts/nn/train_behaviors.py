@@ -30,6 +30,7 @@ import gnbench_nn as G  # noqa: E402
 
 LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
 WHOLE_RUNS = False  # --sequences runs
+BURN_IN = 0  # --burn-in K
 
 
 # --mirror: a frame seen left-right mirrored, with w negated, is a frame of the mirrored behaviour
@@ -86,17 +87,23 @@ class Data:
         return torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys).astype(np.float32))
 
     def seq_batch(self, items):
-        L = max(n for _, _, n, _ in items)
+        """Each window preceded by the BURN_IN frames before it (the first frame repeated before a
+        trajectory's start, as the agent's frame history begins), which run through the LSTM
+        without a loss (mask 0): the LSTM starts a window with the state those frames leave, as
+        the agent primes it from its last frames (server/nav/behavior_executor.cc)."""
+        K = BURN_IN
+        L = K + max(n for _, _, n, _ in items)
         h, w = self.cfg["height"], self.cfg["width"]
         x = np.zeros((len(items), L, 1, h, w), np.float32)
         y = np.zeros((len(items), L, 2), np.float32)
         m = np.zeros((len(items), L), np.float32)
         for k, (i, s, n, mirrored) in enumerate(items):
-            x[k, :n, 0] = self.x[i][s:s + n][:, :, ::-1] if mirrored else self.x[i][s:s + n]
-            y[k, :n] = self.trajs[i]["label"][s:s + n]
+            idx = np.clip(np.arange(s - K, s + n), 0, None)
+            x[k, :K + n, 0] = self.x[i][idx][:, :, ::-1] if mirrored else self.x[i][idx]
+            y[k, K:K + n] = self.trajs[i]["label"][s:s + n]
             if mirrored:
-                y[k, :n, 1] *= -1
-            m[k, :n] = 1
+                y[k, K:K + n, 1] *= -1
+            m[k, K:K + n] = 1
         return torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)
 
 
@@ -151,6 +158,9 @@ def main():
     ap.add_argument("--sequences", default="windows", choices=["windows", "runs"],
                     help="what the LSTM behaviours train on: 20-frame windows every 10 frames of a run, each from a "
                          "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
+    ap.add_argument("--burn-in", type=int, default=0,
+                    help="K: the LSTM behaviours run the K frames before each window without a loss first, as the "
+                         "agent primes a restarted LSTM with its last K frames (at most the cf/fd stack less one)")
     ap.add_argument("--checkpoints", default="",
                     help="also export every epoch's weights to DIR/NAME.eNN.gnw (for scripts/nn/select_checkpoint.py)")
     ap.add_argument("--keep", default="",
@@ -192,8 +202,14 @@ def main():
     if args.member < 1:
         ap.error(f"--member: {args.member} is not a member number (1 for NAME.gnw, K >= 2 for NAME.K.gnw)")
     stem_of = {n: n if args.member == 1 else f"{n}.{args.member}" for n in G.BEHAVIORS}
-    global LABELS, WHOLE_RUNS
+    global LABELS, WHOLE_RUNS, BURN_IN
     WHOLE_RUNS = args.sequences == "runs"
+    BURN_IN = args.burn_in
+    if not 0 <= BURN_IN < G.PROFILES[args.profile]["stack"]:
+        ap.error(f"--burn-in: {BURN_IN} frames, the agent keeps {G.PROFILES[args.profile]['stack']} "
+                 f"(0 to {G.PROFILES[args.profile]['stack'] - 1})")
+    if BURN_IN and WHOLE_RUNS:
+        ap.error("--burn-in: with --sequences windows only")
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
@@ -215,7 +231,8 @@ def main():
     summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(), "dataset": dataset,
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "threads": args.threads,
-                            "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror},
+                            "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror,
+                            "burn_in": args.burn_in},
                "networks": {}}
     manifest_path = os.path.join(args.out, "manifest.json")
     previous = None
@@ -229,6 +246,8 @@ def main():
     for name in names:
         b = G.BEHAVIORS.index(name)
         rec = name in G.RECURRENT
+        # the header's configuration: a burn-in is the LSTM behaviours', which the agent must repeat
+        net_cfg = dict(cfg, burn_in=BURN_IN) if rec and BURN_IN else None
         mb = G.BEHAVIORS.index(MIRROR_OF[name])
         rng = np.random.default_rng(args.seed + b)
         torch.manual_seed(args.seed + b)
@@ -288,7 +307,8 @@ def main():
             if args.checkpoints:
                 os.makedirs(args.checkpoints, exist_ok=True)
                 G.export(model, os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"), name, args.profile,
-                         {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)})
+                         {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)},
+                         net_cfg)
                 with open(os.path.join(args.checkpoints, f"{name}_val.json"), "w") as f:
                     json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
             if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
@@ -307,7 +327,7 @@ def main():
             meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
         meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
         stem = stem_of[name]
-        G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta)
+        G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta, net_cfg)
         fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b)
         with open(os.path.join(args.out, f"{stem}_loss.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
@@ -318,7 +338,9 @@ def main():
         kept = {"kept": "last"} if name in keep_last else {}
         if name in average:
             kept = {"kept": f"average of epochs {average[name][0]}-{average[name][1]}"}
-        summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, **kept)
+        if rec:  # what the agent must repeat, and what the call's top-level "training" may not say of this network
+            kept["burn_in"] = BURN_IN
+        summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, threads=args.threads, **kept)
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
             f.write("\n")

@@ -36,6 +36,17 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
     const NetConfig& o = n.nets[b][0]->config();
     if (o.width != c.width || o.height != c.height) throw std::runtime_error(dir + ": the networks take different image sizes");
   }
+  // A burn-in comes from the frame history, which holds cf's stack (the current frame included).
+  for (int b = 0; b < kNumBehaviors; ++b) {
+    for (std::size_t k = 0; k < n.nets[b].size(); ++k) {
+      const NetConfig& o = n.nets[b][k]->config();
+      if (o.burn_in > 0 && (!n.nets[b][k]->recurrent() || o.burn_in >= c.stack)) {
+        throw std::runtime_error(EnsembleMemberPaths(dir, names[b])[k] + ": burn_in " + std::to_string(o.burn_in) +
+                                 ": only an LSTM behaviour's, and at most " + std::to_string(c.stack - 1) +
+                                 " (the frames before the current one that " + dir + "/cf.gnw's stack keeps)");
+      }
+    }
+  }
   return n;
 }
 
@@ -94,12 +105,21 @@ FeatureMap BehaviorExecutor::Stack(int n) const {
   return x;
 }
 
+void BehaviorExecutor::Restart(BehaviorNet& net) const {
+  net.Reset();
+  // The burn_in frames before the current one, oldest first (the episode's first frame repeated
+  // before its start, as frames_ holds it and the training windows were preceded).
+  const int k = net.config().burn_in;
+  const int last = static_cast<int>(frames_.size()) - 1;  // the current frame
+  for (int j = last - k; j < last; ++j) net.StepEncoded(net.Encode(frames_[std::max(j, 0)]));
+}
+
 Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) {
   BehaviorNet& net = *m.net;
   if (!net.recurrent()) return net.Forward(stack);
   const int len = net.config().seq_len;
   if (steps_ == 0) {
-    net.Reset();
+    Restart(net);
     m.twin->Reset();
   }
   if (len < 2) return net.Step(frames_.back());
@@ -107,12 +127,12 @@ Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) 
   // len / 2 frames after it, each from a zero state, so it never ran longer than `len` steps. Two
   // copies whose states restart every `len` steps, half a window apart, keep the command within
   // that: the first copy's for the first `len` steps, then whichever copy has run for len / 2 to
-  // len - 1 steps.
+  // len - 1 steps. A copy restarts primed with the frames before (Restart), as its windows were.
   const int half = len / 2;
   BehaviorNet& twin = *m.twin;
   const Eigen::VectorXf f = net.Encode(frames_.back());
-  if (steps_ > 0 && steps_ % len == 0) net.Reset();
-  if (steps_ >= half && (steps_ - half) % len == 0) twin.Reset();
+  if (steps_ > 0 && steps_ % len == 0) Restart(net);
+  if (steps_ >= half && (steps_ - half) % len == 0) Restart(twin);
   Eigen::Vector2f vw = net.StepEncoded(f);
   if (steps_ >= half) {
     const Eigen::Vector2f t = twin.StepEncoded(f);

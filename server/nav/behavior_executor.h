@@ -52,6 +52,8 @@ class BehaviorExecutor {
   };
   // One member's command; `stack` is the depth stack of a non-recurrent behaviour (unused by an LSTM).
   Eigen::Vector2f RunMember(Member& m, const FeatureMap& stack);
+  // An LSTM copy's state reset, then run over the config().burn_in frames before the current one.
+  void Restart(BehaviorNet& net) const;
   std::vector<Member> members_[kNumBehaviors];
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run

@@ -21,6 +21,8 @@ NetConfig NetConfig::FromHeader(const WeightFile& w) {
     }
     c.seq_len = j.value("seq_len", 0);
     if (c.seq_len < 0 || c.seq_len == 1) throw std::runtime_error("seq_len: " + std::to_string(c.seq_len) + " (0, or at least 2)");
+    c.burn_in = j.value("burn_in", 0);
+    if (c.burn_in < 0) throw std::runtime_error("burn_in: " + std::to_string(c.burn_in) + " (0 or more frames)");
     c.head_h = head[0];
     c.head_w = head[1];
   } catch (const std::exception& e) {

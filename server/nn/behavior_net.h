@@ -20,6 +20,10 @@ struct NetConfig {
   // The LSTM behaviours' training windows (frames; 0 where the header has none): windows of
   // seq_len frames starting at a run's start and every seq_len / 2 frames after it.
   int seq_len = 0;
+  // The LSTM behaviours' burn-in (frames; 0 where the header has none): each training window was
+  // preceded by the burn_in frames before it, run without a loss, so the agent primes a restarted
+  // LSTM with its last burn_in frames.
+  int burn_in = 0;
   static NetConfig FromHeader(const WeightFile& w);  // throws naming the file and field
   // Whether a network of `o` reads the same input (image size and stack) as this one's: the
   // members of an ensemble must.
