@@ -368,7 +368,7 @@ void WriteWithConfig(const std::filesystem::path& src, const std::filesystem::pa
 // starts each window primed with the 3 frames before it: after 7 steps of cf, the turn's first
 // window with cf's last frames, its later ones with the turn's own. Its commands differ from the
 // same weights unprimed, so the test tells the two apart. A burn-in longer than the frame history
-// (cf's stack less the current frame), or on a stack network, is refused naming the file.
+// (cf's stack less the current frame), on a stack network, or a negative one is refused naming the file.
 TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   testing::TempDir tmp;
   for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
@@ -406,6 +406,14 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
     FAIL() << "a burn-in on cf was accepted";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cf.gnw: burn_in 2: only an LSTM behaviour's"), std::string::npos) << e.what();
+  }
+  std::filesystem::copy_file(DefaultModelsDir() + "/cf.gnw", tmp.path() / "cf.gnw", std::filesystem::copy_options::overwrite_existing);
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", -1);
+  try {
+    BehaviorNets::Load(tmp.path().string());
+    FAIL() << "a negative burn-in was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: config: burn_in: -1 (0 or more frames)"), std::string::npos) << e.what();
   }
 }
 
