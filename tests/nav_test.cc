@@ -375,8 +375,9 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
     const std::string f = e.path().filename().string();
     if (e.path().extension() == ".gnw" && f.rfind("tl.", 0) != 0) std::filesystem::copy_file(e.path(), tmp.path() / f);
   }
-  std::filesystem::copy_file(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw");
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 0);  // the committed tl has one
   const BehaviorNets plain = BehaviorNets::Load(tmp.path().string());
+  ASSERT_EQ(plain.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().burn_in, 0);
   WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 3);
   const BehaviorNets primed = BehaviorNets::Load(tmp.path().string());
   ASSERT_EQ(primed.nets[static_cast<int>(Behavior::kTurnLeft)].size(), 1u);
