@@ -230,8 +230,9 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
 // over the frames of the earliest 20-frame window, started at the run's start and every 10 frames
 // after it, that still holds the step, primed with the member's burn_in frames before the window,
 // the first frame repeated before the episode's start), and what one state kept from the turn's
-// start gives (the first member).
+// start gives (the first member); how many frames the executor's LSTM members encoded.
 struct TurnRun {
+  long encodes = 0;
   std::vector<BehaviorExecutor::Command> got;
   std::vector<std::vector<Eigen::Vector2f>> windowed;  // [member][step of the turn]
   std::vector<Eigen::Vector2f> one_state;
@@ -258,6 +259,7 @@ TurnRun RunLongTurn(const BehaviorNets& nets, int steps, int lead = 0) {
       r.got.push_back(executor.Run(static_cast<int>(Behavior::kTurnLeft)));
     }
   }
+  r.encodes = executor.encodes();
   for (const auto& member : tl) {
     std::vector<Eigen::Vector2f> w;
     for (int k = 0; k < steps; ++k) {
@@ -299,6 +301,9 @@ TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
   const int steps = 57;
   const TurnRun r = RunLongTurn(nets, steps);
   ExpectMeanOfWindowedMembers(r);
+  // Each member's CNN encodes each frame once: the restarts every 10 steps are primed with the
+  // encodings already made (the turn starts the episode, so its burn-in is the first frame's).
+  EXPECT_EQ(r.encodes, steps * static_cast<long>(nets.nets[static_cast<int>(Behavior::kTurnLeft)].size()));
   int differs = 0;
   for (int k = 20; k < steps; ++k) {
     if (std::abs(r.one_state[k][1] - r.windowed[0][k][1]) > 1e-3) ++differs;
@@ -386,6 +391,10 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   ExpectMeanOfWindowedMembers(r);
   const TurnRun u = RunLongTurn(plain, 33, 7);
   ExpectMeanOfWindowedMembers(u);
+  // The primed turn's CNN encodes cf's last 3 frames once, when the turn starts, then each frame of
+  // the turn once; the later windows' burn-in frames are the turn's own, encoded already.
+  EXPECT_EQ(r.encodes, 3 + 33);
+  EXPECT_EQ(u.encodes, 33);
   for (int k : {0, 10, 20, 30}) {  // each window's first step
     EXPECT_GT(std::abs(r.got[k].w - u.got[k].w) + std::abs(r.got[k].v - u.got[k].v), 1e-4) << "step " << k;
   }

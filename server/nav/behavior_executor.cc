@@ -76,6 +76,10 @@ BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
 void BehaviorExecutor::Reset() {
   running_ = -1;
   frames_.clear();
+  pushed_ = 0;
+  for (auto& members : members_) {
+    for (Member& m : members) m.encoded.clear();
+  }
 }
 
 void BehaviorExecutor::Push(const DepthImage& depth) {
@@ -90,6 +94,7 @@ void BehaviorExecutor::Push(const DepthImage& depth) {
     frames_.push_back(std::move(f));
     while (static_cast<int>(frames_.size()) > config_.stack) frames_.pop_front();
   }
+  ++pushed_;
 }
 
 FeatureMap BehaviorExecutor::Stack(int n) const {
@@ -105,13 +110,25 @@ FeatureMap BehaviorExecutor::Stack(int n) const {
   return x;
 }
 
-void BehaviorExecutor::Restart(BehaviorNet& net) const {
-  net.Reset();
+const Eigen::VectorXf& BehaviorExecutor::Encoded(Member& m, int pos) {
+  const int size = static_cast<int>(frames_.size());
+  const long id = std::max<long>(0, pushed_ - size + pos);
+  if (m.encoded.empty()) m.encoded.assign(size, {-1, Eigen::VectorXf()});
+  auto& slot = m.encoded[static_cast<std::size_t>(id % size)];
+  if (slot.first != id) {
+    slot = {id, m.net->Encode(frames_[pos])};
+    ++encodes_;
+  }
+  return slot.second;
+}
+
+void BehaviorExecutor::Restart(Member& m, BehaviorNet& copy) {
+  copy.Reset();
   // The burn_in frames before the current one, oldest first (the episode's first frame repeated
   // before its start, as frames_ holds it and the training windows were preceded).
-  const int k = net.config().burn_in;
+  const int k = copy.config().burn_in;
   const int last = static_cast<int>(frames_.size()) - 1;  // the current frame
-  for (int j = last - k; j < last; ++j) net.StepEncoded(net.Encode(frames_[std::max(j, 0)]));
+  for (int j = last - k; j < last; ++j) copy.StepEncoded(Encoded(m, std::max(j, 0)));
 }
 
 Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) {
@@ -119,7 +136,7 @@ Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) 
   if (!net.recurrent()) return net.Forward(stack);
   const int len = net.config().seq_len;
   if (steps_ == 0) {
-    Restart(net);
+    Restart(m, net);
     m.twin->Reset();
   }
   if (len < 2) return net.Step(frames_.back());
@@ -130,9 +147,9 @@ Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) 
   // len - 1 steps. A copy restarts primed with the frames before (Restart), as its windows were.
   const int half = len / 2;
   BehaviorNet& twin = *m.twin;
-  const Eigen::VectorXf f = net.Encode(frames_.back());
-  if (steps_ > 0 && steps_ % len == 0) Restart(net);
-  if (steps_ >= half && (steps_ - half) % len == 0) Restart(twin);
+  const Eigen::VectorXf& f = Encoded(m, static_cast<int>(frames_.size()) - 1);
+  if (steps_ > 0 && steps_ % len == 0) Restart(m, net);
+  if (steps_ >= half && (steps_ - half) % len == 0) Restart(m, twin);
   Eigen::Vector2f vw = net.StepEncoded(f);
   if (steps_ >= half) {
     const Eigen::Vector2f t = twin.StepEncoded(f);

@@ -44,21 +44,32 @@ class BehaviorExecutor {
     double v = 0.0, w = 0.0;
   };
   Command Run(int behavior);
+  // Frames an LSTM member's CNN has encoded since the executor was made (each member encodes a
+  // frame of the history once; a restart's burn-in reuses the encodings its member already made).
+  long encodes() const { return encodes_; }
 
  private:
   struct Member {
     std::unique_ptr<BehaviorNet> net;   // own copy: an LSTM keeps state
     std::unique_ptr<BehaviorNet> twin;  // an LSTM's second copy, started seq_len / 2 steps later
+    // An LSTM's encodings of the frames of the history, slot id % stack, with the frame's id
+    // (-1: none); net and twin share weights, so one encoding serves both.
+    std::vector<std::pair<long, Eigen::VectorXf>> encoded;
   };
   // One member's command; `stack` is the depth stack of a non-recurrent behaviour (unused by an LSTM).
   Eigen::Vector2f RunMember(Member& m, const FeatureMap& stack);
-  // An LSTM copy's state reset, then run over the config().burn_in frames before the current one.
-  void Restart(BehaviorNet& net) const;
+  // The encoding of frames_[pos] by the member's CNN, made once per frame and member.
+  const Eigen::VectorXf& Encoded(Member& m, int pos);
+  // An LSTM copy of `m` with its state reset, then run over the config().burn_in frames before the
+  // current one.
+  void Restart(Member& m, BehaviorNet& copy);
   std::vector<Member> members_[kNumBehaviors];
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
   int steps_ = 0;     // Runs of the running behaviour before this one
   std::deque<FeatureMap> frames_;  // newest last
+  long pushed_ = 0;   // frames pushed this episode: frames_[pos] is frame max(0, pushed_ - size + pos)
+  long encodes_ = 0;
 };
 
 }  // namespace gnbench
