@@ -66,7 +66,7 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
   // the target (every goal of the suite): models/compact measured 15 of 24 successes and
-  // 70.3% plan completion here (README, "Learned behaviours"; with tl's epoch 17: 14 and 69.9%;
+  // 70.3% plan completion here (docs/experiments.md, "Learned behaviours"; with tl's epoch 17: 14 and 69.9%;
   // with one LSTM state from a behaviour's start, not windows: 14 and 69.5%; before tl's extra
   // data: 15 and 70%;
   // the weights before the pursuit expert's labels: 9 and 62%, before room starts and mirroring:
@@ -372,8 +372,9 @@ void WriteWithConfig(const std::filesystem::path& src, const std::filesystem::pa
 // A tl whose header says burn_in 3 (it learnt with the 3 frames before each window run first)
 // starts each window primed with the 3 frames before it: after 7 steps of cf, the turn's first
 // window with cf's last frames, its later ones with the turn's own. Its commands differ from the
-// same weights unprimed, so the test tells the two apart. A burn-in longer than the frame history
-// (cf's stack less the current frame), on a stack network, or a negative one is refused naming the file.
+// same weights unprimed, so the test tells the two apart. A burn-in longer than cf's stack primes
+// from the frames it needs; one longer than the training windows (seq_len), on a stack network, or
+// a negative one is refused naming the file.
 TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   testing::TempDir tmp;
   for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
@@ -398,14 +399,27 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   for (int k : {0, 10, 20, 30}) {  // each window's first step
     EXPECT_GT(std::abs(r.got[k].w - u.got[k].w) + std::abs(r.got[k].v - u.got[k].v), 1e-4) << "step " << k;
   }
+  // A burn-in longer than cf's stack: the executor keeps the frames it needs (12 before the turn's
+  // first window, after 14 steps of cf).
   const int stack = primed.nets[static_cast<int>(Behavior::kCorridorFollow)][0]->config().stack;
-  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", stack);
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 12);
+  ASSERT_GT(12, stack);
+  const BehaviorNets longer = BehaviorNets::Load(tmp.path().string());
+  const TurnRun l = RunLongTurn(longer, 33, 14);
+  ExpectMeanOfWindowedMembers(l);
+  EXPECT_EQ(l.encodes, 12 + 33);
+  const TurnRun p3 = RunLongTurn(primed, 33, 14);
+  for (int k : {0, 10, 20, 30}) {  // primed with more frames than the 3-frame burn-in
+    EXPECT_GT(std::abs(l.got[k].w - p3.got[k].w) + std::abs(l.got[k].v - p3.got[k].v), 1e-4) << "step " << k;
+  }
+  const int seq_len = primed.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().seq_len;
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", seq_len + 1);
   try {
     BehaviorNets::Load(tmp.path().string());
-    FAIL() << "a burn-in of the whole stack was accepted";
+    FAIL() << "a burn-in longer than the training window was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tl.gnw: burn_in " + std::to_string(stack) + ": only an LSTM behaviour's, and at most " +
-                                         std::to_string(stack - 1)),
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: burn_in " + std::to_string(seq_len + 1) + ": only an LSTM behaviour's, and at most " +
+                                         std::to_string(seq_len) + " (its seq_len"),
               std::string::npos)
         << e.what();
   }

@@ -44,7 +44,7 @@ grep -q '"sequences": "runs"' "$tmp/runs/manifest.json" || { echo "manifest lack
 [[ $(grep -c "relative error" "$tmp/parity_runs.txt") -ge 1 ]] || { echo "no parity check of the whole-run tl"; exit 1; }
 # --mirror: every frame also mirrored, tl and tr on each other's (the item counts add up).
 # With a burn-in, tl's header carries it (the agent primes the LSTM alike) and the export still
-# matches PyTorch; a burn-in the agent's frame history cannot hold is refused naming the flag.
+# matches PyTorch; a burn-in longer than the 20-frame windows is refused naming the flag.
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/burn" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors tl --burn-in 3 >/dev/null
 grep -q '"burn_in": 3' "$tmp/burn/manifest.json" || { echo "manifest lacks burn_in: 3"; exit 1; }
@@ -52,10 +52,10 @@ grep -aq '"burn_in": 3' "$tmp/burn/tl.gnw" || { echo "tl.gnw's header lacks burn
 "$bin/bench_nn" --parity --dir "$tmp/burn" | tee "$tmp/parity_burn.txt"
 [[ $(grep -c "relative error" "$tmp/parity_burn.txt") -ge 1 ]] || { echo "no parity check of the burnt-in tl"; exit 1; }
 if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
-  --out "$tmp/burn8" --max-steps 1 --threads 1 --behaviors tl --burn-in 8 2>"$tmp/burn8.err"; then
-  echo "--burn-in 8 accepted"; exit 1
+  --out "$tmp/burn21" --max-steps 1 --threads 1 --behaviors tl --burn-in 21 2>"$tmp/burn21.err"; then
+  echo "--burn-in 21 accepted"; exit 1
 fi
-grep -q -- "--burn-in: 8 frames, the agent keeps 8 (0 to 7)" "$tmp/burn8.err" || { cat "$tmp/burn8.err"; exit 1; }
+grep -q -- "--burn-in: 21 frames, at most the windows' 20 (0 to 20" "$tmp/burn21.err" || { cat "$tmp/burn21.err"; exit 1; }
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/mirror" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl --mirror >/dev/null
 /usr/bin/python3 - "$tmp/models/manifest.json" "$tmp/mirror/manifest.json" <<'PY'

@@ -205,9 +205,9 @@ def main():
     global LABELS, WHOLE_RUNS, BURN_IN
     WHOLE_RUNS = args.sequences == "runs"
     BURN_IN = args.burn_in
-    if not 0 <= BURN_IN < G.PROFILES[args.profile]["stack"]:
-        ap.error(f"--burn-in: {BURN_IN} frames, the agent keeps {G.PROFILES[args.profile]['stack']} "
-                 f"(0 to {G.PROFILES[args.profile]['stack'] - 1})")
+    if not 0 <= BURN_IN <= G.PROFILES[args.profile]["seq_len"]:
+        ap.error(f"--burn-in: {BURN_IN} frames, at most the windows' {G.PROFILES[args.profile]['seq_len']} "
+                 f"(0 to {G.PROFILES[args.profile]['seq_len']}; the agent keeps as many frames before the current one)")
     if BURN_IN and WHOLE_RUNS:
         ap.error("--burn-in: with --sequences windows only")
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"

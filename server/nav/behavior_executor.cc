@@ -36,14 +36,15 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
     const NetConfig& o = n.nets[b][0]->config();
     if (o.width != c.width || o.height != c.height) throw std::runtime_error(dir + ": the networks take different image sizes");
   }
-  // A burn-in comes from the frame history, which holds cf's stack (the current frame included).
+  // A burn-in is an LSTM's, and no longer than the windows it learnt from (the executor keeps as
+  // many frames as the longest burn-in and the current frame need, cf's stack at least).
   for (int b = 0; b < kNumBehaviors; ++b) {
     for (std::size_t k = 0; k < n.nets[b].size(); ++k) {
       const NetConfig& o = n.nets[b][k]->config();
-      if (o.burn_in > 0 && (!n.nets[b][k]->recurrent() || o.burn_in >= c.stack)) {
+      if (o.burn_in > 0 && (!n.nets[b][k]->recurrent() || o.burn_in > o.seq_len)) {
         throw std::runtime_error(EnsembleMemberPaths(dir, names[b])[k] + ": burn_in " + std::to_string(o.burn_in) +
-                                 ": only an LSTM behaviour's, and at most " + std::to_string(c.stack - 1) +
-                                 " (the frames before the current one that " + dir + "/cf.gnw's stack keeps)");
+                                 ": only an LSTM behaviour's, and at most " + std::to_string(o.seq_len) +
+                                 " (its seq_len, the frames of the windows it learnt from)");
       }
     }
   }
@@ -71,6 +72,12 @@ BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
     }
   }
   config_ = members_[0][0].net->config();
+  history_ = config_.stack;
+  for (const auto& members : members_) {
+    for (const Member& m : members) {
+      if (m.net->recurrent()) history_ = std::max(history_, m.net->config().burn_in + 1);
+    }
+  }
 }
 
 void BehaviorExecutor::Reset() {
@@ -89,10 +96,10 @@ void BehaviorExecutor::Push(const DepthImage& depth) {
   }
   FeatureMap f = DepthFrame(depth);
   if (frames_.empty()) {
-    frames_.assign(config_.stack, f);
+    frames_.assign(history_, f);
   } else {
     frames_.push_back(std::move(f));
-    while (static_cast<int>(frames_.size()) > config_.stack) frames_.pop_front();
+    while (static_cast<int>(frames_.size()) > history_) frames_.pop_front();
   }
   ++pushed_;
 }

@@ -52,7 +52,7 @@ class BehaviorExecutor {
   struct Member {
     std::unique_ptr<BehaviorNet> net;   // own copy: an LSTM keeps state
     std::unique_ptr<BehaviorNet> twin;  // an LSTM's second copy, started seq_len / 2 steps later
-    // An LSTM's encodings of the frames of the history, slot id % stack, with the frame's id
+    // An LSTM's encodings of the frames of the history, slot id % history, with the frame's id
     // (-1: none); net and twin share weights, so one encoding serves both.
     std::vector<std::pair<long, Eigen::VectorXf>> encoded;
   };
@@ -67,7 +67,8 @@ class BehaviorExecutor {
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
   int steps_ = 0;     // Runs of the running behaviour before this one
-  std::deque<FeatureMap> frames_;  // newest last
+  int history_ = 0;  // frames kept: cf's stack, or more where an LSTM's burn-in and the current frame need more
+  std::deque<FeatureMap> frames_;  // newest last, history_ of them
   long pushed_ = 0;   // frames pushed this episode: frames_[pos] is frame max(0, pushed_ - size + pos)
   long encodes_ = 0;
 };
