@@ -570,6 +570,38 @@ TEST(ParticleFilter, AUniformMeasurementSpreadsAsTheMotionModelSays) {
   EXPECT_EQ(again.particles(), pf.particles());
 }
 
+// With the neighbour motion model a moving particle goes to either end of an edge its node is on
+// (the map's edges read both ways): after one step 0.8 at the start and 0.2 / k on each of its k
+// neighbours, predecessors included, each counted once.
+TEST(ParticleFilter, TheNeighbourMotionModelMovesAlongEdgesBothWays) {
+  const Area area = LoadArea(testing::DemoYaml());
+  const TopoMap& t = area.topo;
+  const int start = t.FindNode("hallway_1-5r");
+  std::vector<int> want;  // an independent list: successors in edge order, then predecessors
+  for (int e : t.out_edges[start]) want.push_back(t.edges[e].target);
+  for (int e : t.in_edges[start]) {
+    const int s = t.edges[e].source;
+    if (s != start && std::find(want.begin(), want.end(), s) == want.end()) want.push_back(s);
+  }
+  ASSERT_GT(want.size(), t.out_edges[start].size());  // the start has a predecessor that is no successor
+  const int n = 200000;
+  ParticleFilter pf(t, n, 7, 0.8, ParticleFilter::Motion::kNeighbours);
+  EXPECT_EQ(pf.moves(start), want);
+  ParticleFilter successors(t, 1, 7);
+  EXPECT_EQ(successors.moves(start).size(), t.out_edges[start].size());
+  pf.Reset(start);
+  pf.Predict();
+  pf.Update(std::vector<double>(t.nodes.size(), 1.0));
+  const std::vector<double> h = pf.Histogram();
+  const double k = static_cast<double>(want.size());
+  auto tol = [&](double p) { return 5 * std::sqrt(p * (1 - p) / n) * 2; };
+  EXPECT_NEAR(h[start], 0.8, tol(0.8));
+  for (int m : want) EXPECT_NEAR(h[m], 0.2 / k, tol(0.2 / k)) << t.nodes[m].name;
+  double listed = h[start];
+  for (int m : want) listed += h[m];
+  EXPECT_NEAR(listed, 1.0, 1e-9) << "a particle moved off the start's edges";
+}
+
 TEST(BehaviorSelector, OffPlanEstimatesKeepTheLastValidBehaviour) {
   const Area area = LoadArea(testing::DemoYaml());
   const TopoMap& t = area.topo;

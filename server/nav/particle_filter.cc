@@ -5,10 +5,22 @@
 
 namespace gnbench {
 
-ParticleFilter::ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay)
-    : topo_(topo), stay_(stay), rng_(seed), particles_(static_cast<size_t>(particles), 0) {
+ParticleFilter::ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay, Motion motion)
+    : topo_(topo), stay_(stay), moves_(topo.nodes.size()), rng_(seed), particles_(static_cast<size_t>(particles), 0) {
   if (particles < 1) throw std::invalid_argument("particle filter: at least one particle");
   if (!(stay >= 0 && stay <= 1)) throw std::invalid_argument("particle filter: stay probability outside [0, 1]");
+  for (size_t n = 0; n < topo.nodes.size(); ++n) {
+    // The successors in the order of the node's edges, then (kNeighbours) the predecessors in
+    // the order of its incoming edges, each node once and never the node itself.
+    std::vector<int>& m = moves_[n];
+    auto add = [&](int node) {
+      if (node != static_cast<int>(n) && std::find(m.begin(), m.end(), node) == m.end()) m.push_back(node);
+    };
+    for (int e : topo.out_edges[n]) add(topo.edges[e].target);
+    if (motion == Motion::kNeighbours) {
+      for (int e : topo.in_edges[n]) add(topo.edges[e].source);
+    }
+  }
 }
 
 void ParticleFilter::Reset(int start_node) {
@@ -19,10 +31,10 @@ void ParticleFilter::Reset(int start_node) {
 void ParticleFilter::Predict() {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int& p : particles_) {
-    const auto& out = topo_.out_edges[p];
-    if (out.empty() || u(rng_) < stay_) continue;
-    std::uniform_int_distribution<size_t> pick(0, out.size() - 1);
-    p = topo_.edges[out[pick(rng_)]].target;
+    const std::vector<int>& m = moves_[p];
+    if (m.empty() || u(rng_) < stay_) continue;
+    std::uniform_int_distribution<size_t> pick(0, m.size() - 1);
+    p = m[pick(rng_)];
   }
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The particle filter over topological-map nodes (the paper's Sec. V-C and supplement): motion
-// model stay with p = 0.8, else move to one of the node's successors uniformly; measurement model
+// model stay with p = 0.8, else move to one of the node's successors uniformly (or, with
+// Motion::kNeighbours, to any node an edge joins it to, either way; graphnav_pf drove worse with
+// it, README "GraphNav, GraphNavPF and the baselines"); measurement model
 // p(z | x) = the GLN's edge probabilities summed over x's outgoing edges; seeded systematic
 // resampling. Its estimate (the node holding the most particles) is the next crop centre.
 #include <random>
@@ -12,7 +14,13 @@ namespace gnbench {
 
 class ParticleFilter {
  public:
-  ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay = 0.8);
+  // Where a particle that moves may go: a node at the end of one of its edges (kSuccessors) or at
+  // either end of an edge it is on, the map's edges read both ways (kNeighbours).
+  enum class Motion { kSuccessors, kNeighbours };
+  ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay = 0.8, Motion motion = Motion::kSuccessors);
+  // The nodes a particle at `node` may move to, each once: its successors in edge order, then
+  // (kNeighbours) its predecessors.
+  const std::vector<int>& moves(int node) const { return moves_[node]; }
   void Reset(int start_node);
   // The motion model, one step.
   void Predict();
@@ -28,6 +36,7 @@ class ParticleFilter {
  private:
   const TopoMap& topo_;
   double stay_;
+  std::vector<std::vector<int>> moves_;
   std::mt19937_64 rng_;
   std::vector<int> particles_;
 };
