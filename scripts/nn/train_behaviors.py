@@ -206,8 +206,8 @@ def main():
     WHOLE_RUNS = args.sequences == "runs"
     BURN_IN = args.burn_in
     if not 0 <= BURN_IN <= G.PROFILES[args.profile]["seq_len"]:
-        ap.error(f"--burn-in: {BURN_IN} frames, at most the windows' {G.PROFILES[args.profile]['seq_len']} "
-                 f"(0 to {G.PROFILES[args.profile]['seq_len']}; the agent keeps as many frames before the current one)")
+        seq_len = G.PROFILES[args.profile]["seq_len"]
+        ap.error(f"--burn-in: {BURN_IN} frames, at most the windows' {seq_len} (0 to {seq_len})")
     if BURN_IN and WHOLE_RUNS:
         ap.error("--burn-in: with --sequences windows only")
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"

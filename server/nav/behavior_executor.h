@@ -67,7 +67,7 @@ class BehaviorExecutor {
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
   int steps_ = 0;     // Runs of the running behaviour before this one
-  int history_ = 0;  // frames kept: cf's stack, or more where an LSTM's burn-in and the current frame need more
+  int history_ = 0;  // frames kept: cf's stack, or a longer burn-in and the current frame
   std::deque<FeatureMap> frames_;  // newest last, history_ of them
   long pushed_ = 0;   // frames pushed this episode: frames_[pos] is frame max(0, pushed_ - size + pos)
   long encodes_ = 0;
