@@ -56,6 +56,44 @@ if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --tra
   echo "--burn-in 21 accepted"; exit 1
 fi
 grep -q -- "--burn-in: 21 frames, at most the windows' 20 (0 to 20" "$tmp/burn21.err" || { cat "$tmp/burn21.err"; exit 1; }
+# --lead-weight: a turn's frames before the expert begins to turn (|w| of the label <= 0.2 so far)
+# weigh W in training; the frames it picks on a hand-made run, the manifest records W, the weights
+# differ from the unweighted run's, and a weight of 0 is refused naming the flag.
+/usr/bin/python3 - "$src/scripts/nn" <<'PY'
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import train_behaviors as T
+import gnbench_nn as G
+b = {n: G.BEHAVIORS.index(n) for n in ("cf", "tl", "tr")}
+run = np.array([b["cf"], b["cf"], b["tl"], b["tl"], b["tl"], b["tl"], b["cf"], b["tr"], b["tr"], b["tr"], b["tl"]], np.int8)
+w = np.array([0.0, 0.0, 0.1, -0.15, 0.5, 0.1, 0.0, -0.3, -0.1, 0.0, 0.15], np.float32)
+tr = {"plan_behavior": run, "label": np.stack([np.full_like(w, 0.4), w], 1)}
+got = T.lead_frames(tr).tolist()
+want = [False, False, True, True, False, False, False, False, False, False, True]
+assert got == want, (got, want)
+PY
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/lead" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl --lead-weight 4 >/dev/null
+/usr/bin/python3 - "$src/scripts/nn" "$tmp/models" "$tmp/lead" <<'PY'
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import gnbench_nn as G
+n = json.load(open(f"{sys.argv[3]}/manifest.json"))["networks"]
+assert n["tl"]["lead_weight"] == 4 and "lead_weight" not in n["cf"], n
+_, a = G.read_weights(f"{sys.argv[2]}/tl.gnw")
+_, b = G.read_weights(f"{sys.argv[3]}/tl.gnw")
+assert any(not np.array_equal(a[k], b[k]) for k in a), "--lead-weight 4 left tl's weights as they were"
+_, a = G.read_weights(f"{sys.argv[2]}/cf.gnw")
+_, b = G.read_weights(f"{sys.argv[3]}/cf.gnw")
+assert all(np.array_equal(a[k], b[k]) for k in a), "--lead-weight changed cf, which has no turn frames"
+PY
+if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+  --out "$tmp/lead0" --max-steps 1 --threads 1 --behaviors tl --lead-weight 0 2>"$tmp/lead0.err"; then
+  echo "--lead-weight 0 accepted"; exit 1
+fi
+grep -q -- "--lead-weight: 0.0, not a weight in (0, 100]" "$tmp/lead0.err" || { cat "$tmp/lead0.err"; exit 1; }
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/mirror" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl --mirror >/dev/null
 /usr/bin/python3 - "$tmp/models/manifest.json" "$tmp/mirror/manifest.json" <<'PY'

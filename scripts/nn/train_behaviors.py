@@ -31,6 +31,8 @@ import gnbench_nn as G  # noqa: E402
 LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
 WHOLE_RUNS = False  # --sequences runs
 BURN_IN = 0  # --burn-in K
+LEAD_WEIGHT = 1.0  # --lead-weight W
+TURNING = 0.2  # rad/s: where a turn's label first turns harder than this, the expert has begun to turn
 
 
 # --mirror: a frame seen left-right mirrored, with w negated, is a frame of the mirrored behaviour
@@ -68,11 +70,33 @@ def segments_of(trajs, b, seq_len, stride, mirrored=False):
     return out
 
 
+def lead_frames(tr):
+    """True on the frames of a tl or tr run before the expert begins to turn (the first label of the
+    run with |w| > TURNING): where a turn is still driven straight on, as at a corridor junction."""
+    lab = tr[LABELS]
+    turns = [G.BEHAVIORS.index("tl"), G.BEHAVIORS.index("tr")]
+    w = np.abs(tr["label"][:, 1])
+    out = np.zeros(len(lab), bool)
+    t, n = 0, len(lab)
+    while t < n:
+        e = t
+        while e < n and lab[e] == lab[t]:
+            e += 1
+        if lab[t] in turns:
+            k = t
+            while k < e and w[k] <= TURNING:
+                k += 1
+            out[t:k] = True
+        t = e
+    return out
+
+
 class Data:
     def __init__(self, trajs, cfg):
         self.trajs = trajs
         self.cfg = cfg
         self.x = [G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs]
+        self.lead = [lead_frames(tr) for tr in trajs]
 
     def stack_batch(self, items):
         c = self.cfg["stack"]
@@ -86,7 +110,7 @@ class Data:
             ys.append(y)
         return torch.from_numpy(np.stack(xs)), torch.from_numpy(np.stack(ys).astype(np.float32))
 
-    def seq_batch(self, items):
+    def seq_batch(self, items, lead_weight=1.0):
         """Each window preceded by the BURN_IN frames before it (the first frame repeated before a
         trajectory's start, as the agent's frame history begins), which run through the LSTM
         without a loss (mask 0): the LSTM starts a window with the state those frames leave, as
@@ -103,14 +127,16 @@ class Data:
             y[k, K:K + n] = self.trajs[i]["label"][s:s + n]
             if mirrored:
                 y[k, K:K + n, 1] *= -1
-            m[k, K:K + n] = 1
+            m[k, K:K + n] = np.where(self.lead[i][s:s + n], lead_weight, 1.0)
         return torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)
 
 
-def loss_of(model, data, batch, recurrent):
+def loss_of(model, data, batch, recurrent, lead_weight=1.0):
+    """lead_weight: the weight of a turn's frames before the expert begins to turn (training only;
+    the validation loss weighs every frame alike)."""
     if recurrent:
-        x, y, m = data.seq_batch(batch)
-        out, _ = model(x, mask=m) if WHOLE_RUNS else model(x)
+        x, y, m = data.seq_batch(batch, lead_weight)
+        out, _ = model(x, mask=(m > 0).float()) if WHOLE_RUNS else model(x)
         err = ((out - y) ** 2).sum(-1) * m
         return err.sum() / (2 * m.sum())
     x, y = data.stack_batch(batch)
@@ -161,6 +187,9 @@ def main():
     ap.add_argument("--burn-in", type=int, default=0,
                     help="K: the LSTM behaviours run the K frames before each window without a loss first, as the "
                          "agent primes a restarted LSTM with its last K frames (at most the cf/fd stack less one)")
+    ap.add_argument("--lead-weight", type=float, default=1.0,
+                    help="W: in tl's and tr's training loss, the frames of a turn before the expert begins to turn "
+                         f"(|w| of its label <= {TURNING} rad/s so far) weigh W, the others 1 (validation: all 1)")
     ap.add_argument("--checkpoints", default="",
                     help="also export every epoch's weights to DIR/NAME.eNN.gnw (for scripts/nn/select_checkpoint.py)")
     ap.add_argument("--keep", default="",
@@ -202,7 +231,7 @@ def main():
     if args.member < 1:
         ap.error(f"--member: {args.member} is not a member number (1 for NAME.gnw, K >= 2 for NAME.K.gnw)")
     stem_of = {n: n if args.member == 1 else f"{n}.{args.member}" for n in G.BEHAVIORS}
-    global LABELS, WHOLE_RUNS, BURN_IN
+    global LABELS, WHOLE_RUNS, BURN_IN, LEAD_WEIGHT
     WHOLE_RUNS = args.sequences == "runs"
     BURN_IN = args.burn_in
     if not 0 <= BURN_IN <= G.PROFILES[args.profile]["seq_len"]:
@@ -211,6 +240,9 @@ def main():
     if BURN_IN and WHOLE_RUNS:
         ap.error("--burn-in: with --sequences windows only")
     LABELS = "plan_behavior" if args.labels == "plan" else "behavior"
+    if not 0 < args.lead_weight <= 100:  # NaN too
+        ap.error(f"--lead-weight: {args.lead_weight}, not a weight in (0, 100]")
+    LEAD_WEIGHT = args.lead_weight
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
@@ -286,7 +318,7 @@ def main():
             tot, n = 0.0, 0
             for k in range(0, len(order), args.batch):
                 batch = [tr_items[j] for j in order[k:k + args.batch]]
-                loss = loss_of(model, train, batch, rec)
+                loss = loss_of(model, train, batch, rec, LEAD_WEIGHT)
                 opt.zero_grad()
                 loss.backward()
                 opt.step()
@@ -340,6 +372,8 @@ def main():
             kept = {"kept": f"average of epochs {average[name][0]}-{average[name][1]}"}
         if rec:  # what the agent must repeat, and what the call's top-level "training" may not say of this network
             kept["burn_in"] = BURN_IN
+            if name in ("tl", "tr") and LEAD_WEIGHT != 1:
+                kept["lead_weight"] = LEAD_WEIGHT
         summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, threads=args.threads, **kept)
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)
