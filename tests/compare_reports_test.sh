@@ -99,4 +99,43 @@ grep -qF "new completed 7 of 16 tasks against base's 15 (sign test p = 0.0215 < 
   { cat "$tmp/gate"; echo "the gate's message"; exit 1; }
 "$cmp" "$tmp/a.json" "$tmp/b.json" --fail-if-worse 0.01 >/dev/null || { echo "p = 0.0215 should pass at 0.01"; exit 1; }
 "$cmp" "$tmp/b.json" "$tmp/a.json" --fail-if-worse 0.05 >/dev/null || { echo "a better candidate failed the gate"; exit 1; }
+# --by-start-room on the real pair: as many rooms as the tasks' distinct start nodes, and the
+# sign-flip p that brute force over every sign choice of the rooms' differences gives.
+"$cmp" "$tmp/expert" "$tmp/gtl" --by-start-room >"$tmp/rooms.md"
+cat "$tmp/rooms.md"
+/usr/bin/python3 - "$tmp" <<'PY'
+import itertools, json, sys
+t = sys.argv[1]
+start = {x["id"]: x["start_node"] for x in json.load(open(t + "/expert/tasks.json"))["tasks"]}
+e = {x["task_id"]: x["outcome"] == "success" for x in json.load(open(t + "/expert/report.json"))["episodes"]}
+g = {x["task_id"]: x["outcome"] == "success" for x in json.load(open(t + "/gtl/report.json"))["episodes"]}
+d = {}
+for k in e:
+    d[start[k]] = d.get(start[k], 0) + int(g[k] and not e[k]) - int(e[k] and not g[k])
+assert len(d) > 1, "the 16 tasks should start in several rooms"
+obs = abs(sum(d.values()))
+sums = [abs(sum(s * v for s, v in zip(signs, d.values()))) for signs in itertools.product((1, -1), repeat=len(d))]
+p = min(1.0, sum(x >= obs for x in sums) / len(sums))
+row = [c.strip() for c in next(l for l in open(t + "/rooms.md") if l.startswith("| demo")).strip().strip("|").split("|")]
+assert row[7] == str(len(d)) and row[8] == f"{p:.3g}", (row, len(d), p)
+# One task per room: the sign test's p. Then the 10 discordant tasks of a / b in two rooms (1 and 9): p = 1.
+tasks = json.load(open(t + "/expert/tasks.json"))
+ids = sorted(x["id"] for x in tasks["tasks"])
+for x in tasks["tasks"]:
+    x["start_node"] = "room_%d" % x["id"]
+json.dump(tasks, open(t + "/tasks.json", "w"))
+import os
+os.makedirs(t + "/two", exist_ok=True)
+for x in tasks["tasks"]:
+    x["start_node"] = "r1" if x["id"] == ids[0] else "r2" if x["id"] in ids[1:10] else "r3"
+json.dump(tasks, open(t + "/two/tasks.json", "w"))
+PY
+"$cmp" "$tmp/a.json" "$tmp/b.json" --by-start-room | grep -q "^| demo | 16 | 15 | 7 | 9 | 1 | 0.0215 | 16 | 0.0215 |$" ||
+  { "$cmp" "$tmp/a.json" "$tmp/b.json" --by-start-room; echo "one task per room should give the sign test"; exit 1; }
+cp "$tmp/a.json" "$tmp/b.json" "$tmp/two/"
+"$cmp" "$tmp/two/a.json" "$tmp/two/b.json" --by-start-room | grep -q "^| demo | 16 | 15 | 7 | 9 | 1 | 0.0215 | 3 | 1 |$" ||
+  { "$cmp" "$tmp/two/a.json" "$tmp/two/b.json" --by-start-room; echo "two rooms of 1 and 9 should give p = 1"; exit 1; }
+refused "$tmp/two/b.json: task 0 starts in r1, in $tmp/a.json in room_0: not the same tasks" "$tmp/a.json" "$tmp/two/b.json" --by-start-room
+mkdir -p "$tmp/lone" && cp "$tmp/a.json" "$tmp/lone/"
+refused "$tmp/lone/tasks.json: cannot read" "$tmp/lone/a.json" "$tmp/b.json" --by-start-room
 echo "compare_reports_test: ok"
