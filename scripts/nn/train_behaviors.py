@@ -186,7 +186,7 @@ def main():
                          "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
     ap.add_argument("--burn-in", type=int, default=0,
                     help="K: the LSTM behaviours run the K frames before each window without a loss first, as the "
-                         "agent primes a restarted LSTM with its last K frames (at most the cf/fd stack less one)")
+                         "agent primes a restarted LSTM with its last K frames (0 to the windows' seq_len, 20)")
     ap.add_argument("--lead-weight", type=float, default=1.0,
                     help="W: in tl's and tr's training loss, the frames of a turn before the expert begins to turn "
                          f"(|w| of its label <= {TURNING} rad/s so far) weigh W, the others 1 (validation: all 1)")
