@@ -104,7 +104,7 @@ grep -qF "new completed 7 of 16 tasks against base's 15 (sign test p = 0.0215 < 
 "$cmp" "$tmp/expert" "$tmp/gtl" --by-start-room >"$tmp/rooms.md"
 cat "$tmp/rooms.md"
 /usr/bin/python3 - "$tmp" <<'PY'
-import itertools, json, sys
+import itertools, json, os, sys
 t = sys.argv[1]
 start = {x["id"]: x["start_node"] for x in json.load(open(t + "/expert/tasks.json"))["tasks"]}
 e = {x["task_id"]: x["outcome"] == "success" for x in json.load(open(t + "/expert/report.json"))["episodes"]}
@@ -124,7 +124,6 @@ ids = sorted(x["id"] for x in tasks["tasks"])
 for x in tasks["tasks"]:
     x["start_node"] = "room_%d" % x["id"]
 json.dump(tasks, open(t + "/tasks.json", "w"))
-import os
 os.makedirs(t + "/two", exist_ok=True)
 for x in tasks["tasks"]:
     x["start_node"] = "r1" if x["id"] == ids[0] else "r2" if x["id"] in ids[1:10] else "r3"
