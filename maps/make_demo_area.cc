@@ -1,5 +1,7 @@
 // Writes gnbench's own demo area: a small office floor in the upstream GraphNav bundle format
-// (yaml, png, mat, graph json, tasks json), so that one importer reads everything.
+// (yaml, png, mat, graph json, tasks json), so that one importer reads everything. Over 400
+// lines for a reason: the floor's whole layout (walls, rooms, doors, furniture, the graph's nodes
+// and edges) is data written out here, in one place, where tests/area/demo_area_test.cc checks it.
 //
 //   gnbench-make-demo-area --out maps/demo
 //

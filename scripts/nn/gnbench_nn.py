@@ -1,5 +1,8 @@
 """gnbench's networks in PyTorch, their weight files, and the dataset reader (numpy alone).
 
+Over 400 lines for a reason: every architecture the C++ side loads (server/nn) is defined here
+once, beside the weight-file writer, so the training scripts and the parity fixtures share them.
+
 Profiles (see scripts/README.md):
   paper    the supplement's architecture on 320x240 stacks of 20 frames;
   compact  80x60 stacks of 8 frames and a quarter of the channels, so that each behaviour network

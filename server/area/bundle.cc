@@ -1,3 +1,6 @@
+// Reading the upstream GraphNav bundle (yaml, png, .mat layers, graph json) into an Area. Over 400
+// lines for a reason: every check of the four files and its error message naming the file and
+// the item lives here, beside the field it checks (tests/area/area_bad_input_test.cc covers each).
 #include "server/area/bundle.h"
 
 #include <matio.h>

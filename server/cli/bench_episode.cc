@@ -11,22 +11,23 @@
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
-#include "server/eval/suite.h"
-#include "server/nav/agents.h"
+#include "server/eval/executor.h"
+#include "server/agents/builtin.h"
 
 using namespace gnbench;
 
 int main(int argc, char** argv) {
   CLI::App app{"bench_episode: episode throughput and its breakdown"};
-  std::string yaml, agent = "expert";
+  std::string yaml, agent = "expert", models = DefaultModelsDir();
   int limit = 0;
   bool json = false;
   app.add_option("--yaml", yaml, "area_X.yaml (its area_X_tasks.json beside it is the suite)")->required();
   app.add_option("--agent", agent, "agent");
+  app.add_option("--models", models, "folder of the agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
   app.add_option("--tasks", limit, "run only the first N tasks");
   app.add_flag("--json", json, "one JSON object per configuration");
   CLI11_PARSE(app, argc, argv);
-  RegisterNavAgents();
+  const AgentRegistry registry = BuiltinAgents(models);
   try {
     const Area area = LoadArea(yaml);
     const std::string tasks_json =
@@ -41,10 +42,10 @@ int main(int argc, char** argv) {
     for (bool render : {false, true}) {
       SuiteOptions opt;
       opt.workers = 1;
-      opt.runner.keep_trace = false;
-      opt.runner.always_render = render;
+      opt.episode.keep_trace = false;
+      opt.episode.always_render = render;
       const auto t0 = std::chrono::steady_clock::now();
-      const auto records = RunSuite(area, scene, tasks, agent, opt);
+      const auto records = RunSuite({&area, scene}, tasks, [&] { return registry.Make(agent); }, opt);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       double sim = 0, tr = 0, ta = 0, tp = 0, tn = 0;
       long steps = 0;

@@ -24,7 +24,8 @@
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/bundle.h"
-#include "server/eval/suite.h"
+#include "server/eval/executor.h"
+#include "server/expert/expert_agent.h"
 #include "server/sim/depth_renderer.h"
 
 namespace fs = std::filesystem;
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
     opt.workers = workers;
     opt.seed = 1;
     auto t = Clock::now();
-    RunSuite(area, scene, tasks, "expert", opt);
+    RunSuite({&area, scene}, tasks, [] { return std::make_unique<ExpertAgent>(); }, opt);
     const double local_eps = n / Since(t);
 
     std::vector<std::string> args = {"--port", "0", "--workers", std::to_string(workers)};
@@ -171,7 +172,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 4; ++i) {
       SuiteOptions o = opt;
       o.seed = 1 + i;
-      local_four += static_cast<int>(RunSuite(area, scene, RandomTasks(area, std::max(1, n / 4), 1 + i), "expert", o).size());
+      local_four += static_cast<int>(RunSuite({&area, scene}, RandomTasks(area, std::max(1, n / 4), 1 + i), [] { return std::make_unique<ExpertAgent>(); }, o).size());
     }
     const double local_four_eps = local_four / Since(t);
     t = Clock::now();
@@ -218,13 +219,13 @@ int main(int argc, char** argv) {
     // 4. A remote agent vs the same commands in process.
     const int episodes = 4;
     const std::vector<NavTask> few(tasks.begin(), tasks.begin() + std::min<int>(episodes, n));
-    RunnerOptions ro;
+    EpisodeOptions ro;
     ro.max_steps = steps;
-    EpisodeRunner runner(scene, area, ro);
+    EpisodeExecutor executor;
     TurnAgent turn;
     int local_steps = 0;
     t = Clock::now();
-    for (const NavTask& task : few) local_steps += runner.Run(task, turn, 0).steps;
+    for (const NavTask& task : few) local_steps += executor.Run({&area, scene}, task, turn, 0, ro).steps;
     const double local_sps = local_steps / Since(t);
     auto remote = proto::RemoteAgent::NewStub(channel);
     grpc::ClientContext c;

@@ -13,10 +13,9 @@
 #include <sstream>
 #include <thread>
 
+#include "server/agents/builtin.h"
 #include "server/area/bundle.h"
 #include "server/dataset/dataset.h"
-#include "server/eval/suite.h"
-#include "server/nav/agents.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
@@ -36,13 +35,15 @@ int main(int argc, char** argv) {
   app.add_option("--height", options.camera.height, "depth image height")->check(CLI::Range(1, 4096));
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--learner", options.learner,
-                 "relabelling (DAgger): this agent (e.g. gtl, with the weights of $GNBENCH_MODELS or models/compact) "
+                 "relabelling (DAgger): this agent (e.g. gtl, with the weights of --models) "
                  "drives a share of each episode, the expert labels every frame");
   app.add_option("--learner-share", options.relabel.learner_share, "share of 2 s blocks the learner drives")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--max-plan-nodes", options.max_plan_nodes,
                  "plans of at most N nodes (default: any length); short plans are mostly leaving and entering rooms")
       ->check(CLI::Range(options.min_plan_nodes, 1000000));
+  std::string models = DefaultModelsDir();
+  app.add_option("--models", models, "with --learner: the folder of its weight files (default: $GNBENCH_MODELS, else models/compact)");
   std::string starts = "node";
   app.add_option("--starts", starts,
                  "where trajectories start: node (the start room's node) or room (a clear cell anywhere in the start "
@@ -57,10 +58,11 @@ int main(int argc, char** argv) {
   try {
     options.starts = StartPlacementFromName(starts, "--starts");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
-    RegisterNavAgents();
+    const AgentRegistry registry = BuiltinAgents(models);
+    options.registry = &registry;
     if (!options.learner.empty()) {
-      options.learner_models = DefaultModelsDir();
-      MakeAgent(options.learner);  // an unknown name or unreadable weights fail here, before any work
+      options.learner_models = models;
+      registry.Make({options.learner, models});  // an unknown name or unreadable weights fail here, before any work
     }
     std::vector<Area> loaded;
     std::vector<std::string> names;

@@ -12,11 +12,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "server/agents/builtin.h"
 #include "server/area/bundle.h"
+#include "server/eval/executor.h"
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
-#include "server/eval/suite.h"
-#include "server/nav/agents.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
@@ -50,10 +50,11 @@ int main(int argc, char** argv) {
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
   bool no_pictures = false, traces = false;
-  std::string protocol = "authors";
+  std::string protocol = "authors", models = DefaultModelsDir();
   app.add_option("--maps", maps_dirs, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
-  app.add_option("--agent", agent, "agent: expert or gtl");
+  app.add_option("--agent", agent, "agent: expert, gtl, graphnav, graphnav_pf, phasenet or behavrnn");
+  app.add_option("--models", models, "folder of the agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
   app.add_option("--tasks", tasks_spec, "authors | random:N | FILE");
   app.add_option("--difficulty", difficulty, "with random:N, only I, II or III")->check(CLI::IsMember({"I", "II", "III"}));
   app.add_option("--seed", seed, "seed of random tasks and of the episodes");
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   app.add_flag("--traces", traces, "also write traces.csv: every step's pose, command, node and behaviours");
   CLI11_PARSE(app, argc, argv);
-  RegisterNavAgents();
+  const AgentRegistry registry = BuiltinAgents(models);
   try {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
     const std::string yaml = FindAreaYaml(maps_dirs, area_name, "--area");
@@ -108,13 +109,14 @@ int main(int argc, char** argv) {
       }
     }
     if (tasks.empty()) throw std::invalid_argument("--tasks: the task list is empty");
-    MakeAgent(agent);
+    const MakeAgentFn make_agent = [&] { return registry.Make(agent); };
+    make_agent();  // an unknown agent or unreadable weights fail before the scene is compiled
     const auto scene = CompiledScene::Compile(area);
     SuiteOptions options;
     options.workers = workers;
     options.seed = seed;
-    options.runner.max_steps = max_steps;
-    if (protocol == "neighbour") options.runner.protocol = RunnerOptions::Protocol::kNeighbour;
+    options.episode.max_steps = max_steps;
+    if (protocol == "neighbour") options.episode.protocol = EpisodeOptions::Protocol::kNeighbour;
     const bool tty = isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
     options.progress = [&](int done, int total, const EpisodeRecord& e) {
@@ -129,7 +131,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "episode %d/%d: task %d %s\n", done, total, e.task_id, OutcomeName(e.outcome));
       }
     };
-    const std::vector<EpisodeRecord> records = RunSuite(area, scene, tasks, agent, options);
+    const std::vector<EpisodeRecord> records = RunSuite({&area, scene}, tasks, make_agent, options);
     const RunSummary summary = Summarize(area, tasks, records);
     fs::create_directories(out_dir);
     Write(fs::path(out_dir) / "report.json", JsonReport(summary, tasks, records, seed, tasks_spec, protocol));

@@ -9,9 +9,10 @@
 
 #include "server/area/bundle.h"
 #include "server/area/image_io.h"
-#include "server/eval/episode.h"
-#include "server/eval/suite.h"
-#include "server/nav/agents.h"
+#include "server/agents/builtin.h"
+#include "server/eval/executor.h"
+#include "server/nav/graphnav_agent.h"
+#include "server/nav/model_set.h"
 #include "server/nav/localization_plot.h"
 
 using namespace gnbench;
@@ -36,13 +37,13 @@ int main(int argc, char** argv) {
     const std::vector<NavTask> tasks = AuthorsTasks(area, tasks_json);
     const auto it = std::find_if(tasks.begin(), tasks.end(), [&](const NavTask& t) { return t.id == task_id; });
     if (it == tasks.end()) throw std::invalid_argument("--task: no task " + std::to_string(task_id) + " in " + tasks_json);
-    GraphNavAgent nav(BehaviorNets::Load(models), LocalizerEnsemble::Load(models),
-                      agent == "graphnav_pf" ? kGraphNavParticles : 0);
+    const ModelSet set(models);
+    GraphNavAgent nav(*set.behaviors(), set.localizer(), agent == "graphnav_pf" ? kGraphNavParticles : 0);
     nav.set_record(true);
-    RunnerOptions ro;
+    EpisodeOptions ro;
     ro.keep_trace = true;
-    EpisodeRunner runner(CompiledScene::Compile(area), area, ro);
-    const EpisodeRecord rec = runner.Run(*it, nav, seed * 1000003u + static_cast<unsigned>(it->id));
+    EpisodeExecutor executor;
+    const EpisodeRecord rec = executor.Run({&area, CompiledScene::Compile(area)}, *it, nav, EpisodeSeed(seed, it->id), ro);
     WritePngRgb(out, PaintLocalization(area, rec, nav.trace(), panels));
     std::printf("%s task %d: %s%s%s, %d steps, plan completion %.2f -> %s\n", area.name.c_str(), it->id, OutcomeName(rec.outcome),
                 rec.reason.empty() ? "" : ": ", rec.reason.c_str(), rec.steps, rec.plan_completion, out.c_str());

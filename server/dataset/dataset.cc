@@ -9,12 +9,11 @@
 #include <sstream>
 #include <thread>
 
+#include "server/agents/noisy_agent.h"
 #include "server/dataset/npz_writer.h"
 #include "server/eval/annotator.h"
 #include "server/eval/behavior_annotator.h"
-#include "server/eval/episode.h"
-#include "server/eval/noise.h"
-#include "server/eval/suite.h"
+#include "server/eval/executor.h"
 #include "server/sim/depth_renderer.h"
 
 namespace gnbench {
@@ -29,10 +28,13 @@ struct TrajectoryStats {
   long unlabelled = 0, agreeing = 0, compared = 0, learner = 0;
 };
 
-TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const CompiledScene>& scene,
-                                EpisodeRunner& runner, RayCastRenderer& renderer, const NodeAnnotator& annotator,
-                                int index, const DatasetOptions& options, const fs::path& path) {
-  const unsigned seed = options.seed * 1000003u + static_cast<unsigned>(index);
+TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executor, RayCastRenderer& renderer,
+                                const NodeAnnotator& annotator, int index, const DatasetOptions& options,
+                                const fs::path& path) {
+  const Area& area = *where.area;
+  const unsigned seed = EpisodeSeed(options.seed, index);
+  EpisodeOptions eo;
+  eo.protocol = EpisodeOptions::Protocol::kNeighbour;
   RandomTaskFilter filter;
   filter.min_plan_nodes = options.min_plan_nodes;
   if (options.max_plan_nodes > 0) filter.max_plan_nodes = options.max_plan_nodes;
@@ -40,19 +42,23 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
   // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
   EpisodeRecord rec;
   std::vector<bool> driven_by_learner;
+  std::vector<Command> labels;
   for (unsigned attempt = 0; attempt < 20 && rec.trace.empty(); ++attempt) {
     const unsigned s = seed + attempt * 7919u;
     NavTask task = RandomTasks(area, 1, s, filter).front();
     task.id = index;
-    std::unique_ptr<Agent> agent;
+    ExpertOptions expert;
+    expert.pursuit = options.pursuit;
+    std::unique_ptr<LabellingAgent> agent;
     if (options.learner.empty()) {
-      agent = std::make_unique<NoisyAgent>(std::make_unique<ExpertAgent>(PathSearchOptions{}, true, options.pursuit));
+      agent = std::make_unique<NoisyAgent>(std::make_unique<ExpertAgent>(expert));
     } else {
-      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(PathSearchOptions{}, true, options.pursuit),
-                                             MakeAgent(options.learner),
+      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(expert),
+                                             options.registry->Make({options.learner, options.learner_models}),
                                              options.relabel);
     }
-    rec = runner.Run(task, *agent, s);
+    rec = executor.Run(where, task, *agent, s, eo);
+    labels = agent->labels();
     if (const auto* r = dynamic_cast<const RelabelAgent*>(agent.get()); r && !rec.trace.empty()) {
       driven_by_learner = r->driven();
     }
@@ -88,8 +94,8 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
     pose[3 * i + 2] = s.pose.yaw;
     cmd[2 * i] = static_cast<float>(s.v);
     cmd[2 * i + 1] = static_cast<float>(s.w);
-    label[2 * i] = static_cast<float>(s.label_v);
-    label[2 * i + 1] = static_cast<float>(s.label_w);
+    label[2 * i] = static_cast<float>(labels[i].v);
+    label[2 * i + 1] = static_cast<float>(labels[i].w);
     node[i] = nodes[i];
     edge[i] = edges[i];
     const Room* r = area.RoomAt({s.pose.x, s.pose.y});
@@ -110,7 +116,6 @@ TrajectoryStats WriteTrajectory(const Area& area, const std::shared_ptr<const Co
       st.agreeing += behaviors[i] == s.true_behavior;
     }
   }
-  (void)scene;
   NpzWriter npz;
   npz.Add("depth", depth, {T, static_cast<size_t>(H), static_cast<size_t>(W)});
   npz.Add("pose", pose, {T, 3});
@@ -150,6 +155,7 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
   if (areas.empty()) throw std::invalid_argument("--areas: none");
   if (options.trajectories < 1) throw std::invalid_argument("--trajectories: must be at least 1");
   if (const std::string e = options.camera.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!options.learner.empty() && !options.registry) throw std::invalid_argument("--learner: no agent registry");
   fs::create_directories(out_dir);
   std::vector<std::shared_ptr<const CompiledScene>> scenes;
   for (const Area* a : areas) scenes.push_back(CompiledScene::Compile(*a));
@@ -159,13 +165,10 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
   std::exception_ptr failure;
   auto work = [&] {
     try {
-      std::vector<std::unique_ptr<EpisodeRunner>> runners;
+      EpisodeExecutor executor(areas.size());
       std::vector<std::unique_ptr<RayCastRenderer>> renderers;
       std::vector<std::unique_ptr<NodeAnnotator>> annotators;
-      RunnerOptions ro;
-      ro.protocol = RunnerOptions::Protocol::kNeighbour;
       for (size_t a = 0; a < areas.size(); ++a) {
-        runners.push_back(std::make_unique<EpisodeRunner>(scenes[a], *areas[a], ro));
         renderers.push_back(std::make_unique<RayCastRenderer>(scenes[a], options.camera));
         annotators.push_back(std::make_unique<NodeAnnotator>(*areas[a]));
       }
@@ -173,7 +176,7 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
         const size_t a = static_cast<size_t>(i) % areas.size();
         char name[32];
         std::snprintf(name, sizeof name, "traj_%05d.npz", i);
-        stats[i] = WriteTrajectory(*areas[a], scenes[a], *runners[a], *renderers[a], *annotators[a], i, options,
+        stats[i] = WriteTrajectory({areas[a], scenes[a]}, executor, *renderers[a], *annotators[a], i, options,
                                    fs::path(out_dir) / name);
         const int d = ++done;
         if (progress) {

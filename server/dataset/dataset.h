@@ -23,7 +23,8 @@
 #include <vector>
 
 #include "server/area/area.h"
-#include "server/eval/relabel.h"
+#include "server/agents/registry.h"
+#include "server/agents/relabel_agent.h"
 #include "server/eval/task.h"
 #include "server/sim/camera.h"
 
@@ -41,15 +42,17 @@ struct DatasetOptions {
   // Where trajectories start: the start room's node, or anywhere clear in the start room as the
   // authors' evaluation tasks do (server/eval/task.h).
   StartPlacement starts = StartPlacement::kNode;
-  // The expert's controller (server/eval/expert.h): pursuit where it keeps the plan (the
+  // The expert's controller (server/expert/expert_agent.h): pursuit where it keeps the plan (the
   // default), or segment tracking only (the controller before pursuit, with a stop at every bend
   // of the path; scripts/train collects the DAgger experiment's data with it).
   bool pursuit = true;
-  // Empty: the expert drives with the paper's velocity noise. Else an agent name for MakeAgent
-  // (e.g. "gtl"): relabelling (DAgger, server/eval/relabel.h), the learner drives a share of
-  // each episode and the expert labels every frame. `learner_models` is recorded in the manifest.
+  // Empty: the expert drives with the paper's velocity noise. Else an agent name of `registry`
+  // (e.g. "gtl"): relabelling (DAgger, server/agents/relabel_agent.h), the learner drives a share
+  // of each episode and the expert labels every frame. `learner_models` (the learner's models
+  // folder) is recorded in the manifest.
   std::string learner;
   std::string learner_models;
+  const AgentRegistry* registry = nullptr;  // needed with a learner
   RelabelOptions relabel;
   DatasetOptions() {
     camera.width = 80;

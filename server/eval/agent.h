@@ -1,8 +1,11 @@
 #pragma once
-// What an agent is to the episode runner: it declares what it consumes, is reset with the area,
-// the plan and the start pose, and answers each step's observation with (v, w).
+// What an agent is to the judge: it declares what it consumes, is reset with the area, the plan
+// and the start pose, and answers each step's observation with (v, w). The judge knows agents only
+// through this header; the agents themselves live outside server/eval (server/expert, server/nav,
+// server/agents, the remote agent in server/service).
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "server/area/area.h"
@@ -49,12 +52,13 @@ struct Action {
   // (localisation accuracy, Table II in the episodes).
   int node_estimate = -1;
   int edge_estimate = -1;
-  // Data collection: the noise-free command this action was derived from (see NoisyAgent).
-  bool has_label = false;
-  double label_v = 0.0, label_w = 0.0;
-  // Non-empty: the agent could not act (a remote agent's "agent timeout"); the episode ends as a
-  // failure with this reason.
-  std::string failure;
+};
+
+// Thrown by Agent::Act when the agent cannot act (a remote agent's "agent timeout" or "client
+// disconnected"): the episode ends as an agent failure with what() as its reason.
+class AgentFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class Agent {
@@ -64,9 +68,16 @@ class Agent {
   virtual AgentNeeds needs() const = 0;
   virtual void Reset(const EpisodeContext& context) = 0;
   virtual Action Act(const Observation& observation) = 0;
-  // Free-form facts about the last Reset that go into the episode's record (e.g. the expert's
-  // "plan-consistent path exists"); empty by default.
-  virtual std::optional<bool> consistent_path_exists() const { return std::nullopt; }
+};
+
+// An agent that decides at its Reset whether any path keeps the annotator on the plan (the
+// expert's plan-consistent search) also implements this. The judge asks it after the Reset: the
+// finding goes into the episode's record and the protocol ceiling, and an episode the agent knows
+// it cannot keep ends at once as "no plan-consistent path". Other agents do not implement it.
+class PlanFeasibility {
+ public:
+  virtual ~PlanFeasibility() = default;
+  virtual std::optional<bool> consistent_path_exists() const = 0;
 };
 
 }  // namespace gnbench

@@ -1,17 +1,16 @@
 #pragma once
-// One navigation episode at 5 Hz: render, ask the agent, step, annotate, record; and what an
-// episode's record holds. Outcomes as the design notes define them: success when the annotator
-// puts the robot on the goal node; deviation when it puts it on a node off the plan (judged after
-// every step; the start pose itself is not judged); collision; stuck (over the last 50 steps less
-// than 0.5 m driven and less than 20 degrees turned); and the step limit.
+// What one navigation episode records, and the options it runs under (the episode itself is run by
+// EpisodeExecutor, server/eval/executor.h). Outcomes as the design notes define them: success when
+// the annotator puts the robot on the goal node; deviation when it puts it on a node off the plan
+// (judged after every step; the start pose itself is not judged); collision; stuck (over the last
+// 50 steps less than 0.5 m driven and less than 20 degrees turned); and the step limit.
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "server/eval/agent.h"
-#include "server/eval/annotator.h"
+#include "server/area/planner.h"
 #include "server/eval/task.h"
-#include "server/sim/depth_renderer.h"
-#include "server/sim/sim.h"
+#include "server/sim/camera.h"
 
 namespace gnbench {
 
@@ -28,7 +27,6 @@ struct StepRecord {
   int plan_index = -1;   // index of the last valid node in the plan so far
   int agent_behavior = -1;
   int true_behavior = -1;  // the behaviour the ground-truth node implies on the plan
-  double label_v = 0, label_w = 0;  // the noise-free command, when the agent gave one
   int agent_node = -1, agent_edge = -1;  // the agent's localisation estimate (-1: none)
 };
 
@@ -57,11 +55,11 @@ struct EpisodeRecord {
   // Wall seconds per phase (not part of deterministic reports): depth rendering, the agent
   // (its Reset included), Sim::Step, the annotator.
   double time_render = 0, time_agent = 0, time_physics = 0, time_annotate = 0;
-  std::optional<bool> consistent_path;  // the expert's protocol-ceiling finding
+  std::optional<bool> consistent_path;  // a PlanFeasibility agent's finding (the protocol ceiling)
   std::vector<StepRecord> trace;
 };
 
-struct RunnerOptions {
+struct EpisodeOptions {
   // Step limit: a fixed allowance plus a multiple of the time the plan takes at full speed:
   // 150 + 4 * (plan length / 0.5 m/s) * 5 Hz steps.
   int base_steps = 150;
@@ -78,22 +76,6 @@ struct RunnerOptions {
   // node nor one of its neighbours leaves the step unlabelled (no verdict).
   enum class Protocol { kAuthors, kNeighbour } protocol = Protocol::kAuthors;
 };
-const char* ProtocolName(RunnerOptions::Protocol p);
-
-// Runs one episode. The runner hands the agent only what it declared it needs.
-class EpisodeRunner {
- public:
-  EpisodeRunner(std::shared_ptr<const CompiledScene> scene, const Area& area, const RunnerOptions& options = {});
-  EpisodeRecord Run(const NavTask& task, Agent& agent, unsigned seed);
-
- private:
-  const Area& area_;
-  RunnerOptions options_;
-  NodeAnnotator annotator_;
-  Sim sim_;
-  std::shared_ptr<const CompiledScene> scene_;
-  RayCastRenderer renderer_;
-  std::unique_ptr<RayCastRenderer> agent_renderer_;  // at the size the agent asked for
-};
+const char* ProtocolName(EpisodeOptions::Protocol p);
 
 }  // namespace gnbench

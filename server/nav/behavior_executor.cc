@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "server/nn/ensemble.h"
+#include "server/sim/robot.h"
 
 namespace gnbench {
 
@@ -179,7 +180,7 @@ BehaviorExecutor::Command BehaviorExecutor::Run(int behavior) {
   }
   ++steps_;
   running_ = behavior;
-  return {std::clamp(static_cast<double>(vw[0]), -0.5, 0.5), std::clamp(static_cast<double>(vw[1]), -1.5, 1.5)};
+  return {ClampLinear(static_cast<double>(vw[0])), ClampAngular(static_cast<double>(vw[1]))};
 }
 
 }  // namespace gnbench

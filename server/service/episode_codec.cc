@@ -40,8 +40,9 @@ proto::EpisodeResult EncodeEpisode(const EpisodeRecord& r, int index) {
     ps->set_plan_index(s.plan_index);
     ps->set_agent_behavior(s.agent_behavior);
     ps->set_true_behavior(s.true_behavior);
-    ps->set_label_v(s.label_v);
-    ps->set_label_w(s.label_w);
+    // The wire's label fields (proto StepTrace) equal the command: labels belong to datasets.
+    ps->set_label_v(s.v);
+    ps->set_label_w(s.w);
     if (s.agent_node >= 0) ps->set_agent_node(s.agent_node);
     if (s.agent_edge >= 0) ps->set_agent_edge(s.agent_edge);
   }
@@ -85,8 +86,6 @@ EpisodeRecord DecodeEpisode(const proto::EpisodeResult& p) {
     s.plan_index = ps.plan_index();
     s.agent_behavior = ps.agent_behavior();
     s.true_behavior = ps.true_behavior();
-    s.label_v = ps.label_v();
-    s.label_w = ps.label_w();
     s.agent_node = ps.has_agent_node() ? ps.agent_node() : -1;
     s.agent_edge = ps.has_agent_edge() ? ps.agent_edge() : -1;
     r.trace.push_back(s);

@@ -3,7 +3,7 @@
 #include <ctime>
 #include <map>
 
-#include "server/eval/suite.h"
+#include "server/eval/executor.h"
 #include "server/service/episode_codec.h"
 #include "server/service/job_report.h"
 
@@ -39,8 +39,9 @@ const AreaTasks& Job::AreaOf(int index, int* task_index) const {
   throw std::out_of_range("episode index beyond the job");
 }
 
-JobManager::JobManager(const AreaRegistry& areas, JobStore& store, const ServerLimits& limits, int workers, Log log)
-    : areas_(areas), store_(store), limits_(limits), log_(std::move(log)) {
+JobManager::JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store,
+                       const ServerLimits& limits, int workers, Log log)
+    : areas_(areas), agents_(agents), store_(store), limits_(limits), log_(std::move(log)) {
   for (int i = 0; i < workers; ++i) workers_.emplace_back([this, i] { WorkerLoop(i); });
 }
 
@@ -74,7 +75,7 @@ void JobManager::Resume() {
     }
     grpc::Status s;
     try {
-      s = ExpandJob(job->info.spec(), areas_, limits_, true, &job->expanded);
+      s = ExpandJob(job->info.spec(), areas_, limits_, &agents_, &job->expanded);
     } catch (const std::exception& e) {
       s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
     }
@@ -118,7 +119,9 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
                                std::shared_ptr<Job>* out) {
   auto job = std::make_shared<Job>();
   try {
-    if (grpc::Status s = ExpandJob(spec, areas_, limits_, !remote, &job->expanded); !s.ok()) return s;
+    if (grpc::Status s = ExpandJob(spec, areas_, limits_, remote ? nullptr : &agents_, &job->expanded); !s.ok()) {
+      return s;
+    }
   } catch (const std::exception& e) {
     return {grpc::StatusCode::FAILED_PRECONDITION, std::string("tasks: ") + e.what()};
   }
@@ -169,7 +172,7 @@ grpc::Status JobManager::CreateRemote(const std::string& owner, const proto::Job
 }
 
 void JobManager::WorkerLoop(int) {
-  std::map<std::string, std::unique_ptr<EpisodeRunner>> runners;  // per area and runner options
+  EpisodeExecutor executor;
   std::map<std::string, std::unique_ptr<Agent>> agents;
   for (;;) {
     std::shared_ptr<Job> job;
@@ -200,14 +203,11 @@ void JobManager::WorkerLoop(int) {
     try {
       int t = 0;
       const AreaTasks& at = job->AreaOf(index, &t);
-      const RunnerOptions& ro = job->expanded.runner;
-      const std::string key = at.area->name + "|" + ProtocolName(ro.protocol) + "|" + std::to_string(ro.max_steps);
-      auto& runner = runners[key];
-      if (!runner) runner = std::make_unique<EpisodeRunner>(areas_.Scene(at.area->name), *at.area, ro);
       auto& agent = agents[job->info.spec().agent()];
-      if (!agent) agent = MakeAgent(job->info.spec().agent());
+      if (!agent) agent = agents_.Make(job->info.spec().agent());
       const NavTask& task = at.tasks[t];
-      const EpisodeRecord rec = runner->Run(task, *agent, job->info.spec().seed() * 1000003u + static_cast<unsigned>(task.id));
+      const EpisodeRecord rec = executor.Run({at.area, areas_.Scene(at.area->name)}, task, *agent,
+                                             EpisodeSeed(job->info.spec().seed(), task.id), job->expanded.episode);
       result = EncodeEpisode(rec, index);
       // Committed before it is reported; a cancelled job keeps no more episodes.
       bool cancelled;
@@ -336,7 +336,7 @@ grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const pro
   ExpandedJob expanded;
   grpc::Status s;
   try {
-    s = ExpandJob(info.spec(), areas_, limits_, !info.remote(), &expanded);
+    s = ExpandJob(info.spec(), areas_, limits_, info.remote() ? nullptr : &agents_, &expanded);
   } catch (const std::exception& e) {
     s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
   }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "proto/gnbench.pb.h"
+#include "server/agents/registry.h"
 #include "server/service/area_registry.h"
 #include "server/service/job_spec.h"
 #include "server/service/job_store.h"
@@ -38,7 +39,8 @@ struct Job {
 class JobManager {
  public:
   using Log = std::function<void(const std::string&)>;
-  JobManager(const AreaRegistry& areas, JobStore& store, const ServerLimits& limits, int workers, Log log);
+  JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store, const ServerLimits& limits,
+             int workers, Log log);
   ~JobManager();  // stops the workers (in-flight episodes finish first)
 
   // Loads the store: finished jobs as they are, unfinished server jobs back into the queue with
@@ -76,6 +78,7 @@ class JobManager {
   proto::JobEvent EventLocked(const Job& job) const;
 
   const AreaRegistry& areas_;
+  const AgentRegistry& agents_;
   JobStore& store_;
   const ServerLimits limits_;
   Log log_;

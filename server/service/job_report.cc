@@ -22,7 +22,7 @@ proto::JobReport BuildJobReport(const proto::JobInfo& job, const ExpandedJob& ex
                                 const std::vector<proto::EpisodeResult>& episodes) {
   proto::JobReport report;
   *report.mutable_job() = job;
-  const std::string protocol = ProtocolName(expanded.runner.protocol);
+  const std::string protocol = ProtocolName(expanded.episode.protocol);
   size_t index = 0;
   Rate total;
   nlohmann::ordered_json reports = nlohmann::ordered_json::array();

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <set>
 
-#include "server/eval/suite.h"
 
 namespace gnbench {
 namespace {
@@ -67,15 +66,15 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
 }  // namespace
 
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry, const ServerLimits& limits,
-                       bool server_agent, ExpandedJob* out) {
+                       const AgentRegistry* agents, ExpandedJob* out) {
   if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
   if (spec.areas_size() > limits.max_areas_per_job) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED,
             "areas: " + std::to_string(spec.areas_size()) + " areas, the limit is " + std::to_string(limits.max_areas_per_job)};
   }
-  if (server_agent) {
+  if (agents) {
     try {
-      MakeAgent(spec.agent());
+      agents->Make(spec.agent());
     } catch (const std::invalid_argument& e) {
       return Invalid(std::string("agent: ") + e.what());
     }
@@ -85,9 +84,9 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
   if (spec.max_steps() < 0) return Invalid("max_steps: negative");
   if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
   if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
-  out->runner.max_steps = spec.max_steps();
-  out->runner.protocol =
-      spec.protocol() == proto::PROTOCOL_NEIGHBOUR ? RunnerOptions::Protocol::kNeighbour : RunnerOptions::Protocol::kAuthors;
+  out->episode.max_steps = spec.max_steps();
+  out->episode.protocol =
+      spec.protocol() == proto::PROTOCOL_NEIGHBOUR ? EpisodeOptions::Protocol::kNeighbour : EpisodeOptions::Protocol::kAuthors;
   const proto::TaskSpec& ts = spec.tasks();
   if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET) return Invalid("tasks: empty (authors, random or list)");
   if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors()) return Invalid("tasks.authors: must be true");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "proto/gnbench.pb.h"
+#include "server/agents/registry.h"
 #include "server/eval/episode.h"
 #include "server/eval/task.h"
 #include "server/service/area_registry.h"
@@ -31,14 +32,14 @@ struct ExpandedJob {
   std::vector<AreaTasks> areas;
   int total = 0;
   std::string task_spec;  // as gnbench-eval names it in report.json: "authors", "random:N", "list"
-  RunnerOptions runner;
+  EpisodeOptions episode;
 };
 
 // Checks every field (unknown area or agent, bad counts, non-finite poses, unknown nodes, empty
 // specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
-// `server_agent`: the agent must be one of the server's (false for remote runs, whose agent name
-// is the client's label).
+// `agents`: the server's agents, one of which the spec must name (nullptr for remote runs, whose
+// agent name is the client's label).
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas, const ServerLimits& limits,
-                       bool server_agent, ExpandedJob* out);
+                       const AgentRegistry* agents, ExpandedJob* out);
 
 }  // namespace gnbench

@@ -17,8 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include "server/agents/builtin.h"
 #include "server/service/areas_service.h"
-#include "server/nav/agents.h"
 #include "server/service/benchmark_service.h"
 
 namespace {
@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--host", host, "address to listen on (loopback by default)");
   app.add_option("--port", port, "port; 0 picks a free one and prints it")->check(CLI::Range(0, 65535));
   app.add_option("--maps", maps, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
+  std::string models = gnbench::DefaultModelsDir();
+  app.add_option("--models", models, "folder of the built-in agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
   app.add_option("--db", db, "SQLite file of jobs and episodes (default: in memory, lost at exit)");
   app.add_option("--workers", workers, "episode workers (default: the number of cores)")->check(CLI::Range(1, 256));
   app.add_option("--tokens", tokens_file, "file of 'NAME TOKEN' lines; calls that start or stop work need a Bearer token");
@@ -71,14 +73,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-message-bytes", limits.max_message_bytes, "largest request accepted")
       ->check(CLI::Range(1024, 1 << 30));
   CLI11_PARSE(app, argc, argv);
-  gnbench::RegisterNavAgents();
+  const gnbench::AgentRegistry agents = gnbench::BuiltinAgents(models);
   try {
     if (tls_cert.empty() != tls_key.empty()) throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     const gnbench::AreaRegistry areas(maps);
     const gnbench::TokenTable tokens = tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
     gnbench::JobStore store(db);
-    gnbench::JobManager jobs(areas, store, limits, workers, Log);
+    gnbench::JobManager jobs(areas, agents, store, limits, workers, Log);
     jobs.Resume();
     const gnbench::ServiceContext context{areas, jobs, tokens, limits};
     gnbench::AreasService areas_service(areas, limits.max_image_side);

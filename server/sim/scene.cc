@@ -117,7 +117,7 @@ std::string SceneMjcf(const SceneGeometry& g, const CameraSpec& camera) {
   x << "<mujoco model=\"gnbench_" << g.area << "\">\n"
     << "  <compiler angle=\"degree\"/>\n"
     // 0.02 s steps: 10 per 0.2 s control period; the robot moves at most 1 cm per step.
-    << "  <option timestep=\"0.02\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
+    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
     << "  <statistic extent=\"" << extent << "\" center=\"" << cx << " " << cy << " 1\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"" << camera.width << "\" offheight=\"" << camera.height << "\"/>\n"
@@ -152,7 +152,7 @@ std::string ContactMjcf(int proxies) {
   std::ostringstream x;
   x << "<mujoco model=\"gnbench_contact\">\n"
     << "  <compiler angle=\"degree\"/>\n"
-    << "  <option timestep=\"0.02\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
+    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
     << "  <default><geom type=\"box\" contype=\"0\" conaffinity=\"0\"/></default>\n"
     << "  <worldbody>\n";
   for (int i = 0; i < proxies; ++i) {

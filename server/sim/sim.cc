@@ -111,8 +111,8 @@ void Sim::Reset(const Pose2& p) {
 
 StepResult Sim::Step(double v, double w) {
   if (!std::isfinite(v) || !std::isfinite(w)) throw std::invalid_argument("command: v and w must be finite numbers");
-  v = std::clamp(v, -RobotSpec::kMaxLinear, RobotSpec::kMaxLinear);
-  w = std::clamp(w, -RobotSpec::kMaxAngular, RobotSpec::kMaxAngular);
+  v = ClampLinear(v);
+  w = ClampAngular(w);
   const Pose2 start = pose();
   // Everything the base can touch within one period lies within radius + travel of its start.
   ActivateBoxesNear(start.x, start.y, RobotSpec::kRadius + RobotSpec::kMaxLinear * RobotSpec::kControlPeriod + 0.05);
@@ -137,10 +137,10 @@ StepResult Sim::Step(double v, double w) {
   };
   bool stopped = false;
   for (int i = 0; i < steps && !stopped; ++i) {
-    const double yaw = data_->qpos[2];
-    data_->qvel[0] = v * std::cos(yaw);
-    data_->qvel[1] = v * std::sin(yaw);
-    data_->qvel[2] = w;
+    const PlanarVelocity d = BaseVelocity(data_->qpos[2], v, w);
+    data_->qvel[0] = d.x;
+    data_->qvel[1] = d.y;
+    data_->qvel[2] = d.yaw;
     mj_step1(model_, data_);
     if (i > 0 && check()) {
       stopped = true;

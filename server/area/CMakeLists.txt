@@ -1,0 +1,9 @@
+# server/area: map bundles, TopoMap, planner, tasks, drawing; PNG files (shared with the client).
+add_library(gnbench_image image_io.cc)
+target_include_directories(gnbench_image PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gnbench_image PRIVATE PNG::PNG)
+
+add_library(gnbench_area area.cc area_proto.cc bundle.cc draw.cc planner.cc tasks.cc topo_map.cc)
+target_include_directories(gnbench_area PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gnbench_area PUBLIC Eigen3::Eigen gnbench_proto gnbench_image
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PNG::PNG PkgConfig::MATIO)

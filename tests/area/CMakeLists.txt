@@ -1,0 +1,8 @@
+gnbench_test(area_test SOURCES area_test.cc LIBS gnbench_area nlohmann_json::nlohmann_json)
+gnbench_test(area_bad_input_test SOURCES area_bad_input_test.cc
+  LIBS gnbench_area nlohmann_json::nlohmann_json PkgConfig::MATIO)
+gnbench_test(planner_test SOURCES planner_test.cc LIBS gnbench_area)
+gnbench_test(demo_area_test SOURCES demo_area_test.cc LIBS gnbench_area)
+add_dependencies(demo_area_test gnbench-make-demo-area)
+gnbench_test(maps_cli_test SOURCES maps_cli_test.cc LIBS gnbench_area nlohmann_json::nlohmann_json)
+add_dependencies(maps_cli_test gnbench-maps)

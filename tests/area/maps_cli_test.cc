@@ -1,0 +1,86 @@
+// gnbench-maps, run as a person would run it.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "server/area/bundle.h"
+#include "server/area/image_io.h"
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+
+std::string Tool() { return (testing::BinaryDir() / "gnbench-maps").string(); }
+
+TEST(MapsCli, InfoOnTheDemo) {
+  const auto r = testing::RunCommand(Tool() + " info " + testing::DemoYaml());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("nodes: 34"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("edges: 52 (cf 14, fd 8, tl 12, tr 12, s 6)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rooms: 10 (hallway 2, room 8)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("24.00 x 16.00 m"), std::string::npos) << r.output;
+}
+
+TEST(MapsCli, InfoAsJson) {
+  const auto r = testing::RunCommand(Tool() + " info --json " + testing::DemoYaml());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["name"], "demo");
+  EXPECT_EQ(j["topo_map"]["nodes"].size(), 34u);
+  EXPECT_EQ(j["topo_map"]["edges"].size(), 52u);
+  EXPECT_EQ(j["rooms"].size(), 10u);
+  EXPECT_EQ(j["topo_map"]["edges"][0]["source"], j["topo_map"]["nodes"][0]["name"]);
+}
+
+TEST(MapsCli, PlanAndItsErrors) {
+  auto r = testing::RunCommand(Tool() + " plan " + testing::DemoYaml() + " office_1 WC_1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("plan: 9 nodes, 8 edges"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-fd-> office_1_door"), std::string::npos) << r.output;
+  r = testing::RunCommand(Tool() + " plan " + testing::DemoYaml() + " office_1 office_99");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown node 'office_99'"), std::string::npos) << r.output;
+  r = testing::RunCommand(Tool() + " plan no/such/area.yaml a b");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no/such/area.yaml"), std::string::npos) << r.output;
+}
+
+TEST(MapsCli, TasksOnTheDemo) {
+  const auto r = testing::RunCommand(Tool() + " tasks " + testing::DemoYaml() + " " + testing::DemoTasks());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("tasks: 24, with a plan: 24 (100.0%), without a plan: 0, not convertible: 0"),
+            std::string::npos) << r.output;
+}
+
+TEST(MapsCli, TasksOnTheSharedAreas) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  for (const auto& a : testing::kSharedAreas) {
+    const auto r = testing::RunCommand(Tool() + " tasks " + testing::SharedYaml(a) + " " + testing::SharedTasks(a));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto line = r.output.substr(r.output.rfind("tasks: "));
+    std::printf("%s: %s", a.c_str(), line.c_str());
+    EXPECT_NE(line.find("tasks: 100, with a plan: 100 (100.0%)"), std::string::npos) << line;
+  }
+}
+
+TEST(MapsCli, DrawWritesAPicture) {
+  testing::TempDir tmp;
+  const std::string out = (tmp.path() / "demo.png").string();
+  const auto r = testing::RunCommand(Tool() + " draw " + testing::DemoYaml() + " -o " + out +
+                                     " --scale 2 --plan office_1 WC_1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Grid<uint8_t> img = ReadPngGray(out);
+  EXPECT_EQ(img.rows, 320 * 2);
+  EXPECT_EQ(img.cols, 480 * 2);
+  // Not blank: walls (dark) and free space (light) both present.
+  int dark = 0, light = 0;
+  for (uint8_t v : img.data) {
+    if (v < 40) ++dark;
+    if (v > 200) ++light;
+  }
+  EXPECT_GT(dark, 1000);
+  EXPECT_GT(light, 1000);
+}
+
+}  // namespace
+}  // namespace gnbench

@@ -1,0 +1,5 @@
+# The judge: a test file per unit, one program.
+gnbench_test(eval_test SOURCES annotator_test.cc behavior_annotator_test.cc executor_test.cc
+  report_test.cc task_test.cc LIBS gnbench_expert nlohmann_json::nlohmann_json)
+gnbench_test(eval_cli_test SOURCES eval_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+add_dependencies(eval_cli_test gnbench-eval)

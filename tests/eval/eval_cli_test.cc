@@ -1,0 +1,155 @@
+// gnbench-eval, run as a person or a CI job would.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+namespace fs = std::filesystem;
+
+std::string Tool() { return (testing::BinaryDir() / "gnbench-eval").string(); }
+std::string Slurp(const fs::path& p) { return testing::ReadFile(p); }
+
+TEST(EvalCli, DemoSuiteWritesEveryReportAndIsDeterministic) {
+  testing::TempDir tmp;
+  const fs::path one = tmp.path() / "one", two = tmp.path() / "two";
+  auto r = testing::RunCommand(Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 1 --out " + one.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("success 100.0%"), std::string::npos) << r.output;
+  r = testing::RunCommand(Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 2 --out " + two.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"report.json", "report.md", "episodes.csv", "tasks.json"}) {
+    ASSERT_TRUE(fs::exists(one / f)) << f;
+    EXPECT_EQ(Slurp(one / f), Slurp(two / f)) << f << " differs between 1 and 2 workers";
+  }
+  const auto j = nlohmann::json::parse(Slurp(one / "report.json"));
+  EXPECT_DOUBLE_EQ(j["summary"]["success_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["summary"]["plan_completion"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["summary"]["protocol_ceiling"].get<double>(), 1.0);
+  EXPECT_EQ(j["summary"]["episodes"], 24);
+  EXPECT_EQ(j["tasks"].size(), 24u);
+  EXPECT_EQ(j["software"]["name"], "gnbench");
+  EXPECT_EQ(j["seed"], 4);
+  EXPECT_NE(Slurp(one / "report.md").find("| Area | Model | cf | fd | tr | tl | s | I | II | III | Total SR / PC |"),
+            std::string::npos);
+  std::istringstream csv(Slurp(one / "episodes.csv"));
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 25);
+  EXPECT_TRUE(fs::exists(one / "timings.json"));
+  EXPECT_TRUE(fs::exists(one / "episodes.png"));
+  EXPECT_TRUE(fs::exists(one / "pictures" / "episode_0.png"));
+}
+
+TEST(EvalCli, RandomTasksReplayFromTheirFile) {
+  testing::TempDir tmp;
+  const fs::path a = tmp.path() / "a", b = tmp.path() / "b";
+  auto r = testing::RunCommand(Tool() + " --area demo --tasks random:5 --seed 3 --no-pictures --out " + a.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunCommand(Tool() + " --area demo --tasks " + (a / "tasks.json").string() + " --seed 3 --no-pictures --out " +
+                          b.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(Slurp(a / "episodes.csv"), Slurp(b / "episodes.csv"));
+  EXPECT_EQ(Slurp(a / "tasks.json"), Slurp(b / "tasks.json"));
+}
+
+// --traces: a row per step of every episode, the first at the task's start pose; --random-starts
+// room moves the starts off the room nodes (and the episodes with them).
+TEST(EvalCli, TracesHoldEveryStepAndRoomStartsMoveTheStart) {
+  testing::TempDir tmp;
+  const fs::path node = tmp.path() / "node", room = tmp.path() / "room";
+  auto r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --no-pictures --traces --out " + node.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --random-starts room --no-pictures --traces --out " +
+                          room.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(Slurp(node / "tasks.json"), Slurp(room / "tasks.json"));
+  const auto tasks = nlohmann::json::parse(Slurp(room / "tasks.json"))["tasks"];
+  std::map<int, int> steps;  // task -> steps in episodes.csv
+  {
+    std::istringstream csv(Slurp(room / "episodes.csv"));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      ASSERT_EQ(f.size(), 14u) << line;
+      steps[std::stoi(f[0])] = std::stoi(f[10]);
+    }
+  }
+  ASSERT_EQ(steps.size(), 6u);
+  std::istringstream tr(Slurp(room / "traces.csv"));
+  std::string line;
+  std::getline(tr, line);
+  EXPECT_EQ(line, "task_id,step,x,y,yaw,v,w,node,plan_index,agent_behavior,true_behavior");
+  std::map<int, int> rows;
+  while (std::getline(tr, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 11u) << line;
+    const int task = std::stoi(f[0]), step = std::stoi(f[1]);
+    EXPECT_EQ(step, rows[task]) << "steps in order, none missing";
+    if (step == 0) {
+      EXPECT_NEAR(std::stod(f[2]), tasks[task]["start"]["x"].get<double>(), 1e-4) << line;
+      EXPECT_NEAR(std::stod(f[3]), tasks[task]["start"]["y"].get<double>(), 1e-4) << line;
+      EXPECT_EQ(f[9], "-") << "the expert runs no behaviour network";
+    }
+    rows[task]++;
+  }
+  EXPECT_EQ(rows, steps);
+}
+
+TEST(EvalCli, BadInputIsOneClearLine) {
+  testing::TempDir tmp;
+  const std::string out = " --out " + (tmp.path() / "x").string();
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"--area nowhere", "unknown area 'nowhere'"},
+      {"--area demo --agent nobody", "unknown agent 'nobody'"},
+      {"--area demo --tasks random:0", "random:N needs"},
+      {"--area demo --tasks random:x", "random:N needs a count"},
+      {"--area demo --tasks /no/such/file.json", "cannot read"},
+      {"--area demo --max-steps 0", "max-steps"},
+      {"--area demo --workers 0", "workers"},
+      {"--area demo --protocol other", "protocol"},
+      {"--area demo --tasks random:3 --random-starts door", "--random-starts: 'node' or 'room', got 'door'"},
+      {"--area demo --tasks authors --random-starts room", "--random-starts: applies to --tasks random:N only"},
+  };
+  for (const Case& c : cases) {
+    const auto r = testing::RunCommand(Tool() + " " + c.args + out);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(tmp.path() / "x" / "report.json"));
+}
+
+TEST(EvalCli, AnAreaItHasNotSeenBefore) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  // The same upstream format under a new name, as an unseen area (area 4) would come.
+  testing::TempDir tmp;
+  const fs::path src = testing::SharedMapsDir();
+  for (const char* f : {"area_3.png", "area_3.mat", "area_3_graph_v6.json"}) fs::copy_file(src / f, tmp.path() / f);
+  fs::copy_file(src / "area_3.yaml", tmp.path() / "area_9.yaml");
+  fs::copy_file(src / "area_3_tasks.json", tmp.path() / "tasks_of_area_9.json");
+  const auto r = testing::RunCommand(Tool() + " --maps " + tmp.path().string() + " --area area_9 --tasks " +
+                                     (tmp.path() / "tasks_of_area_9.json").string() +
+                                     " --workers 2 --no-pictures --out " + (tmp.path() / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(Slurp(tmp.path() / "out" / "report.json"));
+  EXPECT_EQ(j["area"], "area_9");
+  EXPECT_EQ(j["summary"]["episodes"], 100);
+  EXPECT_GE(j["summary"]["success_rate"].get<double>(), 0.98);
+}
+
+}  // namespace
+}  // namespace gnbench

@@ -1,0 +1,1 @@
+gnbench_script_test(compare_reports_test ${CMAKE_CURRENT_SOURCE_DIR}/compare_reports_test.sh)

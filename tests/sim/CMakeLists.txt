@@ -1,0 +1,4 @@
+gnbench_test(sim_test SOURCES sim_test.cc LIBS gnbench_sim Threads::Threads)
+gnbench_test(render_test SOURCES render_test.cc LIBS gnbench_sim Threads::Threads)
+gnbench_test(render_cli_test SOURCES render_cli_test.cc LIBS gnbench_sim)
+add_dependencies(render_cli_test gnbench-render)

@@ -1,0 +1,235 @@
+// Depth rendering: analytic accuracy in a generated room, the fast path against MuJoCo's OSMesa
+// rendering, threads, resolutions, encodings and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "server/area/bundle.h"
+#include "server/sim/depth_renderer.h"
+#include "server/sim/robot.h"
+#include "server/sim/sim.h"
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+
+// A generated room: 11 x 9 m map at 0.05 m, walls 10 cells thick around an interior whose faces
+// are at x = 0.475 and 10.475, y = 0.475 and 8.475; a furniture block with its front face at
+// x = 8.975, spanning y = 3.975..4.975.
+Area MakeRoom() {
+  Area a;
+  a.name = "test_room";
+  a.rows = 180;
+  a.cols = 220;
+  a.meta.resolution = 0.05;
+  a.obstacles = Grid<Cell>(a.rows, a.cols, Cell::kFree);
+  a.walls = Grid<uint8_t>(a.rows, a.cols, 0);
+  for (int r = 0; r < a.rows; ++r) {
+    for (int c = 0; c < a.cols; ++c) {
+      if (c < 10 || c >= 210 || r < 10 || r >= 170) {
+        a.obstacles.at(r, c) = Cell::kOccupied;
+        a.walls.at(r, c) = 1;
+      }
+    }
+  }
+  // Block: cols 180..189 (x 8.975..9.475), rows with centre y in 4.0..4.95 (y edges 3.975..4.975).
+  for (int c = 180; c < 190; ++c) {
+    for (int r = 0; r < a.rows; ++r) {
+      const double y = (a.rows - 1 - r) * 0.05;
+      if (y > 3.99 && y < 4.96) a.obstacles.at(r, c) = Cell::kOccupied;
+    }
+  }
+  return a;
+}
+
+// Analytic z-depth of pixel (u, v) for a camera at (7.475, 4.475, 0.45) looking along +x.
+double Analytic(const CameraSpec& k, int u, int v) {
+  const double a = k.ray_right(u), s = k.ray_up(v), hc = RobotSpec::kCameraHeight;
+  double z = 3.0;                                         // east wall (x = 10.475)
+  if (std::abs(a) * 3.0 > 4.0) z = 4.0 / std::abs(a);     // side walls (y = 0.475, 8.475)
+  // The block's front face at z = 1.5, lateral extent -0.5 .. +0.5 (y 3.975..4.975 vs 4.475).
+  if (std::abs(a) * 1.5 <= 0.5 && hc + s * 1.5 >= 0 && hc + s * 1.5 <= 0.8) z = std::min(z, 1.5);
+  if (s < 0) z = std::min(z, hc / -s);                    // floor
+  if (s > 0) z = std::min(z, (3.0 - hc) / s);             // ceiling
+  return std::min(z, k.clip);
+}
+
+void CheckAnalytic(DepthRenderer& r, const CameraSpec& k) {
+  const Pose2 robot{7.475 - RobotSpec::kCameraForward, 4.475, 0.0};
+  DepthImage img;
+  r.Render(robot, img);
+  ASSERT_EQ(img.width, k.width);
+  ASSERT_EQ(img.height, k.height);
+  size_t good = 0;
+  double worst = 0;
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const double e = std::abs(img.at(u, v) - Analytic(k, u, v));
+      good += e <= 0.01;
+      worst = std::max(worst, e);
+    }
+  }
+  // Known pixels exactly: the centre (far wall, 3 m), the block, the floor, a side wall.
+  EXPECT_NEAR(img.at(k.width / 2, k.height / 2 - k.height / 8), 3.0, 0.01);
+  EXPECT_NEAR(img.at(k.width / 2, k.height / 2 + 2), 1.5, 0.01);
+  EXPECT_NEAR(img.at(k.width / 2, k.height - 1), Analytic(k, k.width / 2, k.height - 1), 0.01);
+  EXPECT_NEAR(img.at(0, k.height / 2), 4.0 / std::abs(k.ray_right(0)), 0.01);
+  // Every pixel but those exactly on an edge between two surfaces.
+  EXPECT_GE(static_cast<double>(good) / (k.width * k.height), 0.995) << "worst error " << worst;
+}
+
+TEST(DepthAccuracy, FastPathMatchesTheAnalyticRoom) {
+  const auto scene = CompiledScene::Compile(MakeRoom());
+  RayCastRenderer r(scene);
+  CheckAnalytic(r, r.camera());
+}
+
+TEST(DepthAccuracy, OsmesaMatchesTheAnalyticRoom) {
+  const auto scene = CompiledScene::Compile(MakeRoom());
+  OsmesaRenderer r(scene);
+  CheckAnalytic(r, r.camera());
+}
+
+TEST(DepthAccuracy, OtherResolutionsAndClip) {
+  CameraSpec k;
+  k.width = 160;
+  k.height = 120;
+  const auto scene = CompiledScene::Compile(MakeRoom(), {}, k);
+  RayCastRenderer fast(scene, k);
+  CheckAnalytic(fast, k);
+  OsmesaRenderer ref(scene, k);
+  CheckAnalytic(ref, k);
+  // Looking along the 10 m diagonal: nothing is nearer than the clip distance at the centre.
+  DepthImage img;
+  fast.Render({1.0, 1.0, std::atan2(7.0, 9.0)}, img);
+  EXPECT_FLOAT_EQ(img.at(k.width / 2, k.height / 2), 3.5f);
+  float mx = 0;
+  for (float d : img.depth) mx = std::max(mx, d);
+  EXPECT_FLOAT_EQ(mx, 3.5f);
+}
+
+double Agreement(const Area& area, int poses, unsigned seed) {
+  const auto scene = CompiledScene::Compile(area);
+  RayCastRenderer fast(scene);
+  OsmesaRenderer ref(scene);
+  Sim sim(scene);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> row(0, area.rows - 1), col(0, area.cols - 1);
+  std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
+  size_t agree = 0, total = 0;
+  int done = 0;
+  DepthImage a, b;
+  while (done < poses) {
+    const int r = row(rng), c = col(rng);
+    if (area.clearance.at(r, c) < 0.3) continue;
+    const Eigen::Vector2d w = area.PixelToWorld(r, c);
+    const Pose2 p{w.x(), w.y(), yaw(rng)};
+    fast.Render(p, a);
+    ref.Render(p, b);
+    for (size_t i = 0; i < a.depth.size(); ++i) agree += std::abs(a.depth[i] - b.depth[i]) <= 0.01f;
+    total += a.depth.size();
+    ++done;
+  }
+  return static_cast<double>(agree) / total;
+}
+
+TEST(FastPath, AgreesWithOsmesaOnTheDemo) {
+  const double f = Agreement(LoadArea(testing::DemoYaml()), 40, 5);
+  std::printf("demo: %.4f%% of pixels within 1 cm\n", 100 * f);
+  EXPECT_GE(f, 0.995);
+}
+
+TEST(FastPath, AgreesWithOsmesaOnArea3) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  const double f = Agreement(LoadArea(testing::SharedYaml("area_3")), 40, 6);
+  std::printf("area_3: %.4f%% of pixels within 1 cm\n", 100 * f);
+  EXPECT_GE(f, 0.995);
+}
+
+TEST(Threads, EachThreadsOwnContextRendersTheSameImages) {
+  const auto scene = CompiledScene::Compile(LoadArea(testing::DemoYaml()));
+  const std::vector<Pose2> poses = {{3.5, 3.8, 1.57}, {8.0, 7.0, 0.0}, {12.0, 11.0, -1.57}, {20.0, 3.5, 2.0}};
+  std::vector<DepthImage> single(poses.size());
+  {
+    OsmesaRenderer r(scene);
+    for (size_t i = 0; i < poses.size(); ++i) r.Render(poses[i], single[i]);
+  }
+  std::vector<std::vector<DepthImage>> out(3, std::vector<DepthImage>(poses.size()));
+  std::vector<std::vector<DepthImage>> fast_out(3, std::vector<DepthImage>(poses.size()));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t) {
+    threads.emplace_back([&, t] {
+      OsmesaRenderer r(scene);
+      RayCastRenderer f(scene);
+      for (int rep = 0; rep < 3; ++rep) {
+        for (size_t i = 0; i < poses.size(); ++i) {
+          r.Render(poses[i], out[t][i]);
+          f.Render(poses[i], fast_out[t][i]);
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  RayCastRenderer f(scene);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    DepthImage one;
+    f.Render(poses[i], one);
+    for (int t = 0; t < 3; ++t) {
+      EXPECT_EQ(out[t][i].depth, single[i].depth) << "thread " << t << " pose " << i;
+      EXPECT_EQ(fast_out[t][i].depth, one.depth) << "thread " << t << " pose " << i;
+    }
+  }
+}
+
+TEST(Encodings, SixteenBitPngHoldsMillimetres) {
+  testing::TempDir tmp;
+  DepthImage img;
+  img.Resize(4, 2);
+  const float values[] = {0.0f, 0.0004f, 0.0006f, 1.2345f, 3.5f, 2.0f, 0.5f, 65.6f};
+  for (int i = 0; i < 8; ++i) img.depth[i] = values[i];
+  const std::string path = (tmp.path() / "d.png").string();
+  WriteDepthPng16(path, img);
+  const Grid<uint16_t> mm = ReadPngGray16(path);
+  ASSERT_EQ(mm.rows, 2);
+  ASSERT_EQ(mm.cols, 4);
+  const uint16_t expected[] = {0, 0, 1, 1235, 3500, 2000, 500, 65535};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(mm.data[i], expected[i]) << i;
+  const RgbImage preview = DepthPreview(img, 3.5);
+  EXPECT_EQ(preview.rows, 2);
+  EXPECT_NE(preview.at(0, 0), preview.at(0, 3));  // near and far differ
+}
+
+TEST(BadInput, ResolutionsAndPosesAreRefused) {
+  const auto scene = CompiledScene::Compile(LoadArea(testing::DemoYaml()));
+  for (auto [w, h] : {std::pair{0, 240}, std::pair{320, 0}, std::pair{5000, 240}, std::pair{320, 4097}}) {
+    CameraSpec k;
+    k.width = w;
+    k.height = h;
+    try {
+      RayCastRenderer r(scene, k);
+      ADD_FAILURE() << w << "x" << h;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(w < 1 || w > 4096 ? "width" : "height"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(OsmesaRenderer(scene, k), std::invalid_argument);
+  }
+  RayCastRenderer r(scene);
+  DepthImage img;
+  auto expect = [&](const Pose2& p, const std::string& part) {
+    try {
+      r.Render(p, img);
+      ADD_FAILURE() << p.x << "," << p.y;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  expect({NAN, 3, 0}, "finite");
+  expect({-5, 3, 0}, "outside the map");
+  expect({0.92, 7.0, 0}, "inside wall");         // camera in the west wall
+  expect({12.42, 2.8, 0}, "inside furniture");   // camera on the conference table
+}
+
+}  // namespace
+}  // namespace gnbench
