@@ -13,11 +13,20 @@ std::string Xml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -32,9 +41,22 @@ std::string Pct(double f) {
 }  // namespace
 
 std::string StatusLine(const grpc::Status& s) {
-  static const char* kNames[] = {"OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED", "NOT_FOUND",
-                                 "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
-                                 "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL", "UNAVAILABLE", "DATA_LOSS",
+  static const char* kNames[] = {"OK",
+                                 "CANCELLED",
+                                 "UNKNOWN",
+                                 "INVALID_ARGUMENT",
+                                 "DEADLINE_EXCEEDED",
+                                 "NOT_FOUND",
+                                 "ALREADY_EXISTS",
+                                 "PERMISSION_DENIED",
+                                 "RESOURCE_EXHAUSTED",
+                                 "FAILED_PRECONDITION",
+                                 "ABORTED",
+                                 "OUT_OF_RANGE",
+                                 "UNIMPLEMENTED",
+                                 "INTERNAL",
+                                 "UNAVAILABLE",
+                                 "DATA_LOSS",
                                  "UNAUTHENTICATED"};
   const int code = static_cast<int>(s.error_code());
   return std::string(code >= 0 && code <= 16 ? kNames[code] : "ERROR") + ": " + s.error_message();
@@ -42,28 +64,35 @@ std::string StatusLine(const grpc::Status& s) {
 
 std::string StateName(proto::JobState s) {
   switch (s) {
-    case proto::JOB_QUEUED: return "queued";
-    case proto::JOB_RUNNING: return "running";
-    case proto::JOB_DONE: return "done";
-    case proto::JOB_CANCELLED: return "cancelled";
-    case proto::JOB_FAILED: return "failed";
-    default: return "?";
+    case proto::JOB_QUEUED:
+      return "queued";
+    case proto::JOB_RUNNING:
+      return "running";
+    case proto::JOB_DONE:
+      return "done";
+    case proto::JOB_CANCELLED:
+      return "cancelled";
+    case proto::JOB_FAILED:
+      return "failed";
+    default:
+      return "?";
   }
 }
 
 std::string JobsTable(const proto::ListJobsResponse& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", "job", "owner", "state", "agent", "areas",
-                "episodes", "success");
+  std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", "job", "owner",
+                "state", "agent", "areas", "episodes", "success");
   o << line;
   for (const auto& j : r.jobs()) {
     std::string areas;
     for (const auto& a : j.spec().areas()) areas += (areas.empty() ? "" : ",") + a;
     const std::string done = std::to_string(j.done()) + "/" + std::to_string(j.total());
-    std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", j.id().c_str(), j.owner().c_str(),
-                  StateName(j.state()).c_str(), (j.spec().agent() + (j.remote() ? "*" : "")).c_str(), areas.c_str(),
-                  done.c_str(), j.done() ? Pct(static_cast<double>(j.successes()) / j.done()).c_str() : "-");
+    std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", j.id().c_str(),
+                  j.owner().c_str(), StateName(j.state()).c_str(),
+                  (j.spec().agent() + (j.remote() ? "*" : "")).c_str(), areas.c_str(), done.c_str(),
+                  j.done() ? Pct(static_cast<double>(j.successes()) / j.done()).c_str() : "-");
     o << line;
   }
   if (r.jobs().empty()) o << "(no jobs)\n";
@@ -73,8 +102,8 @@ std::string JobsTable(const proto::ListJobsResponse& r) {
 std::string JUnitXml(const proto::JobReport& r) {
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  o << "<testsuites name=\"gnbench " << Xml(r.job().id()) << "\" tests=\"" << r.success().attempts() << "\" failures=\""
-    << r.success().attempts() - r.success().successes() << "\">\n";
+  o << "<testsuites name=\"gnbench " << Xml(r.job().id()) << "\" tests=\"" << r.success().attempts()
+    << "\" failures=\"" << r.success().attempts() - r.success().successes() << "\">\n";
   for (const auto& a : r.areas()) {
     const nlohmann::json j = nlohmann::json::parse(a.json());
     std::ostringstream cases;
@@ -83,17 +112,19 @@ std::string JUnitXml(const proto::JobReport& r) {
       const std::string outcome = e.at("outcome");
       if (outcome == "no plan" || outcome == "invalid task") continue;  // not run, not counted
       ++tests;
-      cases << "    <testcase classname=\"gnbench." << Xml(a.agent()) << "." << Xml(a.area()) << "\" name=\"task_"
-            << e.at("task_id").get<int>() << "\" time=\"" << e.at("sim_time_s").get<double>() << "\"";
+      cases << "    <testcase classname=\"gnbench." << Xml(a.agent()) << "." << Xml(a.area())
+            << "\" name=\"task_" << e.at("task_id").get<int>() << "\" time=\""
+            << e.at("sim_time_s").get<double>() << "\"";
       if (outcome == "success") {
         cases << "/>\n";
       } else {
         ++failures;
-        cases << ">\n      <failure message=\"" << Xml(outcome) << "\">" << Xml(e.at("reason").get<std::string>())
-              << "</failure>\n    </testcase>\n";
+        cases << ">\n      <failure message=\"" << Xml(outcome) << "\">"
+              << Xml(e.at("reason").get<std::string>()) << "</failure>\n    </testcase>\n";
       }
     }
-    o << "  <testsuite name=\"" << Xml(a.area()) << "\" tests=\"" << tests << "\" failures=\"" << failures << "\">\n"
+    o << "  <testsuite name=\"" << Xml(a.area()) << "\" tests=\"" << tests << "\" failures=\""
+      << failures << "\">\n"
       << cases.str() << "  </testsuite>\n";
   }
   o << "</testsuites>\n";
@@ -102,13 +133,15 @@ std::string JUnitXml(const proto::JobReport& r) {
 
 proto::TaskList ParseTaskList(const std::string& json, const std::string& what) {
   if (json.find("\"start_px\"") != std::string::npos) {
-    throw std::invalid_argument("--tasks " + what + ": this is an authors' task file; use --tasks authors");
+    throw std::invalid_argument("--tasks " + what +
+                                ": this is an authors' task file; use --tasks authors");
   }
   proto::TaskList list;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto status = google::protobuf::util::JsonStringToMessage(json, &list, options);
-  if (!status.ok()) throw std::invalid_argument("--tasks " + what + ": " + std::string(status.message()));
+  if (!status.ok())
+    throw std::invalid_argument("--tasks " + what + ": " + std::string(status.message()));
   if (list.tasks().empty()) throw std::invalid_argument("--tasks " + what + ": no tasks");
   return list;
 }
@@ -117,24 +150,25 @@ void Progress::Bar(const proto::JobEvent& e) {
   const auto& j = e.job();
   const int width = 30, filled = j.total() ? width * j.done() / j.total() : 0;
   const double eta = j.done() ? e.elapsed_s() / j.done() * (j.total() - j.done()) : 0.0;
-  std::fprintf(stderr, "\r%s [%s%s] %d/%d  success %s  ETA %.0fs   ", j.id().c_str(), std::string(filled, '#').c_str(),
-               std::string(width - filled, '.').c_str(), j.done(), j.total(),
-               j.done() ? Pct(e.running_success_rate()).c_str() : "-", eta);
+  std::fprintf(stderr, "\r%s [%s%s] %d/%d  success %s  ETA %.0fs   ", j.id().c_str(),
+               std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), j.done(),
+               j.total(), j.done() ? Pct(e.running_success_rate()).c_str() : "-", eta);
   std::fflush(stderr);
   drew_ = true;
 }
 
 void Progress::Status(const proto::JobEvent& e) {
   if (terminal_) return Bar(e);
-  std::fprintf(stderr, "%s %s: %d/%d episodes\n", e.job().id().c_str(), StateName(e.job().state()).c_str(), e.job().done(),
-               e.job().total());
+  std::fprintf(stderr, "%s %s: %d/%d episodes\n", e.job().id().c_str(),
+               StateName(e.job().state()).c_str(), e.job().done(), e.job().total());
 }
 
 void Progress::Episode(const proto::JobEvent& e) {
   if (terminal_) return Bar(e);
   const auto& ep = e.episode();
-  std::fprintf(stderr, "%s episode %d/%d: %s task %d %s (running success %s)\n", e.job().id().c_str(), e.job().done(),
-               e.job().total(), ep.area().c_str(), ep.task_id(), ep.outcome().c_str(), Pct(e.running_success_rate()).c_str());
+  std::fprintf(stderr, "%s episode %d/%d: %s task %d %s (running success %s)\n",
+               e.job().id().c_str(), e.job().done(), e.job().total(), ep.area().c_str(),
+               ep.task_id(), ep.outcome().c_str(), Pct(e.running_success_rate()).c_str());
 }
 
 void Progress::End(const proto::JobInfo&) {

@@ -35,7 +35,8 @@ struct Connection {
   std::shared_ptr<grpc::Channel> channel;
   std::string token;
   void Prepare(grpc::ClientContext& ctx, int seconds) const {
-    if (seconds > 0) ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
+    if (seconds > 0)
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(seconds));
     if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
   }
 };
@@ -68,9 +69,11 @@ struct SpecFlags {
     c->add_option("--agent", agent, "server agent (expert)");
     c->add_option("--tasks", tasks, "authors | random:N | FILE (a gnbench task list)");
     c->add_option("--difficulty", difficulty, "with random:N, only I, II or III");
-    c->add_option("--random-starts", random_starts, "with random:N, node (the start room's node) or room (anywhere clear in it)");
+    c->add_option("--random-starts", random_starts,
+                  "with random:N, node (the start room's node) or room (anywhere clear in it)");
     c->add_option("--seed", seed, "seed of random tasks and of the episodes");
-    c->add_option("--protocol", protocol, "authors or neighbour")->check(CLI::IsMember({"authors", "neighbour"}));
+    c->add_option("--protocol", protocol, "authors or neighbour")
+        ->check(CLI::IsMember({"authors", "neighbour"}));
     c->add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)");
   }
   gp::JobSpec Spec() const {
@@ -81,19 +84,22 @@ struct SpecFlags {
     s.set_max_steps(max_steps);
     s.set_protocol(protocol == "neighbour" ? gp::PROTOCOL_NEIGHBOUR : gp::PROTOCOL_AUTHORS);
     if (!random_starts.empty() && tasks.rfind("random:", 0) != 0) {
-      throw std::invalid_argument("--random-starts: applies to --tasks random:N only, got --tasks " + tasks);
+      throw std::invalid_argument(
+          "--random-starts: applies to --tasks random:N only, got --tasks " + tasks);
     }
     if (tasks == "authors") {
       s.mutable_tasks()->set_authors(true);
     } else if (tasks.rfind("random:", 0) == 0) {
       char* end = nullptr;
       const long n = std::strtol(tasks.c_str() + 7, &end, 10);
-      if (end == tasks.c_str() + 7 || *end != '\0') throw std::invalid_argument("--tasks: random:N needs a count, got '" + tasks + "'");
+      if (end == tasks.c_str() + 7 || *end != '\0')
+        throw std::invalid_argument("--tasks: random:N needs a count, got '" + tasks + "'");
       s.mutable_tasks()->mutable_random()->set_count(static_cast<int>(n));
       s.mutable_tasks()->mutable_random()->set_difficulty(difficulty);
       s.mutable_tasks()->mutable_random()->set_starts(random_starts);
     } else {
-      *s.mutable_tasks()->mutable_list() = gnbench::client::ParseTaskList(Slurp(tasks, "--tasks"), tasks);
+      *s.mutable_tasks()->mutable_list() =
+          gnbench::client::ParseTaskList(Slurp(tasks, "--tasks"), tasks);
     }
     return s;
   }
@@ -135,8 +141,9 @@ int Watch(const Connection& c, const std::string& id) {
   if (!s.ok()) return Fail(s);
   progress.End(last);
   if (last.state() != gp::JOB_DONE) {
-    std::fprintf(stderr, "gnbench: job %s ended %s%s%s\n", id.c_str(), gnbench::client::StateName(last.state()).c_str(),
-                 last.error().empty() ? "" : ": ", last.error().c_str());
+    std::fprintf(stderr, "gnbench: job %s ended %s%s%s\n", id.c_str(),
+                 gnbench::client::StateName(last.state()).c_str(), last.error().empty() ? "" : ": ",
+                 last.error().c_str());
     return 4;
   }
   return 0;
@@ -163,7 +170,8 @@ std::string Rendering(const gp::JobReport& r, const std::string& format) {
 int main(int argc, char** argv) {
   CLI::App app{"gnbench: client of the gnbench benchmark server"};
   app.require_subcommand(1);
-  std::string server = "127.0.0.1:50051", tls_ca, name, map_out, pose_text, out, job, format = "md", junit, owner;
+  std::string server = "127.0.0.1:50051", tls_ca, name, map_out, pose_text, out, job, format = "md",
+              junit, owner;
   int scale = 2, width = 320, height = 240;
   double min_success = -1;
   app.add_option("--server", server, "HOST:PORT of gnbench-server");
@@ -182,12 +190,14 @@ int main(int argc, char** argv) {
   SpecFlags submit_flags, run_flags;
   auto* submit = app.add_subcommand("submit", "submit a job; prints its id");
   submit_flags.Add(submit);
-  auto* watch = app.add_subcommand("watch", "follow a job: progress bar with ETA on a terminal, lines otherwise");
+  auto* watch = app.add_subcommand(
+      "watch", "follow a job: progress bar with ETA on a terminal, lines otherwise");
   watch->add_option("JOB", job)->required();
   auto* report = app.add_subcommand("report", "a finished job's report");
   report->add_option("JOB", job)->required();
   for (CLI::App* c : {report}) {
-    c->add_option("--format", format, "md, json or csv")->check(CLI::IsMember({"md", "json", "csv"}));
+    c->add_option("--format", format, "md, json or csv")
+        ->check(CLI::IsMember({"md", "json", "csv"}));
     c->add_option("-o,--output", out, "write here instead of standard output");
   }
   auto* jobs = app.add_subcommand("jobs", "list jobs, newest first");
@@ -196,9 +206,11 @@ int main(int argc, char** argv) {
   cancel->add_option("JOB", job)->required();
   auto* run = app.add_subcommand("run", "submit, watch and report; exit 1 below --min-success");
   run_flags.Add(run);
-  run->add_option("--format", format, "md, json or csv")->check(CLI::IsMember({"md", "json", "csv"}));
+  run->add_option("--format", format, "md, json or csv")
+      ->check(CLI::IsMember({"md", "json", "csv"}));
   run->add_option("-o,--output", out, "write the report here instead of standard output");
-  run->add_option("--min-success", min_success, "fail (exit 1) when the success rate is below this fraction")
+  run->add_option("--min-success", min_success,
+                  "fail (exit 1) when the success rate is below this fraction")
       ->check(CLI::Range(0.0, 1.0));
   run->add_option("--junit", junit, "write a JUnit XML file (one test case per episode)");
   CLI11_PARSE(app, argc, argv);
@@ -224,8 +236,8 @@ int main(int argc, char** argv) {
       if (!s.ok()) return Fail(s);
       std::printf("%-12s %6s %6s %6s %14s\n", "area", "nodes", "edges", "rooms", "size (m)");
       for (const auto& a : r.areas()) {
-        std::printf("%-12s %6d %6d %6d %6.1f x %5.1f\n", a.name().c_str(), a.nodes(), a.edges(), a.rooms(), a.width_m(),
-                    a.height_m());
+        std::printf("%-12s %6d %6d %6d %6.1f x %5.1f\n", a.name().c_str(), a.nodes(), a.edges(),
+                    a.rooms(), a.width_m(), a.height_m());
       }
     } else if (*area) {
       grpc::ClientContext ctx;
@@ -238,9 +250,10 @@ int main(int argc, char** argv) {
       const grpc::Status s = areas_stub->GetArea(&ctx, q, &r);
       if (!s.ok()) return Fail(s);
       const auto& a = r.area();
-      std::printf("area %s: %d x %d cells at %.3f m (%.2f x %.2f m), %d nodes, %d edges, %d rooms\n", a.name().c_str(),
-                  a.cols(), a.rows(), a.resolution(), a.width_m(), a.height_m(), a.topo_map().nodes_size(),
-                  a.topo_map().edges_size(), a.rooms_size());
+      std::printf(
+          "area %s: %d x %d cells at %.3f m (%.2f x %.2f m), %d nodes, %d edges, %d rooms\n",
+          a.name().c_str(), a.cols(), a.rows(), a.resolution(), a.width_m(), a.height_m(),
+          a.topo_map().nodes_size(), a.topo_map().edges_size(), a.rooms_size());
       if (!map_out.empty()) {
         std::ofstream(map_out, std::ios::binary) << r.map_png();
         std::printf("wrote %s\n", map_out.c_str());
@@ -268,7 +281,8 @@ int main(int argc, char** argv) {
       gnbench::Grid<uint16_t> mm(r.height(), r.width());
       const std::string& b = r.depth_mm();
       for (size_t i = 0; i < mm.data.size(); ++i) {
-        mm.data[i] = static_cast<uint16_t>(static_cast<uint8_t>(b[2 * i]) | (static_cast<uint8_t>(b[2 * i + 1]) << 8));
+        mm.data[i] = static_cast<uint16_t>(static_cast<uint8_t>(b[2 * i]) |
+                                           (static_cast<uint8_t>(b[2 * i + 1]) << 8));
       }
       gnbench::WritePngGray16(out, mm);
       std::printf("wrote %s (%dx%d)\n", out.c_str(), r.width(), r.height());
@@ -301,7 +315,8 @@ int main(int argc, char** argv) {
       gp::CancelResponse r;
       const grpc::Status s = stub->Cancel(&ctx, q, &r);
       if (!s.ok()) return Fail(s);
-      std::printf("%s cancelled (%d/%d episodes done)\n", r.job().id().c_str(), r.job().done(), r.job().total());
+      std::printf("%s cancelled (%d/%d episodes done)\n", r.job().id().c_str(), r.job().done(),
+                  r.job().total());
     } else if (*run) {
       std::string id;
       if (const int rc = Submit(c, run_flags.Spec(), &id)) return rc;
@@ -311,12 +326,14 @@ int main(int argc, char** argv) {
       if (const int rc = Report(c, id, &r)) return rc;
       WriteOut(out, Rendering(r, format));
       if (!junit.empty()) WriteOut(junit, gnbench::client::JUnitXml(r));
-      const double rate = r.success().attempts() ? static_cast<double>(r.success().successes()) / r.success().attempts() : 0.0;
-      std::fprintf(stderr, "gnbench: %s: success %d/%d = %.1f%%\n", id.c_str(), r.success().successes(),
-                   r.success().attempts(), 100.0 * rate);
+      const double rate = r.success().attempts() ? static_cast<double>(r.success().successes()) /
+                                                       r.success().attempts()
+                                                 : 0.0;
+      std::fprintf(stderr, "gnbench: %s: success %d/%d = %.1f%%\n", id.c_str(),
+                   r.success().successes(), r.success().attempts(), 100.0 * rate);
       if (min_success >= 0 && rate < min_success) {
-        std::fprintf(stderr, "gnbench: success rate %.1f%% is below --min-success %.1f%%\n", 100.0 * rate,
-                     100.0 * min_success);
+        std::fprintf(stderr, "gnbench: success rate %.1f%% is below --min-success %.1f%%\n",
+                     100.0 * rate, 100.0 * min_success);
         return 1;
       }
     }

@@ -34,8 +34,8 @@ using namespace gnbench;
 namespace fs = std::filesystem;
 
 constexpr double kRes = 0.05;
-constexpr int kCols = 480;  // 24 m
-constexpr int kRows = 320;  // 16 m
+constexpr int kCols = 480;      // 24 m
+constexpr int kRows = 320;      // 16 m
 constexpr double kWall = 0.05;  // half wall thickness
 
 struct Rect {
@@ -57,7 +57,8 @@ void ForCells(const Rect& r, Fn fn) {
   for (int row = 0; row < kRows; ++row) {
     for (int col = 0; col < kCols; ++col) {
       const double x = CellX(col), y = CellY(row);
-      if (x >= r.x0 - 1e-9 && x <= r.x1 + 1e-9 && y >= r.y0 - 1e-9 && y <= r.y1 + 1e-9) fn(row, col);
+      if (x >= r.x0 - 1e-9 && x <= r.x1 + 1e-9 && y >= r.y0 - 1e-9 && y <= r.y1 + 1e-9)
+        fn(row, col);
     }
   }
 }
@@ -100,7 +101,9 @@ struct Graph {
   void Link(int s, int t, const std::string& label) { edges.push_back({s, t, label}); }
 };
 
-double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 std::string TurnLabel(const Eigen::Vector2d& heading, const Eigen::Vector2d& to) {
   return Cross(heading, to) > 0 ? "tl" : "tr";
 }
@@ -209,7 +212,8 @@ void WriteMat(const std::string& path, const Layers& L, const std::vector<RoomSp
     using T = decltype(type_tag);
     std::vector<T> out(static_cast<size_t>(kRows) * kCols);
     for (int c = 0; c < kCols; ++c) {
-      for (int r = 0; r < kRows; ++r) out[static_cast<size_t>(c) * kRows + r] = static_cast<T>(grid.at(r, c));
+      for (int r = 0; r < kRows; ++r)
+        out[static_cast<size_t>(c) * kRows + r] = static_cast<T>(grid.at(r, c));
     }
     return out;
   };
@@ -219,12 +223,15 @@ void WriteMat(const std::string& path, const Layers& L, const std::vector<RoomSp
   const char* fields[] = {"occupancy_grid", "clutter_grid", "semantic_map", "rooms", "resolution"};
   size_t one[2] = {1, 1};
   matvar_t* area = Mat_VarCreateStruct("area_data", 2, one, fields, 5);
-  Mat_VarSetStructFieldByName(area, "occupancy_grid", 0,
-                              Mat_VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, dims, occ.data(), 0));
-  Mat_VarSetStructFieldByName(area, "clutter_grid", 0,
-                              Mat_VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, dims, clu.data(), 0));
-  Mat_VarSetStructFieldByName(area, "semantic_map", 0,
-                              Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, sem.data(), 0));
+  Mat_VarSetStructFieldByName(
+      area, "occupancy_grid", 0,
+      Mat_VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, dims, occ.data(), 0));
+  Mat_VarSetStructFieldByName(
+      area, "clutter_grid", 0,
+      Mat_VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, dims, clu.data(), 0));
+  Mat_VarSetStructFieldByName(
+      area, "semantic_map", 0,
+      Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, sem.data(), 0));
   double res = kRes;
   Mat_VarSetStructFieldByName(area, "resolution", 0,
                               Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &res, 0));
@@ -240,8 +247,10 @@ void WriteMat(const std::string& path, const Layers& L, const std::vector<RoomSp
         if (L.semantic.at(r, c) != id) continue;
         rows_1.push_back(r + 1);
         cols_1.push_back(c + 1);
-        rmin = std::min(rmin, r); rmax = std::max(rmax, r);
-        cmin = std::min(cmin, c); cmax = std::max(cmax, c);
+        rmin = std::min(rmin, r);
+        rmax = std::max(rmax, r);
+        cmin = std::min(cmin, c);
+        cmax = std::max(cmax, c);
       }
     }
     std::vector<double> pts(rows_1);
@@ -253,20 +262,26 @@ void WriteMat(const std::string& path, const Layers& L, const std::vector<RoomSp
     double lr[2] = {static_cast<double>(rmax + 1), static_cast<double>(cmax + 1)};
     const char* bb_fields[] = {"upper_left_px", "lower_right_px"};
     matvar_t* bb = Mat_VarCreateStruct(nullptr, 2, one, bb_fields, 2);
-    Mat_VarSetStructFieldByName(bb, "upper_left_px", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, ul, 0));
-    Mat_VarSetStructFieldByName(bb, "lower_right_px", 0, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, lr, 0));
+    Mat_VarSetStructFieldByName(bb, "upper_left_px", 0,
+                                Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, ul, 0));
+    Mat_VarSetStructFieldByName(bb, "lower_right_px", 0,
+                                Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, two, lr, 0));
     Mat_VarSetStructFieldByName(rv, "name", i,
                                 Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, ndims,
                                               const_cast<char*>(rooms[i].name.data()), 0));
     double idv = id;
-    Mat_VarSetStructFieldByName(rv, "id", i, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &idv, 0));
-    Mat_VarSetStructFieldByName(rv, "points", i, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, pdims, pts.data(), 0));
+    Mat_VarSetStructFieldByName(
+        rv, "id", i, Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, one, &idv, 0));
+    Mat_VarSetStructFieldByName(
+        rv, "points", i,
+        Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, pdims, pts.data(), 0));
     Mat_VarSetStructFieldByName(rv, "bounding_box", i, bb);
   }
   Mat_VarSetStructFieldByName(area, "rooms", 0, rv);
   // Uncompressed: matio 1.5.23 writes nested struct arrays under zlib so that fields after
   // them (here `resolution`) cannot be read back.
-  if (Mat_VarWrite(mat, area, MAT_COMPRESSION_NONE) != 0) throw std::runtime_error(path + ": write failed");
+  if (Mat_VarWrite(mat, area, MAT_COMPRESSION_NONE) != 0)
+    throw std::runtime_error(path + ": write failed");
   Mat_VarFree(area);
   Mat_Close(mat);
 }
@@ -297,7 +312,8 @@ int main(int argc, char** argv) {
   Layers L;
   ForCells({1, 1, 23, 15}, [&](int r, int c) { L.png.at(r, c) = 254; });
   for (size_t i = 0; i < rooms.size(); ++i) {
-    ForCells(rooms[i].rect, [&](int r, int c) { L.semantic.at(r, c) = static_cast<double>(i + 1); });
+    ForCells(rooms[i].rect,
+             [&](int r, int c) { L.semantic.at(r, c) = static_cast<double>(i + 1); });
   }
   auto wall = [&](const Rect& r) {
     ForCells(r, [&](int row, int col) {
@@ -323,7 +339,7 @@ int main(int argc, char** argv) {
     wall({q.x1 - kWall, q.y0 - kWall, q.x1 + kWall, q.y1 + kWall});
   }
   open({11 + 2 * kWall, 8 - kWall, 13 - 2 * kWall, 8 - 1e-6}, 1);  // T-junction, hallway_1 side
-  open({11 + 2 * kWall, 8, 13 - 2 * kWall, 8 + kWall}, 2);          // and hallway_2 side
+  open({11 + 2 * kWall, 8, 13 - 2 * kWall, 8 + kWall}, 2);         // and hallway_2 side
   for (size_t i = 2; i < rooms.size(); ++i) {
     const RoomSpec& r = rooms[i];
     const double half = 0.5;
@@ -338,15 +354,19 @@ int main(int argc, char** argv) {
     });
   };
   for (const Rect& f : std::vector<Rect>{
-           {1.3, 1.2, 2.5, 1.8}, {5.2, 1.3, 5.8, 2.3},      // office_1: desk, cabinet
-           {6.4, 1.2, 7.6, 1.8}, {9.5, 2.5, 10.0, 3.0},     // office_2: desk, box
-           {12.5, 2.2, 15.5, 3.4},                           // conferenceRoom_1: table
-           {21.8, 1.2, 22.8, 4.5},                           // pantry_1: counter
-           {1.3, 14.2, 2.5, 14.8},                           // office_3: desk
-           {6.3, 13.8, 7.5, 14.7}, {6.2, 9.0, 6.6, 11.0},   // office_4: desk, shelf
-           {15.5, 8.8, 15.6, 11.0},                          // WC_1: partition
-           {21.5, 14.0, 22.7, 14.7}, {18.0, 13.5, 18.5, 14.0},  // office_5: desk, box
-           {16.8, 6.05, 17.2, 6.4},                          // hallway_1: bin
+           {1.3, 1.2, 2.5, 1.8},
+           {5.2, 1.3, 5.8, 2.3},  // office_1: desk, cabinet
+           {6.4, 1.2, 7.6, 1.8},
+           {9.5, 2.5, 10.0, 3.0},   // office_2: desk, box
+           {12.5, 2.2, 15.5, 3.4},  // conferenceRoom_1: table
+           {21.8, 1.2, 22.8, 4.5},  // pantry_1: counter
+           {1.3, 14.2, 2.5, 14.8},  // office_3: desk
+           {6.3, 13.8, 7.5, 14.7},
+           {6.2, 9.0, 6.6, 11.0},    // office_4: desk, shelf
+           {15.5, 8.8, 15.6, 11.0},  // WC_1: partition
+           {21.5, 14.0, 22.7, 14.7},
+           {18.0, 13.5, 18.5, 14.0},  // office_5: desk, box
+           {16.8, 6.05, 17.2, 6.4},   // hallway_1: bin
        }) {
     furniture(f);
   }
@@ -386,7 +406,8 @@ int main(int argc, char** argv) {
     Connect(g, on_h1 ? h1 : h2, s, r.facing, door_node[r.name], room_node[r.name]);
     for (size_t j = 2; j < rooms.size(); ++j) {  // a door straight across: s into that room
       const RoomSpec& o = rooms[j];
-      if (j != i && o.facing == -r.facing && std::abs((on_h1 ? o.dx : o.dy) - (on_h1 ? r.dx : r.dy)) < 0.3) {
+      if (j != i && o.facing == -r.facing &&
+          std::abs((on_h1 ? o.dx : o.dy) - (on_h1 ? r.dx : r.dy)) < 0.3) {
         g.Link(door_node[r.name], room_node[o.name], "s");
       }
     }
@@ -415,16 +436,24 @@ int main(int argc, char** argv) {
   for (size_t i = 0; i < g.nodes.size(); ++i) {
     const Eigen::Vector2d p = ToCanvas(g.nodes[i].world);
     const std::string tag = "node_" + std::to_string(i);
-    graph["oval"].push_back({p.x() - 3, p.y() - 3, p.x() + 3, p.y() + 3,
+    graph["oval"].push_back({p.x() - 3,
+                             p.y() - 3,
+                             p.x() + 3,
+                             p.y() + 3,
                              {{"tags", tag}, {"outline", "red"}, {"fill", "red"}}});
-    graph["text"].push_back({p.x() - 8, p.y() + 8, {{"text", g.nodes[i].name}, {"tags", tag}, {"fill", "blue"}}});
+    graph["text"].push_back(
+        {p.x() - 8, p.y() + 8, {{"text", g.nodes[i].name}, {"tags", tag}, {"fill", "blue"}}});
   }
   for (size_t i = 0; i < g.edges.size(); ++i) {
     const auto& e = g.edges[i];
     const Eigen::Vector2d a = ToCanvas(g.nodes[e.s].world), b = ToCanvas(g.nodes[e.t].world);
-    const std::string tags = "edge_" + std::to_string(i) + " node_" + std::to_string(e.s) + " node_" + std::to_string(e.t);
-    graph["line"].push_back({a.x(), a.y(), b.x(), b.y(), {{"tags", tags}, {"arrow", "last"}, {"fill", "green"}}});
-    graph["text"].push_back({(a.x() + b.x()) / 2, (a.y() + b.y()) / 2, {{"text", e.label}, {"tags", tags}, {"fill", "green"}}});
+    const std::string tags = "edge_" + std::to_string(i) + " node_" + std::to_string(e.s) +
+                             " node_" + std::to_string(e.t);
+    graph["line"].push_back(
+        {a.x(), a.y(), b.x(), b.y(), {{"tags", tags}, {"arrow", "last"}, {"fill", "green"}}});
+    graph["text"].push_back({(a.x() + b.x()) / 2,
+                             (a.y() + b.y()) / 2,
+                             {{"text", e.label}, {"tags", tags}, {"fill", "green"}}});
   }
   const std::string graph_name = stem + "_graph_v1.json";
   std::ofstream(fs::path(out) / graph_name) << graph.dump() << "\n";
@@ -468,16 +497,20 @@ int main(int argc, char** argv) {
       const int s = area.topo.FindNode(a), t = area.topo.FindNode(b);
       const auto plan = PlanPath(area.topo, s, t);
       if (!plan) throw std::runtime_error("demo: no plan " + a + " -> " + b);
-      const double heading = area.topo.edges[plan->edges[0]].heading +
-                             offsets[k++ % 5] * std::numbers::pi / 180.0;
+      const double heading =
+          area.topo.edges[plan->edges[0]].heading + offsets[k++ % 5] * std::numbers::pi / 180.0;
       const Pixel sp = area.WorldToPixel(area.topo.nodes[s].world);
       const Pixel ep = area.WorldToPixel(area.topo.nodes[t].world);
-      tasks["tasks"].push_back({{"start_room", a}, {"end_room", b}, {"start_px", {sp.row, sp.col}},
-                                {"end_px", {ep.row, ep.col}}, {"start_orientation", heading}});
+      tasks["tasks"].push_back({{"start_room", a},
+                                {"end_room", b},
+                                {"start_px", {sp.row, sp.col}},
+                                {"end_px", {ep.row, ep.col}},
+                                {"start_orientation", heading}});
     }
   }
   std::ofstream(fs::path(out) / (stem + "_tasks.json")) << tasks.dump(1) << "\n";
   std::printf("wrote %s: %zu nodes, %zu edges, %zu rooms, %zu tasks\n", yaml_path.c_str(),
-              area.topo.nodes.size(), area.topo.edges.size(), area.rooms.size(), tasks["tasks"].size());
+              area.topo.nodes.size(), area.topo.edges.size(), area.rooms.size(),
+              tasks["tasks"].size());
   return 0;
 }

@@ -26,7 +26,8 @@ class WallAvoider : public gnbench::Agent {
   gnbench::Action Act(const gnbench::Observation& o) override {
     const gnbench::DepthImage& d = *o.depth;
     float nearest = 3.5f;  // the camera's clip distance
-    for (int u = d.width / 3; u < 2 * d.width / 3; ++u) nearest = std::min(nearest, d.at(u, d.height / 2));
+    for (int u = d.width / 3; u < 2 * d.width / 3; ++u)
+      nearest = std::min(nearest, d.at(u, d.height / 2));
     gnbench::Action a;
     a.v = nearest > 0.6f ? 0.4 : 0.0;
     a.w = nearest > 0.6f ? 0.0 : 1.0;
@@ -44,13 +45,14 @@ int main(int argc, char** argv) {
                [](const gnbench::AgentSpec&) { return std::make_unique<WallAvoider>(); });
   // The demo area's standard suite, judged by the one executor, two workers.
   const gnbench::Area area = gnbench::LoadArea(demo_yaml);
-  const auto tasks = gnbench::AuthorsTasks(area, (std::filesystem::path(demo_yaml).parent_path() /
-                                                  "demo_tasks.json").string());
+  const auto tasks = gnbench::AuthorsTasks(
+      area, (std::filesystem::path(demo_yaml).parent_path() / "demo_tasks.json").string());
   gnbench::SuiteOptions options;
   options.workers = 2;
   for (const char* agent : {"wall_avoider", "expert"}) {
-    const auto records = gnbench::RunSuite({&area, gnbench::CompiledScene::Compile(area)}, tasks,
-                                           [&] { return registry.Make(agent); }, options);
+    const auto records = gnbench::RunSuite(
+        {&area, gnbench::CompiledScene::Compile(area)}, tasks, [&] { return registry.Make(agent); },
+        options);
     const gnbench::RunSummary s = gnbench::Summarize(area, tasks, records);
     std::printf("%s: %d of %d episodes succeeded\n", agent, s.success.successes, s.episodes);
   }

@@ -62,9 +62,9 @@ int IntOption(const AgentSpec& spec, const std::string& key, int fallback, int l
     used = 0;
   }
   if (used == 0 || used != it->second.size() || v < lo || v > hi) {
-    throw std::invalid_argument("agent " + spec.name + ": option " + key + " must be an integer in " +
-                                std::to_string(lo) + ".." + std::to_string(hi) + ", got '" +
-                                it->second.substr(0, 40) + "'");
+    throw std::invalid_argument("agent " + spec.name + ": option " + key +
+                                " must be an integer in " + std::to_string(lo) + ".." +
+                                std::to_string(hi) + ", got '" + it->second.substr(0, 40) + "'");
   }
   return v;
 }

@@ -11,7 +11,8 @@ RelabelAgent::RelabelAgent(std::unique_ptr<ExpertAgent> expert, std::unique_ptr<
   if (!(options_.learner_share >= 0.0 && options_.learner_share <= 1.0)) {
     throw std::invalid_argument("relabel: learner share must be within [0, 1]");
   }
-  if (options_.block_steps < 1) throw std::invalid_argument("relabel: block steps must be at least 1");
+  if (options_.block_steps < 1)
+    throw std::invalid_argument("relabel: block steps must be at least 1");
 }
 
 AgentNeeds RelabelAgent::needs() const {
@@ -39,7 +40,8 @@ void RelabelAgent::Reset(const EpisodeContext& context) {
 
 Action RelabelAgent::Act(const Observation& observation) {
   if (observation.step % options_.block_steps == 0) {
-    learner_drives_ = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < options_.learner_share;
+    learner_drives_ =
+        std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < options_.learner_share;
   }
   const Action e = expert_->Act(observation);
   Observation lo = observation;

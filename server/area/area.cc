@@ -8,7 +8,8 @@
 namespace gnbench {
 
 Eigen::Vector2d Area::PixelToWorld(double row, double col) const {
-  return {col * meta.resolution + meta.origin_x, (rows - 1 - row) * meta.resolution + meta.origin_y};
+  return {col * meta.resolution + meta.origin_x,
+          (rows - 1 - row) * meta.resolution + meta.origin_y};
 }
 
 Pixel Area::WorldToPixel(const Eigen::Vector2d& w) const {
@@ -110,12 +111,14 @@ Grid<float> DistanceTransform(const Grid<uint8_t>& obstacle) {
   std::vector<double> f(n), d(n), z(n + 1);
   std::vector<int> v(n);
   for (int c = 0; c < C; ++c) {  // columns
-    f.resize(R); d.resize(R);
+    f.resize(R);
+    d.resize(R);
     for (int r = 0; r < R; ++r) f[r] = g[static_cast<size_t>(r) * C + c];
     Dt1d(f, d, v, z);
     for (int r = 0; r < R; ++r) g[static_cast<size_t>(r) * C + c] = d[r];
   }
-  f.resize(C); d.resize(C);
+  f.resize(C);
+  d.resize(C);
   for (int r = 0; r < R; ++r) {  // rows
     for (int c = 0; c < C; ++c) f[c] = g[static_cast<size_t>(r) * C + c];
     Dt1d(f, d, v, z);
@@ -210,8 +213,8 @@ std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value
     const auto& a = outer[(i + n - 1) % n];
     const auto& b = outer[i];
     const auto& c = outer[(i + 1) % n];
-    const bool collinear = (b.first - a.first) * (c.second - b.second) ==
-                           (b.second - a.second) * (c.first - b.first);
+    const bool collinear =
+        (b.first - a.first) * (c.second - b.second) == (b.second - a.second) * (c.first - b.first);
     if (!collinear) poly.emplace_back(b.first, b.second);
   }
   return poly;

@@ -27,17 +27,17 @@ struct Pixel {
 };
 
 struct Room {
-  int id = 0;                  // value in semantic_map
-  std::string name;            // "office_4"
-  std::string prefix;          // "office"
+  int id = 0;          // value in semantic_map
+  std::string name;    // "office_4"
+  std::string prefix;  // "office"
   PlaceCategory category = PlaceCategory::kRoom;
-  bool enclosed = false;       // office, conferenceRoom, copyRoom, pantry, WC
-  bool invalid = false;        // listed in the yaml's invalid_rooms
-  Pixel bbox_min;              // 0-based, inclusive (the .mat's upper_left_px - 1)
-  Pixel bbox_max;              // 0-based, inclusive (the .mat's lower_right_px - 1)
-  int cells = 0;               // cells of semantic_map with this id
+  bool enclosed = false;                 // office, conferenceRoom, copyRoom, pantry, WC
+  bool invalid = false;                  // listed in the yaml's invalid_rooms
+  Pixel bbox_min;                        // 0-based, inclusive (the .mat's upper_left_px - 1)
+  Pixel bbox_max;                        // 0-based, inclusive (the .mat's lower_right_px - 1)
+  int cells = 0;                         // cells of semantic_map with this id
   std::vector<Eigen::Vector2d> polygon;  // outer boundary in world coordinates, counter-clockwise
-  int node = -1;               // its room node in the TopoMap, -1 when none
+  int node = -1;                         // its room node in the TopoMap, -1 when none
 };
 
 struct MapYaml {
@@ -55,18 +55,18 @@ struct MapYaml {
 
 class Area {
  public:
-  std::string name;           // "area_3": the yaml's file stem
+  std::string name;  // "area_3": the yaml's file stem
   std::string yaml_path;
   MapYaml meta;
   int rows = 0;
   int cols = 0;
 
-  Grid<uint8_t> png;          // the occupancy image as read
-  Grid<Cell> obstacles;       // png under the yaml thresholds
-  Grid<uint8_t> walls;        // .mat occupancy_grid == 0
-  Grid<uint8_t> clutter;      // .mat clutter_grid == 1 (seen from above, any height)
-  Grid<int> semantic;         // .mat semantic_map, room id per cell, 0 = none
-  Grid<float> clearance;      // metres from each cell centre to the nearest non-free png cell
+  Grid<uint8_t> png;      // the occupancy image as read
+  Grid<Cell> obstacles;   // png under the yaml thresholds
+  Grid<uint8_t> walls;    // .mat occupancy_grid == 0
+  Grid<uint8_t> clutter;  // .mat clutter_grid == 1 (seen from above, any height)
+  Grid<int> semantic;     // .mat semantic_map, room id per cell, 0 = none
+  Grid<float> clearance;  // metres from each cell centre to the nearest non-free png cell
 
   std::vector<Room> rooms;
   std::vector<std::string> invalid_rooms;
@@ -81,7 +81,9 @@ class Area {
   Eigen::Vector2d PixelToWorld(double row, double col) const;
   // The inverse, rounded to the nearest pixel; may lie outside the image.
   Pixel WorldToPixel(const Eigen::Vector2d& world) const;
-  bool InImage(const Pixel& p) const { return p.row >= 0 && p.col >= 0 && p.row < rows && p.col < cols; }
+  bool InImage(const Pixel& p) const {
+    return p.row >= 0 && p.col >= 0 && p.row < rows && p.col < cols;
+  }
 
   // The room whose semantic_map cell holds `world`, nullptr outside every room or the image.
   const Room* RoomAt(const Eigen::Vector2d& world) const;

@@ -48,7 +48,8 @@ MapYaml ReadYaml(const std::string& file, YAML::Node& root) {
   m.image = YamlScalar<std::string>(root, "image", file);
   m.resolution = YamlScalar<double>(root, "resolution", file);
   if (!(m.resolution > 0) || !std::isfinite(m.resolution)) {
-    throw BundleError(file, "resolution", "must be positive, got " + YAML::Dump(root["resolution"]));
+    throw BundleError(file, "resolution",
+                      "must be positive, got " + YAML::Dump(root["resolution"]));
   }
   const YAML::Node origin = root["origin"];
   if (!origin) throw BundleError(file, "origin", "missing key");
@@ -98,8 +99,16 @@ struct VarFree {
 
 bool IsNumeric(const matvar_t* v) {
   switch (v->class_type) {
-    case MAT_C_DOUBLE: case MAT_C_SINGLE: case MAT_C_INT8: case MAT_C_UINT8: case MAT_C_INT16:
-    case MAT_C_UINT16: case MAT_C_INT32: case MAT_C_UINT32: case MAT_C_INT64: case MAT_C_UINT64:
+    case MAT_C_DOUBLE:
+    case MAT_C_SINGLE:
+    case MAT_C_INT8:
+    case MAT_C_UINT8:
+    case MAT_C_INT16:
+    case MAT_C_UINT16:
+    case MAT_C_INT32:
+    case MAT_C_UINT32:
+    case MAT_C_INT64:
+    case MAT_C_UINT64:
       return v->data != nullptr && !v->isComplex;
     default:
       return false;
@@ -114,17 +123,28 @@ size_t NumElements(const matvar_t* v) {
 
 double MatAt(const matvar_t* v, size_t i) {
   switch (v->class_type) {
-    case MAT_C_DOUBLE: return static_cast<const double*>(v->data)[i];
-    case MAT_C_SINGLE: return static_cast<const float*>(v->data)[i];
-    case MAT_C_INT8: return static_cast<const int8_t*>(v->data)[i];
-    case MAT_C_UINT8: return static_cast<const uint8_t*>(v->data)[i];
-    case MAT_C_INT16: return static_cast<const int16_t*>(v->data)[i];
-    case MAT_C_UINT16: return static_cast<const uint16_t*>(v->data)[i];
-    case MAT_C_INT32: return static_cast<const int32_t*>(v->data)[i];
-    case MAT_C_UINT32: return static_cast<const uint32_t*>(v->data)[i];
-    case MAT_C_INT64: return static_cast<double>(static_cast<const int64_t*>(v->data)[i]);
-    case MAT_C_UINT64: return static_cast<double>(static_cast<const uint64_t*>(v->data)[i]);
-    default: return 0.0;
+    case MAT_C_DOUBLE:
+      return static_cast<const double*>(v->data)[i];
+    case MAT_C_SINGLE:
+      return static_cast<const float*>(v->data)[i];
+    case MAT_C_INT8:
+      return static_cast<const int8_t*>(v->data)[i];
+    case MAT_C_UINT8:
+      return static_cast<const uint8_t*>(v->data)[i];
+    case MAT_C_INT16:
+      return static_cast<const int16_t*>(v->data)[i];
+    case MAT_C_UINT16:
+      return static_cast<const uint16_t*>(v->data)[i];
+    case MAT_C_INT32:
+      return static_cast<const int32_t*>(v->data)[i];
+    case MAT_C_UINT32:
+      return static_cast<const uint32_t*>(v->data)[i];
+    case MAT_C_INT64:
+      return static_cast<double>(static_cast<const int64_t*>(v->data)[i]);
+    case MAT_C_UINT64:
+      return static_cast<double>(static_cast<const uint64_t*>(v->data)[i]);
+    default:
+      return 0.0;
   }
 }
 
@@ -137,8 +157,8 @@ matvar_t* Field(matvar_t* s, const char* name, size_t index, const std::string& 
 
 // Reads an H x W numeric layer (MATLAB stores columns first).
 template <typename T, typename Fn>
-Grid<T> ReadLayer(matvar_t* area_data, const char* name, int rows, int cols, const std::string& file,
-                  Fn convert) {
+Grid<T> ReadLayer(matvar_t* area_data, const char* name, int rows, int cols,
+                  const std::string& file, Fn convert) {
   matvar_t* v = Field(area_data, name, 0, file, "area_data");
   if (!IsNumeric(v) || v->rank != 2) {
     throw BundleError(file, std::string("area_data.") + name, "must be a real numeric matrix");
@@ -151,7 +171,8 @@ Grid<T> ReadLayer(matvar_t* area_data, const char* name, int rows, int cols, con
   }
   Grid<T> g(rows, cols);
   for (int c = 0; c < cols; ++c) {
-    for (int r = 0; r < rows; ++r) g.at(r, c) = convert(MatAt(v, static_cast<size_t>(c) * rows + r));
+    for (int r = 0; r < rows; ++r)
+      g.at(r, c) = convert(MatAt(v, static_cast<size_t>(c) * rows + r));
   }
   return g;
 }
@@ -194,7 +215,8 @@ void ReadMat(const std::string& file, Area& area, double yaml_resolution) {
     throw BundleError(file, "area_data.resolution", msg.str());
   }
   matvar_t* rooms = Field(data.get(), "rooms", 0, file, "area_data");
-  if (rooms->class_type != MAT_C_STRUCT) throw BundleError(file, "area_data.rooms", "must be a struct array");
+  if (rooms->class_type != MAT_C_STRUCT)
+    throw BundleError(file, "area_data.rooms", "must be a struct array");
   const size_t n = NumElements(rooms);
   std::set<int> ids;
   for (size_t i = 0; i < n; ++i) {
@@ -203,25 +225,31 @@ void ReadMat(const std::string& file, Area& area, double yaml_resolution) {
     room.name = MatString(Field(rooms, "name", i, file, where));
     if (room.name.empty()) throw BundleError(file, where + ".name", "must be a non-empty string");
     matvar_t* id = Field(rooms, "id", i, file, where);
-    if (!IsNumeric(id) || NumElements(id) != 1) throw BundleError(file, where + ".id", "must be a number");
+    if (!IsNumeric(id) || NumElements(id) != 1)
+      throw BundleError(file, where + ".id", "must be a number");
     room.id = static_cast<int>(std::lround(MatAt(id, 0)));
     if (room.id <= 0 || !ids.insert(room.id).second) {
-      throw BundleError(file, where + ".id", "must be a positive id used once, got " + std::to_string(room.id));
+      throw BundleError(file, where + ".id",
+                        "must be a positive id used once, got " + std::to_string(room.id));
     }
     Field(rooms, "points", i, file, where);
     matvar_t* bb = Field(rooms, "bounding_box", i, file, where);
-    if (bb->class_type != MAT_C_STRUCT) throw BundleError(file, where + ".bounding_box", "must be a struct");
+    if (bb->class_type != MAT_C_STRUCT)
+      throw BundleError(file, where + ".bounding_box", "must be a struct");
     matvar_t* ul = Field(bb, "upper_left_px", 0, file, where + ".bounding_box");
     matvar_t* lr = Field(bb, "lower_right_px", 0, file, where + ".bounding_box");
     if (!IsNumeric(ul) || NumElements(ul) != 2 || !IsNumeric(lr) || NumElements(lr) != 2) {
       throw BundleError(file, where + ".bounding_box", "corners must be [row, col] pairs");
     }
     // The .mat holds MATLAB's 1-based (row, col).
-    room.bbox_min = {static_cast<int>(std::lround(MatAt(ul, 0))) - 1, static_cast<int>(std::lround(MatAt(ul, 1))) - 1};
-    room.bbox_max = {static_cast<int>(std::lround(MatAt(lr, 0))) - 1, static_cast<int>(std::lround(MatAt(lr, 1))) - 1};
+    room.bbox_min = {static_cast<int>(std::lround(MatAt(ul, 0))) - 1,
+                     static_cast<int>(std::lround(MatAt(ul, 1))) - 1};
+    room.bbox_max = {static_cast<int>(std::lround(MatAt(lr, 0))) - 1,
+                     static_cast<int>(std::lround(MatAt(lr, 1))) - 1};
     room.prefix = NamePrefix(room.name);
     const auto category = CategoryOfPrefix(room.prefix);
-    if (!category) throw BundleError(file, where + ".name", "unknown room category of '" + room.name + "'");
+    if (!category)
+      throw BundleError(file, where + ".name", "unknown room category of '" + room.name + "'");
     room.category = *category;
     room.enclosed = IsEnclosedRoomPrefix(room.prefix);
     area.rooms.push_back(std::move(room));
@@ -236,7 +264,8 @@ std::vector<std::string> SplitTags(const std::string& tags) {
   return out;
 }
 
-double JsonNumber(const nlohmann::json& a, size_t i, const std::string& file, const std::string& item) {
+double JsonNumber(const nlohmann::json& a, size_t i, const std::string& file,
+                  const std::string& item) {
   if (!a.is_array() || a.size() <= i || !a[i].is_number()) {
     throw BundleError(file, item, "coordinate " + std::to_string(i) + " must be a number");
   }
@@ -252,7 +281,8 @@ const nlohmann::json& JsonOptions(const nlohmann::json& a, size_t i, const std::
   return a[i];
 }
 
-void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::string& yaml_file, Area& area) {
+void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::string& yaml_file,
+               Area& area) {
   std::ifstream in(file);
   if (!in) throw BundleError(file, "graph", "file not found or unreadable");
   nlohmann::json j;
@@ -297,7 +327,8 @@ void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::strin
       throw BundleError(file, tag, "node has no name text");
     }
     n.name = name->second;
-    const Pixel p{static_cast<int>(std::lround(n.pixel.y())), static_cast<int>(std::lround(n.pixel.x()))};
+    const Pixel p{static_cast<int>(std::lround(n.pixel.y())),
+                  static_cast<int>(std::lround(n.pixel.x()))};
     if (!area.InImage(p)) {
       std::ostringstream msg;
       msg << "node '" << n.name << "' at pixel (row " << p.row << ", col " << p.col
@@ -307,7 +338,8 @@ void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::strin
     n.world = area.PixelToWorld(n.pixel.y(), n.pixel.x());
     n.prefix = NamePrefix(n.name);
     const auto category = CategoryOfPrefix(n.prefix);
-    if (!category) throw BundleError(file, tag, "node '" + n.name + "' has an unknown category prefix");
+    if (!category)
+      throw BundleError(file, tag, "node '" + n.name + "' has an unknown category prefix");
     n.category = *category;
     const NodeNameParts parts = ParseNodeName(n.name);
     n.kind = parts.kind;
@@ -318,7 +350,8 @@ void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::strin
   }
   std::set<std::string> names;
   for (const Node& n : topo.nodes) {
-    if (!names.insert(n.name).second) throw BundleError(file, n.tag, "duplicate node name '" + n.name + "'");
+    if (!names.insert(n.name).second)
+      throw BundleError(file, n.tag, "duplicate node name '" + n.name + "'");
   }
   for (size_t i = 0; i < j["line"].size(); ++i) {
     const auto& l = j["line"][i];
@@ -334,11 +367,13 @@ void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::strin
     e.tag = tags;
     for (int k = 0; k < 2; ++k) {
       auto it = node_by_tag.find(parts[1 + k]);
-      if (it == node_by_tag.end()) throw BundleError(file, parts[0], "names no node '" + parts[1 + k] + "'");
+      if (it == node_by_tag.end())
+        throw BundleError(file, parts[0], "names no node '" + parts[1 + k] + "'");
       (k == 0 ? e.source : e.target) = it->second;
     }
     auto label = text_by_tags.find(tags);
-    if (label == text_by_tags.end()) throw BundleError(file, parts[0], "edge has no behaviour label");
+    if (label == text_by_tags.end())
+      throw BundleError(file, parts[0], "edge has no behaviour label");
     e.label = label->second;
     const auto behavior = ParseBehavior(e.label);
     if (!behavior) throw BundleError(file, parts[0], "unknown behaviour label '" + e.label + "'");
@@ -384,7 +419,8 @@ Area LoadArea(const std::string& yaml_path) {
   area.png = ReadPngGray(Beside(yaml_path, area.meta.image));
   area.rows = area.png.rows;
   area.cols = area.png.cols;
-  if (area.rows == 0 || area.cols == 0) throw BundleError(Beside(yaml_path, area.meta.image), "image", "empty image");
+  if (area.rows == 0 || area.cols == 0)
+    throw BundleError(Beside(yaml_path, area.meta.image), "image", "empty image");
   area.obstacles = Grid<Cell>(area.rows, area.cols);
   Grid<uint8_t> not_free(area.rows, area.cols);
   for (size_t i = 0; i < area.png.data.size(); ++i) {
@@ -405,7 +441,8 @@ Area LoadArea(const std::string& yaml_path) {
   area.IndexRooms();
   // invalid_rooms
   if (const YAML::Node inv = yaml["invalid_rooms"]) {
-    if (!inv.IsSequence()) throw BundleError(yaml_path, "invalid_rooms", "must be a list of room names");
+    if (!inv.IsSequence())
+      throw BundleError(yaml_path, "invalid_rooms", "must be a list of room names");
     for (const auto& r : inv) {
       const std::string name = r.as<std::string>();
       area.invalid_rooms.push_back(name);
@@ -413,7 +450,8 @@ Area LoadArea(const std::string& yaml_path) {
       for (Room& room : area.rooms) {
         if (room.name == name) room.invalid = found = true;
       }
-      if (!found) area.warnings.push_back(yaml_path + ": invalid_rooms: '" + name + "' names no room");
+      if (!found)
+        area.warnings.push_back(yaml_path + ": invalid_rooms: '" + name + "' names no room");
     }
   }
   // Room polygons from the semantic map.
@@ -443,12 +481,14 @@ Area LoadArea(const std::string& yaml_path) {
   return area;
 }
 
-std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name, const std::string& flag) {
+std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name,
+                         const std::string& flag) {
   for (const auto& d : folders) {
     const std::filesystem::path p = std::filesystem::path(d) / (name + ".yaml");
     if (std::filesystem::exists(p)) return p.string();
   }
-  throw std::invalid_argument(flag + ": unknown area '" + name + "' (no " + name + ".yaml in any --maps folder)");
+  throw std::invalid_argument(flag + ": unknown area '" + name + "' (no " + name +
+                              ".yaml in any --maps folder)");
 }
 
 }  // namespace gnbench

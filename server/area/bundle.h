@@ -12,6 +12,7 @@ Area LoadArea(const std::string& yaml_path);
 
 // The path of NAME.yaml in the first of `folders` that holds one. Throws std::invalid_argument
 // "FLAG: unknown area 'NAME' (no NAME.yaml in any --maps folder)" when none does.
-std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name, const std::string& flag);
+std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name,
+                         const std::string& flag);
 
 }  // namespace gnbench

@@ -7,11 +7,16 @@ namespace gnbench {
 
 Rgb BehaviorColor(Behavior b) {
   switch (b) {
-    case Behavior::kCorridorFollow: return {30, 160, 60};
-    case Behavior::kFindDoor: return {240, 140, 0};
-    case Behavior::kTurnLeft: return {220, 30, 30};
-    case Behavior::kTurnRight: return {30, 80, 230};
-    case Behavior::kStraight: return {190, 40, 190};
+    case Behavior::kCorridorFollow:
+      return {30, 160, 60};
+    case Behavior::kFindDoor:
+      return {240, 140, 0};
+    case Behavior::kTurnLeft:
+      return {220, 30, 30};
+    case Behavior::kTurnRight:
+      return {30, 80, 230};
+    case Behavior::kStraight:
+      return {190, 40, 190};
   }
   return {0, 0, 0};
 }
@@ -36,14 +41,39 @@ Rgb RoomTint(const Room& room) {
   const double v = 1.0, s = 0.35, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double r = 0, g = 0, b = 0;
   switch (i % 6) {
-    case 0: r = v; g = t; b = p; break;
-    case 1: r = q; g = v; b = p; break;
-    case 2: r = p; g = v; b = t; break;
-    case 3: r = p; g = q; b = v; break;
-    case 4: r = t; g = p; b = v; break;
-    default: r = v; g = p; b = q; break;
+    case 0:
+      r = v;
+      g = t;
+      b = p;
+      break;
+    case 1:
+      r = q;
+      g = v;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      g = v;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      g = q;
+      b = v;
+      break;
+    case 4:
+      r = t;
+      g = p;
+      b = v;
+      break;
+    default:
+      r = v;
+      g = p;
+      b = q;
+      break;
   }
-  return {static_cast<uint8_t>(r * 255), static_cast<uint8_t>(g * 255), static_cast<uint8_t>(b * 255)};
+  return {static_cast<uint8_t>(r * 255), static_cast<uint8_t>(g * 255),
+          static_cast<uint8_t>(b * 255)};
 }
 
 }  // namespace
@@ -67,7 +97,8 @@ void DrawDisc(RgbImage& image, double x, double y, double radius, Rgb color) {
   for (int dy = -r; dy <= r; ++dy) {
     for (int dx = -r; dx <= r; ++dx) {
       if (dx * dx + dy * dy <= radius * radius) {
-        Put(image, static_cast<int>(std::lround(x)) + dx, static_cast<int>(std::lround(y)) + dy, color);
+        Put(image, static_cast<int>(std::lround(x)) + dx, static_cast<int>(std::lround(y)) + dy,
+            color);
       }
     }
   }
@@ -78,7 +109,8 @@ void DrawArrow(RgbImage& image, double x0, double y0, double x1, double y1, Rgb 
   DrawLine(image, x0, y0, x1, y1, color, width);
   const double a = std::atan2(y1 - y0, x1 - x0);
   for (double side : {-0.45, 0.45}) {
-    DrawLine(image, x1, y1, x1 - head * std::cos(a + side), y1 - head * std::sin(a + side), color, width);
+    DrawLine(image, x1, y1, x1 - head * std::cos(a + side), y1 - head * std::sin(a + side), color,
+             width);
   }
 }
 
@@ -95,7 +127,8 @@ RgbImage DrawArea(const Area& area, const DrawOptions& options) {
         color = {190, 190, 190};
       } else {
         if (const Room* room = area.RoomById(area.semantic.at(r, c))) color = RoomTint(*room);
-        if (area.clutter.at(r, c)) color = Blend(color, Rgb{150, 95, 40}, 0.35);  // overhead clutter
+        if (area.clutter.at(r, c))
+          color = Blend(color, Rgb{150, 95, 40}, 0.35);  // overhead clutter
       }
       for (int dy = 0; dy < s; ++dy) {
         for (int dx = 0; dx < s; ++dx) image.at(r * s + dy, c * s + dx) = color;
@@ -104,7 +137,9 @@ RgbImage DrawArea(const Area& area, const DrawOptions& options) {
   }
   if (!options.graph) return image;
   const TopoMap& topo = area.topo;
-  auto px = [&](const Node& n) { return Eigen::Vector2d((n.pixel.x() + 0.5) * s, (n.pixel.y() + 0.5) * s); };
+  auto px = [&](const Node& n) {
+    return Eigen::Vector2d((n.pixel.x() + 0.5) * s, (n.pixel.y() + 0.5) * s);
+  };
   const double head = 2.5 * s;
   for (const Edge& e : topo.edges) {
     Eigen::Vector2d a = px(topo.nodes[e.source]), b = px(topo.nodes[e.target]);
@@ -114,7 +149,8 @@ RgbImage DrawArea(const Area& area, const DrawOptions& options) {
   }
   if (options.plan) {
     for (int e : options.plan->edges) {
-      const Eigen::Vector2d a = px(topo.nodes[topo.edges[e].source]), b = px(topo.nodes[topo.edges[e].target]);
+      const Eigen::Vector2d a = px(topo.nodes[topo.edges[e].source]),
+                            b = px(topo.nodes[topo.edges[e].target]);
       DrawLine(image, a.x(), a.y(), b.x(), b.y(), Rgb{255, 200, 0}, 3);
       DrawArrow(image, a.x(), a.y(), b.x(), b.y(), BehaviorColor(topo.edges[e].behavior), 1, head);
     }

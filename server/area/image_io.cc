@@ -33,27 +33,30 @@ void AppendToString(png_structp png, png_bytep data, png_size_t n) {
 void NoFlush(png_structp) {}
 
 // The PNG bytes of `rows` rows of `row_bytes` bytes each (16-bit samples little-endian in memory).
-std::string EncodePng(int rows, int cols, int color_type, int bit_depth, const uint8_t* data, size_t row_bytes) {
+std::string EncodePng(int rows, int cols, int color_type, int bit_depth, const uint8_t* data,
+                      size_t row_bytes) {
   std::string out, error;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
   png_infop info = png_create_info_struct(png);
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
     throw std::runtime_error("cannot encode png: " + error);
   }
   png_set_write_fn(png, &out, AppendToString, NoFlush);
-  png_set_IHDR(png, info, cols, rows, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, cols, rows, bit_depth, color_type, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   if (bit_depth == 16) png_set_swap(png);
-  for (int r = 0; r < rows; ++r) png_write_row(png, const_cast<uint8_t*>(data + static_cast<size_t>(r) * row_bytes));
+  for (int r = 0; r < rows; ++r)
+    png_write_row(png, const_cast<uint8_t*>(data + static_cast<size_t>(r) * row_bytes));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   return out;
 }
 
-void WritePng(const std::string& path, int rows, int cols, int color_type, int bit_depth, const uint8_t* data,
-              size_t row_bytes) {
+void WritePng(const std::string& path, int rows, int cols, int color_type, int bit_depth,
+              const uint8_t* data, size_t row_bytes) {
   const std::string bytes = EncodePng(rows, cols, color_type, bit_depth, data, row_bytes);
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file || std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
@@ -64,7 +67,8 @@ void WritePng(const std::string& path, int rows, int cols, int color_type, int b
 }  // namespace
 
 std::string EncodePngRgb(const RgbImage& image) {
-  return EncodePng(image.rows, image.cols, PNG_COLOR_TYPE_RGB, 8, reinterpret_cast<const uint8_t*>(image.data.data()),
+  return EncodePng(image.rows, image.cols, PNG_COLOR_TYPE_RGB, 8,
+                   reinterpret_cast<const uint8_t*>(image.data.data()),
                    static_cast<size_t>(image.cols) * 3);
 }
 
@@ -76,8 +80,8 @@ Grid<uint8_t> ReadPngGray(const std::string& path) {
     throw BundleError(path, "image", "not a PNG file");
   }
   std::string error;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler,
-                                           PngWarningHandler);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
   png_infop info = png_create_info_struct(png);
   Grid<uint8_t> image;
   std::vector<png_bytep> row_ptrs;
@@ -119,8 +123,8 @@ Grid<uint16_t> ReadPngGray16(const std::string& path) {
   FilePtr file(std::fopen(path.c_str(), "rb"));
   if (!file) throw BundleError(path, "image", "file not found or unreadable");
   std::string error;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler,
-                                           PngWarningHandler);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &error, PngErrorHandler, PngWarningHandler);
   png_infop info = png_create_info_struct(png);
   Grid<uint16_t> image;
   std::vector<png_bytep> row_ptrs;

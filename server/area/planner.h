@@ -8,10 +8,10 @@
 namespace gnbench {
 
 struct Plan {
-  std::vector<int> nodes;            // start ... goal
-  std::vector<int> edges;            // nodes.size() - 1 edges
-  std::vector<Behavior> behaviors;   // one per edge
-  double length_m = 0.0;             // sum of edge lengths (straight segments between nodes)
+  std::vector<int> nodes;           // start ... goal
+  std::vector<int> edges;           // nodes.size() - 1 edges
+  std::vector<Behavior> behaviors;  // one per edge
+  double length_m = 0.0;            // sum of edge lengths (straight segments between nodes)
 };
 
 // Fewest-edge plan from `start` to `goal`, or nullopt when the goal is unreachable.

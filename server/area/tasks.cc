@@ -41,7 +41,8 @@ std::vector<AuthorTask> LoadAuthorTasks(const std::string& path) {
     AuthorTask task;
     task.index = static_cast<int>(i);
     for (const char* key : {"start_room", "end_room"}) {
-      if (!t.contains(key) || !t[key].is_string()) throw BundleError(path, item + "." + key, "must be a string");
+      if (!t.contains(key) || !t[key].is_string())
+        throw BundleError(path, item + "." + key, "must be a string");
     }
     task.start_room = t["start_room"];
     task.end_room = t["end_room"];

@@ -23,11 +23,11 @@ std::vector<AuthorTask> LoadAuthorTasks(const std::string& path);
 
 struct ConvertedTask {
   AuthorTask source;
-  Pose2 start_pose;         // at start_px, heading start_orientation wrapped to (-pi, pi]
+  Pose2 start_pose;  // at start_px, heading start_orientation wrapped to (-pi, pi]
   int start_node = -1;
   int goal_node = -1;
-  std::optional<Plan> plan; // nullopt when the goal cannot be reached from the start
-  std::string error;        // non-empty when the task could not be converted at all
+  std::optional<Plan> plan;  // nullopt when the goal cannot be reached from the start
+  std::string error;         // non-empty when the task could not be converted at all
 };
 
 // The authors' conversion (maps README, "Tasks json"): a room's own node when it has one, else

@@ -8,11 +8,16 @@ namespace gnbench {
 
 const char* BehaviorName(Behavior b) {
   switch (b) {
-    case Behavior::kCorridorFollow: return "cf";
-    case Behavior::kFindDoor: return "fd";
-    case Behavior::kTurnLeft: return "tl";
-    case Behavior::kTurnRight: return "tr";
-    case Behavior::kStraight: return "s";
+    case Behavior::kCorridorFollow:
+      return "cf";
+    case Behavior::kFindDoor:
+      return "fd";
+    case Behavior::kTurnLeft:
+      return "tl";
+    case Behavior::kTurnRight:
+      return "tr";
+    case Behavior::kStraight:
+      return "s";
   }
   return "?";
 }
@@ -29,9 +34,12 @@ std::optional<Behavior> ParseBehavior(std::string_view label) {
 
 const char* PlaceCategoryName(PlaceCategory c) {
   switch (c) {
-    case PlaceCategory::kRoom: return "room";
-    case PlaceCategory::kHallway: return "hallway";
-    case PlaceCategory::kOpenSpace: return "open space";
+    case PlaceCategory::kRoom:
+      return "room";
+    case PlaceCategory::kHallway:
+      return "hallway";
+    case PlaceCategory::kOpenSpace:
+      return "open space";
   }
   return "?";
 }
@@ -43,8 +51,8 @@ std::string NamePrefix(std::string_view name) {
 }
 
 std::optional<PlaceCategory> CategoryOfPrefix(std::string_view p) {
-  static const char* kRooms[] = {"office", "conferenceRoom", "copyRoom", "pantry",
-                                 "storage", "WC", "auditorium"};
+  static const char* kRooms[] = {"office", "conferenceRoom", "copyRoom", "pantry", "storage",
+                                 "WC",     "auditorium"};
   for (const char* r : kRooms) {
     if (p == r) return PlaceCategory::kRoom;
   }
@@ -59,10 +67,14 @@ bool IsEnclosedRoomPrefix(std::string_view p) {
 
 const char* NodeKindName(NodeKind k) {
   switch (k) {
-    case NodeKind::kRoom: return "room";
-    case NodeKind::kDoor: return "door";
-    case NodeKind::kCorridor: return "corridor";
-    case NodeKind::kOther: return "other";
+    case NodeKind::kRoom:
+      return "room";
+    case NodeKind::kDoor:
+      return "door";
+    case NodeKind::kCorridor:
+      return "corridor";
+    case NodeKind::kOther:
+      return "other";
   }
   return "?";
 }
@@ -97,11 +109,16 @@ NodeNameParts ParseNodeName(std::string_view name) {
 
 char OppositeDirection(char d) {
   switch (d) {
-    case 'u': return 'd';
-    case 'd': return 'u';
-    case 'l': return 'r';
-    case 'r': return 'l';
-    default: return 0;
+    case 'u':
+      return 'd';
+    case 'd':
+      return 'u';
+    case 'l':
+      return 'r';
+    case 'r':
+      return 'l';
+    default:
+      return 0;
   }
 }
 

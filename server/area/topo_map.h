@@ -10,7 +10,13 @@
 namespace gnbench {
 
 // The paper's five behaviours.
-enum class Behavior { kCorridorFollow = 0, kFindDoor = 1, kTurnLeft = 2, kTurnRight = 3, kStraight = 4 };
+enum class Behavior {
+  kCorridorFollow = 0,
+  kFindDoor = 1,
+  kTurnLeft = 2,
+  kTurnRight = 3,
+  kStraight = 4
+};
 inline constexpr int kNumBehaviors = 5;
 inline constexpr Behavior kAllBehaviors[kNumBehaviors] = {
     Behavior::kCorridorFollow, Behavior::kFindDoor, Behavior::kTurnLeft, Behavior::kTurnRight,
@@ -36,11 +42,11 @@ const char* NodeKindName(NodeKind k);
 // What a node's name says: "office_4_door2" is door 2 of room office_4; "hallway_4-1l" is a
 // corridor node of hallway_4 facing direction 'l' (its pair is "hallway_4-1r").
 struct NodeNameParts {
-  std::string room;        // "office_4", "hallway_4"; empty when the name has no number
+  std::string room;  // "office_4", "hallway_4"; empty when the name has no number
   NodeKind kind = NodeKind::kOther;
-  char direction = 0;      // 'u', 'd', 'l', 'r' for directed nodes, else 0
-  int door_index = 0;      // N of "_doorN", 0 for "_door"
-  std::string station;     // "1" of "hallway_4-1l"; corridor pairs share room and station
+  char direction = 0;   // 'u', 'd', 'l', 'r' for directed nodes, else 0
+  int door_index = 0;   // N of "_doorN", 0 for "_door"
+  std::string station;  // "1" of "hallway_4-1l"; corridor pairs share room and station
 };
 NodeNameParts ParseNodeName(std::string_view name);
 // The name of the opposite-direction twin of a directed node ("-1l" <-> "-1r"), or "".
@@ -51,27 +57,27 @@ char OppositeDirection(char d);
 struct Node {
   int index = 0;
   std::string name;
-  std::string tag;            // "node_K" in the graph json
-  Eigen::Vector2d pixel;      // (col, row), canvas coordinates, sub-pixel
-  Eigen::Vector2d world;      // metres
-  std::string prefix;         // "office"
+  std::string tag;        // "node_K" in the graph json
+  Eigen::Vector2d pixel;  // (col, row), canvas coordinates, sub-pixel
+  Eigen::Vector2d world;  // metres
+  std::string prefix;     // "office"
   PlaceCategory category = PlaceCategory::kRoom;
-  double size = 1.0;          // node_sizes of the yaml; distance to a node is divided by it
-  std::string room;           // owning room by name ("office_4" for "office_4_door")
-  int room_id = 0;            // semantic id of `room` in the .mat, 0 when the .mat has no such room
+  double size = 1.0;  // node_sizes of the yaml; distance to a node is divided by it
+  std::string room;   // owning room by name ("office_4" for "office_4_door")
+  int room_id = 0;    // semantic id of `room` in the .mat, 0 when the .mat has no such room
   NodeKind kind = NodeKind::kOther;
   char direction = 0;
 };
 
 struct Edge {
   int index = 0;
-  std::string tag;            // "edge_J node_A node_B"
+  std::string tag;  // "edge_J node_A node_B"
   int source = 0;
   int target = 0;
   Behavior behavior = Behavior::kCorridorFollow;
-  std::string label;          // raw label, e.g. "s_l"
-  double heading = 0.0;       // atan2 of (target - source) in world coordinates, radians
-  double length = 0.0;        // metres
+  std::string label;     // raw label, e.g. "s_l"
+  double heading = 0.0;  // atan2 of (target - source) in world coordinates, radians
+  double length = 0.0;   // metres
 };
 
 class TopoMap {

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "server/agents/builtin.h"
 #include "server/area/bundle.h"
 #include "server/eval/executor.h"
-#include "server/agents/builtin.h"
 
 using namespace gnbench;
 
@@ -21,9 +21,12 @@ int main(int argc, char** argv) {
   std::string yaml, agent = "expert", models = DefaultModelsDir();
   int limit = 0;
   bool json = false;
-  app.add_option("--yaml", yaml, "area_X.yaml (its area_X_tasks.json beside it is the suite)")->required();
+  app.add_option("--yaml", yaml, "area_X.yaml (its area_X_tasks.json beside it is the suite)")
+      ->required();
   app.add_option("--agent", agent, "agent");
-  app.add_option("--models", models, "folder of the agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
+  app.add_option(
+      "--models", models,
+      "folder of the agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
   app.add_option("--tasks", limit, "run only the first N tasks");
   app.add_flag("--json", json, "one JSON object per configuration");
   CLI11_PARSE(app, argc, argv);
@@ -36,8 +39,9 @@ int main(int argc, char** argv) {
     if (limit > 0 && static_cast<int>(tasks.size()) > limit) tasks.resize(limit);
     const auto scene = CompiledScene::Compile(area);
     if (!json) {
-      std::printf("%-8s %-14s %6s %8s %10s %9s | %9s %9s %9s %9s  (ms per step)\n", "area", "config", "eps", "steps",
-                  "steps/s", "realtime", "render", "agent", "physics", "annotate");
+      std::printf("%-8s %-14s %6s %8s %10s %9s | %9s %9s %9s %9s  (ms per step)\n", "area",
+                  "config", "eps", "steps", "steps/s", "realtime", "render", "agent", "physics",
+                  "annotate");
     }
     for (bool render : {false, true}) {
       SuiteOptions opt;
@@ -45,8 +49,10 @@ int main(int argc, char** argv) {
       opt.episode.keep_trace = false;
       opt.episode.always_render = render;
       const auto t0 = std::chrono::steady_clock::now();
-      const auto records = RunSuite({&area, scene}, tasks, [&] { return registry.Make(agent); }, opt);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto records = RunSuite(
+          {&area, scene}, tasks, [&] { return registry.Make(agent); }, opt);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       double sim = 0, tr = 0, ta = 0, tp = 0, tn = 0;
       long steps = 0;
       int episodes = 0;
@@ -63,16 +69,22 @@ int main(int argc, char** argv) {
       const double per = steps ? 1000.0 / steps : 0;
       const std::string config = agent + (render ? "+depth" : "");
       if (json) {
-        nlohmann::ordered_json j = {{"area", area.name},        {"agent", agent},
-                                    {"render_every_step", render}, {"episodes", episodes},
-                                    {"steps", steps},             {"steps_per_s", steps / wall},
-                                    {"realtime_factor", sim / wall}, {"render_ms", tr * per},
-                                    {"agent_ms", ta * per},       {"physics_ms", tp * per},
+        nlohmann::ordered_json j = {{"area", area.name},
+                                    {"agent", agent},
+                                    {"render_every_step", render},
+                                    {"episodes", episodes},
+                                    {"steps", steps},
+                                    {"steps_per_s", steps / wall},
+                                    {"realtime_factor", sim / wall},
+                                    {"render_ms", tr * per},
+                                    {"agent_ms", ta * per},
+                                    {"physics_ms", tp * per},
                                     {"annotate_ms", tn * per}};
         std::printf("%s\n", j.dump().c_str());
       } else {
-        std::printf("%-8s %-14s %6d %8ld %10.0f %8.0fx | %9.4f %9.4f %9.4f %9.4f\n", area.name.c_str(), config.c_str(),
-                    episodes, steps, steps / wall, sim / wall, tr * per, ta * per, tp * per, tn * per);
+        std::printf("%-8s %-14s %6d %8ld %10.0f %8.0fx | %9.4f %9.4f %9.4f %9.4f\n",
+                    area.name.c_str(), config.c_str(), episodes, steps, steps / wall, sim / wall,
+                    tr * per, ta * per, tp * per, tn * per);
       }
       std::fflush(stdout);
     }

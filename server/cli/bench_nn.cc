@@ -12,9 +12,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <random>
-
 #include <map>
+#include <random>
 
 #include "server/nn/behavior_net.h"
 #include "server/nn/ensemble.h"
@@ -42,14 +41,17 @@ std::vector<double> Time(int reps, F f) {
   for (int r = 0; r < reps + 3; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     sink = sink + f();
-    const double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double dt =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (r >= 3) ms.push_back(dt);
   }
   std::sort(ms.begin(), ms.end());
   return ms;
 }
 
-std::string Size(int w, int h, int c) { return std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(c); }
+std::string Size(int w, int h, int c) {
+  return std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(c);
+}
 
 }  // namespace
 
@@ -69,26 +71,32 @@ int main(int argc, char** argv) {
       for (const auto& d : dirs) {
         const auto check = [&](const std::string& w, double rel) {
           const std::string stem = std::filesystem::path(w).stem().string();
-          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), stem.c_str(), rel, rel <= 1e-4 ? "" : "  OVER 1e-4");
+          std::printf("%s %s: relative error %.2e%s\n", d.c_str(), stem.c_str(), rel,
+                      rel <= 1e-4 ? "" : "  OVER 1e-4");
           bad += rel > 1e-4;
         };
-        const auto fixture = [](const std::string& w) { return w.substr(0, w.size() - 4) + ".fixture.gnw"; };
+        const auto fixture = [](const std::string& w) {
+          return w.substr(0, w.size() - 4) + ".fixture.gnw";
+        };
         for (const char* n : names) {  // NAME.gnw, then an ensemble's NAME.2.gnw, NAME.3.gnw, ...
           if (!std::filesystem::exists(d + "/" + n + ".gnw")) continue;
-          for (const std::string& w : EnsembleMemberPaths(d, n)) check(w, FixtureParity(w, fixture(w)));
+          for (const std::string& w : EnsembleMemberPaths(d, n))
+            check(w, FixtureParity(w, fixture(w)));
         }
         for (const char* n : {"phasenet", "behavrnn"}) {
           const std::string w = d + "/" + n + ".gnw";
           if (std::filesystem::exists(w)) check(w, SequenceFixtureParity(w, fixture(w)));
         }
         if (std::filesystem::exists(d + "/gln.gnw")) {
-          for (const std::string& w : EnsembleMemberPaths(d, "gln")) check(w, GlnFixtureParity(w, fixture(w)));
+          for (const std::string& w : EnsembleMemberPaths(d, "gln"))
+            check(w, GlnFixtureParity(w, fixture(w)));
         }
       }
       return bad ? 1 : 0;
     }
     std::map<std::string, double> cf_ms, gln_ms;
-    std::printf("%-30s %-4s %-8s %12s %10s %10s\n", "folder", "net", "profile", "input", "median ms", "p95 ms");
+    std::printf("%-30s %-4s %-8s %12s %10s %10s\n", "folder", "net", "profile", "input",
+                "median ms", "p95 ms");
     for (const auto& d : dirs) {
       for (const char* n : names) {
         const std::string w = d + "/" + n + ".gnw";
@@ -105,14 +113,16 @@ int main(int argc, char** argv) {
         for (int r = 0; r < reps + 3; ++r) {
           const auto t0 = std::chrono::steady_clock::now();
           const Eigen::Vector2f y = net->recurrent() ? net->Step(x) : net->Forward(x);
-          const double dt = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          const double dt =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
           if (r >= 3) ms.push_back(dt + 0 * y[0]);
         }
         std::sort(ms.begin(), ms.end());
         char input[64];
         std::snprintf(input, sizeof input, "%dx%dx%d", c.width, c.height, ch);
-        std::printf("%-30s %-4s %-8s %12s %10.3f %10.3f\n", d.c_str(), n, header.profile().c_str(), input, ms[ms.size() / 2],
-                    ms[ms.size() * 95 / 100]);
+        std::printf("%-30s %-4s %-8s %12s %10.3f %10.3f\n", d.c_str(), n, header.profile().c_str(),
+                    input, ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
         if (std::string(n) == "cf") cf_ms[header.profile()] = ms[ms.size() / 2];
       }
       for (const char* n : {"phasenet", "behavrnn"}) {
@@ -123,8 +133,9 @@ int main(int argc, char** argv) {
         const FeatureMap x = Random(1, c.height, c.width);
         if (net->kind() == "behavrnn") net->EncodePlan({0, 2, 0, 1});
         const auto ms = Time(reps, [&] { return net->Step(x, 0)[0]; });
-        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), n, WeightFile::Load(w).profile().c_str(),
-                    Size(c.width, c.height, 1).c_str(), ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
+        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), n,
+                    WeightFile::Load(w).profile().c_str(), Size(c.width, c.height, 1).c_str(),
+                    ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
       }
       const std::string g = d + "/gln.gnw";
       if (std::filesystem::exists(g)) {
@@ -140,13 +151,16 @@ int main(int argc, char** argv) {
         }
         const auto ms = Time(reps, [&] { return gln->Logits(x, lg)[0]; });
         const std::string profile = WeightFile::Load(g).profile();
-        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), "gln", profile.c_str(), Size(c.width, c.height, c.stack).c_str(),
-                    ms[ms.size() / 2], ms[ms.size() * 95 / 100]);
+        std::printf("%-30s %-8s %-8s %12s %10.3f %10.3f\n", d.c_str(), "gln", profile.c_str(),
+                    Size(c.width, c.height, c.stack).c_str(), ms[ms.size() / 2],
+                    ms[ms.size() * 95 / 100]);
         gln_ms[profile] = ms[ms.size() / 2];
       }
     }
     for (const auto& [profile, g] : gln_ms) {
-      if (cf_ms.count(profile)) std::printf("graphnav_pf step, %s profile (gln + cf medians): %.3f ms\n", profile.c_str(), g + cf_ms[profile]);
+      if (cf_ms.count(profile))
+        std::printf("graphnav_pf step, %s profile (gln + cf medians): %.3f ms\n", profile.c_str(),
+                    g + cf_ms[profile]);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_nn: %s\n", e.what());

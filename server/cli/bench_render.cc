@@ -2,8 +2,8 @@
 // the fast path's agreement with the OSMesa reference, and the cost of Sim::Step, at fixed seeded
 // poses. Everything is measured in one invocation, on one core (single thread).
 //
-//   bench_render --yaml ../shared/graphnav-maps/area_5b.yaml --yaml ../shared/graphnav-maps/area_1.yaml
-//   bench_render ... --json      # one JSON object per area
+//   bench_render --yaml ../shared/graphnav-maps/area_5b.yaml --yaml
+//   ../shared/graphnav-maps/area_1.yaml bench_render ... --json      # one JSON object per area
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -25,7 +25,8 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::floor(p * (v.size() - 1) + 0.5)));
+  const size_t i =
+      std::min(v.size() - 1, static_cast<size_t>(std::floor(p * (v.size() - 1) + 0.5)));
   return v[i];
 }
 
@@ -70,9 +71,9 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "one JSON object per area instead of the table");
   CLI11_PARSE(app, argc, argv);
   if (!json) {
-    std::printf("%-8s %6s %8s | %10s %10s | %10s %10s %8s | %9s | %10s %10s %8s\n", "area", "poses", "boxes",
-                "naive_med", "naive_p95", "fast_med", "fast_p95", "ratio", "agree1cm", "nstep_med", "step_med",
-                "s_ratio");
+    std::printf("%-8s %6s %8s | %10s %10s | %10s %10s %8s | %9s | %10s %10s %8s\n", "area", "poses",
+                "boxes", "naive_med", "naive_p95", "fast_med", "fast_p95", "ratio", "agree1cm",
+                "nstep_med", "step_med", "s_ratio");
   }
   for (const std::string& yaml : yamls) {
     try {
@@ -88,13 +89,15 @@ int main(int argc, char** argv) {
       const auto naive_ms = TimeEach(poses, [&](const Pose2& p) { naive.Render(p, img); });
       RayCastRenderer fast(scene, camera);
       const auto fast_ms = TimeEach(poses, [&](const Pose2& p) { fast.Render(p, img); });
-      // Agreement with the reference (MuJoCo's renderer on the same merged scene, no multisampling).
+      // Agreement with the reference (MuJoCo's renderer on the same merged scene, no
+      // multisampling).
       OsmesaRenderer reference(scene, camera, /*multisample=*/false);
       size_t agree = 0, total = 0;
       for (const Pose2& p : poses) {
         fast.Render(p, img);
         reference.Render(p, ref);
-        for (size_t i = 0; i < img.depth.size(); ++i) agree += std::abs(img.depth[i] - ref.depth[i]) <= 0.01f;
+        for (size_t i = 0; i < img.depth.size(); ++i)
+          agree += std::abs(img.depth[i] - ref.depth[i]) <= 0.01f;
         total += img.depth.size();
       }
       // Physics: from each pose, five 0.2 s steps of a gentle arc (stopping at a collision).
@@ -114,7 +117,8 @@ int main(int argc, char** argv) {
       mjModel* full = mj_copyModel(nullptr, scene->model());
       mjData* fd = mj_makeData(full);
       std::vector<double> naive_step_ms;
-      const int substeps = static_cast<int>(std::lround(RobotSpec::kControlPeriod / full->opt.timestep));
+      const int substeps =
+          static_cast<int>(std::lround(RobotSpec::kControlPeriod / full->opt.timestep));
       for (const Pose2& p : poses) {
         mj_resetData(full, fd);
         fd->qpos[scene->joint_x()] = p.x;
@@ -138,7 +142,8 @@ int main(int argc, char** argv) {
       mj_deleteData(fd);
       mj_deleteModel(full);
       const double naive_med = Percentile(naive_ms, 0.5), fast_med = Percentile(fast_ms, 0.5);
-      const double step_med = Percentile(step_ms, 0.5), naive_step_med = Percentile(naive_step_ms, 0.5);
+      const double step_med = Percentile(step_ms, 0.5),
+                   naive_step_med = Percentile(naive_step_ms, 0.5);
       const double agreement = static_cast<double>(agree) / total;
       if (json) {
         nlohmann::ordered_json j = {{"area", area.name},
@@ -157,10 +162,11 @@ int main(int argc, char** argv) {
                                     {"step_ratio", naive_step_med / step_med}};
         std::printf("%s\n", j.dump().c_str());
       } else {
-        std::printf("%-8s %6d %8zu | %10.2f %10.2f | %10.3f %10.3f %8.1f | %8.3f%% | %10.3f %10.4f %8.1f\n",
-                    area.name.c_str(), n, scene->geometry().boxes.size(), naive_med, Percentile(naive_ms, 0.95),
-                    fast_med, Percentile(fast_ms, 0.95), naive_med / fast_med, 100 * agreement, naive_step_med,
-                    step_med, naive_step_med / step_med);
+        std::printf(
+            "%-8s %6d %8zu | %10.2f %10.2f | %10.3f %10.3f %8.1f | %8.3f%% | %10.3f %10.4f %8.1f\n",
+            area.name.c_str(), n, scene->geometry().boxes.size(), naive_med,
+            Percentile(naive_ms, 0.95), fast_med, Percentile(fast_ms, 0.95), naive_med / fast_med,
+            100 * agreement, naive_step_med, step_med, naive_step_med / step_med);
       }
       std::fflush(stdout);
     } catch (const std::exception& e) {
@@ -169,9 +175,13 @@ int main(int argc, char** argv) {
     }
   }
   if (!json) {
-    std::printf("ms per 320x240 frame (naive: row-run boxes, all geoms to mjr_render, 4x MSAA; fast: ray caster),\n"
-                "agree1cm: fast pixels within 1 cm of MuJoCo's OSMesa render of the same scene; ms per 0.2 s step:\n"
-                "nstep = mj_step on the full scene (every box in contact), step = Sim::Step (proxy boxes).\n");
+    std::printf(
+        "ms per 320x240 frame (naive: row-run boxes, all geoms to mjr_render, 4x MSAA; fast: ray "
+        "caster),\n"
+        "agree1cm: fast pixels within 1 cm of MuJoCo's OSMesa render of the same scene; ms per 0.2 "
+        "s step:\n"
+        "nstep = mj_step on the full scene (every box in contact), step = Sim::Step (proxy "
+        "boxes).\n");
   }
   return 0;
 }

@@ -34,7 +34,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 struct Child {
   pid_t pid = -1;
@@ -90,7 +92,8 @@ int RunJob(const std::shared_ptr<grpc::Channel>& ch, const proto::JobSpec& spec)
   proto::SubmitRequest q;
   *q.mutable_spec() = spec;
   proto::SubmitResponse r;
-  if (const auto s = stub->Submit(&c1, q, &r); !s.ok()) throw std::runtime_error("submit: " + s.error_message());
+  if (const auto s = stub->Submit(&c1, q, &r); !s.ok())
+    throw std::runtime_error("submit: " + s.error_message());
   grpc::ClientContext c2;
   proto::WatchRequest w;
   w.set_job(r.job().id());
@@ -131,7 +134,8 @@ int main(int argc, char** argv) {
   app.add_option("--area", area_name, "area to run");
   app.add_option("--maps", maps, "folder of area_X.yaml bundles");
   app.add_option("--tasks", n, "random tasks per job")->check(CLI::Range(1, 10000));
-  app.add_option("--workers", workers, "workers, in process and in the server")->check(CLI::Range(1, 64));
+  app.add_option("--workers", workers, "workers, in process and in the server")
+      ->check(CLI::Range(1, 64));
   app.add_option("--renders", renders, "RenderDepth round trips")->check(CLI::Range(1, 100000));
   app.add_option("--steps", steps, "remote-agent steps per episode")->check(CLI::Range(1, 10000));
   app.add_flag("--json", json, "JSON instead of a table");
@@ -141,8 +145,12 @@ int main(int argc, char** argv) {
     const Area area = LoadArea(FindAreaYaml(maps, area_name, "--area"));
     const auto scene = CompiledScene::Compile(area);
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    auto row = [&](const std::string& what, const std::string& unit, double baseline, double server) {
-      rows.push_back({{"measure", what}, {"unit", unit}, {"in_process", baseline}, {"server", server},
+    auto row = [&](const std::string& what, const std::string& unit, double baseline,
+                   double server) {
+      rows.push_back({{"measure", what},
+                      {"unit", unit},
+                      {"in_process", baseline},
+                      {"server", server},
                       {"ratio", server / baseline}});
     };
 
@@ -152,7 +160,8 @@ int main(int argc, char** argv) {
     opt.workers = workers;
     opt.seed = 1;
     auto t = Clock::now();
-    RunSuite({&area, scene}, tasks, [] { return std::make_unique<ExpertAgent>(); }, opt);
+    RunSuite(
+        {&area, scene}, tasks, [] { return std::make_unique<ExpertAgent>(); }, opt);
     const double local_eps = n / Since(t);
 
     std::vector<std::string> args = {"--port", "0", "--workers", std::to_string(workers)};
@@ -166,13 +175,18 @@ int main(int argc, char** argv) {
     const double server_eps = done / Since(t);
     row("one job (" + std::to_string(n) + " episodes)", "episodes/s", local_eps, server_eps);
 
-    // 2. Four jobs at once, each a quarter of the work; in process, the same four task lists in turn.
+    // 2. Four jobs at once, each a quarter of the work; in process, the same four task lists in
+    // turn.
     t = Clock::now();
     int local_four = 0;
     for (int i = 0; i < 4; ++i) {
       SuiteOptions o = opt;
       o.seed = 1 + i;
-      local_four += static_cast<int>(RunSuite({&area, scene}, RandomTasks(area, std::max(1, n / 4), 1 + i), [] { return std::make_unique<ExpertAgent>(); }, o).size());
+      local_four +=
+          static_cast<int>(RunSuite(
+                               {&area, scene}, RandomTasks(area, std::max(1, n / 4), 1 + i),
+                               [] { return std::make_unique<ExpertAgent>(); }, o)
+                               .size());
     }
     const double local_four_eps = local_four / Since(t);
     t = Clock::now();
@@ -211,7 +225,8 @@ int main(int argc, char** argv) {
       proto::DepthImage r;
       grpc::ClientContext c;
       t = Clock::now();
-      if (const auto s = areas->RenderDepth(&c, q, &r); !s.ok()) throw std::runtime_error(s.error_message());
+      if (const auto s = areas->RenderDepth(&c, q, &r); !s.ok())
+        throw std::runtime_error(s.error_message());
       rpc_ms.push_back(1000 * Since(t));
     }
     row("depth image 320x240 (median)", "ms", Median(local_ms), Median(rpc_ms));
@@ -225,7 +240,8 @@ int main(int argc, char** argv) {
     TurnAgent turn;
     int local_steps = 0;
     t = Clock::now();
-    for (const NavTask& task : few) local_steps += executor.Run({&area, scene}, task, turn, 0, ro).steps;
+    for (const NavTask& task : few)
+      local_steps += executor.Run({&area, scene}, task, turn, 0, ro).steps;
     const double local_sps = local_steps / Since(t);
     auto remote = proto::RemoteAgent::NewStub(channel);
     grpc::ClientContext c;
@@ -235,7 +251,8 @@ int main(int argc, char** argv) {
     start.mutable_start()->mutable_spec()->set_agent("bench");
     start.mutable_start()->mutable_spec()->set_seed(1);
     start.mutable_start()->mutable_spec()->set_max_steps(steps);
-    start.mutable_start()->mutable_spec()->mutable_tasks()->mutable_random()->set_count(static_cast<int>(few.size()));
+    start.mutable_start()->mutable_spec()->mutable_tasks()->mutable_random()->set_count(
+        static_cast<int>(few.size()));
     t = Clock::now();
     stream->Write(start);
     proto::ServerMessage m;
@@ -258,12 +275,14 @@ int main(int argc, char** argv) {
     if (json) {
       std::printf("%s\n", rows.dump(1).c_str());
     } else {
-      std::printf("bench_server on %s: %d workers, %d tasks per job, loopback\n", area_name.c_str(), workers, n);
-      std::printf("%-32s %-11s %12s %12s %8s\n", "measure", "unit", "in process", "server", "ratio");
+      std::printf("bench_server on %s: %d workers, %d tasks per job, loopback\n", area_name.c_str(),
+                  workers, n);
+      std::printf("%-32s %-11s %12s %12s %8s\n", "measure", "unit", "in process", "server",
+                  "ratio");
       for (const auto& r : rows) {
         std::printf("%-32s %-11s %12.3f %12.3f %8.3f\n", r["measure"].get<std::string>().c_str(),
-                    r["unit"].get<std::string>().c_str(), r["in_process"].get<double>(), r["server"].get<double>(),
-                    r["ratio"].get<double>());
+                    r["unit"].get<std::string>().c_str(), r["in_process"].get<double>(),
+                    r["server"].get<double>(), r["ratio"].get<double>());
       }
     }
   } catch (const std::exception& e) {

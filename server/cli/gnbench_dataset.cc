@@ -26,32 +26,42 @@ int main(int argc, char** argv) {
   std::string areas_text = "demo", out;
   DatasetOptions options;
   options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  app.add_option("--maps", maps, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
+  app.add_option("--maps", maps,
+                 "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--areas", areas_text, "comma-separated area names");
-  app.add_option("--trajectories", options.trajectories, "trajectories in all")->check(CLI::Range(1, 1000000));
+  app.add_option("--trajectories", options.trajectories, "trajectories in all")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--seed", options.seed, "seed of plans and noise");
   app.add_option("--workers", options.workers, "writer threads")->check(CLI::Range(1, 256));
   app.add_option("--width", options.camera.width, "depth image width")->check(CLI::Range(1, 4096));
-  app.add_option("--height", options.camera.height, "depth image height")->check(CLI::Range(1, 4096));
+  app.add_option("--height", options.camera.height, "depth image height")
+      ->check(CLI::Range(1, 4096));
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--learner", options.learner,
                  "relabelling (DAgger): this agent (e.g. gtl, with the weights of --models) "
                  "drives a share of each episode, the expert labels every frame");
-  app.add_option("--learner-share", options.relabel.learner_share, "share of 2 s blocks the learner drives")
+  app.add_option("--learner-share", options.relabel.learner_share,
+                 "share of 2 s blocks the learner drives")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--max-plan-nodes", options.max_plan_nodes,
-                 "plans of at most N nodes (default: any length); short plans are mostly leaving and entering rooms")
+                 "plans of at most N nodes (default: any length); short plans are mostly leaving "
+                 "and entering rooms")
       ->check(CLI::Range(options.min_plan_nodes, 1000000));
   std::string models = DefaultModelsDir();
-  app.add_option("--models", models, "with --learner: the folder of its weight files (default: $GNBENCH_MODELS, else models/compact)");
+  app.add_option("--models", models,
+                 "with --learner: the folder of its weight files (default: $GNBENCH_MODELS, else "
+                 "models/compact)");
   std::string starts = "node";
   app.add_option("--starts", starts,
-                 "where trajectories start: node (the start room's node) or room (a clear cell anywhere in the start "
+                 "where trajectories start: node (the start room's node) or room (a clear cell "
+                 "anywhere in the start "
                  "room, as the authors' tasks)");
   std::string expert = "pursuit";
   app.add_option("--expert", expert,
-                 "the expert's controller: pursuit (where it keeps the plan, else segment tracking) or segments "
-                 "(segment tracking only, a stop at every bend; as gnbench-dataset collected before pursuit)")
+                 "the expert's controller: pursuit (where it keeps the plan, else segment "
+                 "tracking) or segments "
+                 "(segment tracking only, a stop at every bend; as gnbench-dataset collected "
+                 "before pursuit)")
       ->check(CLI::IsMember({"pursuit", "segments"}));
   CLI11_PARSE(app, argc, argv);
   options.pursuit = expert == "pursuit";
@@ -62,7 +72,8 @@ int main(int argc, char** argv) {
     options.registry = &registry;
     if (!options.learner.empty()) {
       options.learner_models = models;
-      registry.Make({options.learner, models});  // an unknown name or unreadable weights fail here, before any work
+      registry.Make({options.learner,
+                     models});  // an unknown name or unreadable weights fail here, before any work
     }
     std::vector<Area> loaded;
     std::vector<std::string> names;
@@ -77,12 +88,14 @@ int main(int argc, char** argv) {
     const bool tty = isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
     const DatasetSummary s = GenerateDataset(areas, out, options, [&](int done, int total) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double eta = el / done * (total - done);
       if (tty) {
         const int w = 30, f = w * done / total;
-        std::fprintf(stderr, "\r[%s%s] %d/%d trajectories  ETA %.0fs  ", std::string(f, '#').c_str(),
-                     std::string(w - f, '.').c_str(), done, total, eta);
+        std::fprintf(stderr, "\r[%s%s] %d/%d trajectories  ETA %.0fs  ",
+                     std::string(f, '#').c_str(), std::string(w - f, '.').c_str(), done, total,
+                     eta);
         if (done == total) std::fprintf(stderr, "\n");
       } else if (done == total || done % std::max(1, total / 20) == 0) {
         std::fprintf(stderr, "%d/%d trajectories, %.0f s, ETA %.0f s\n", done, total, el, eta);

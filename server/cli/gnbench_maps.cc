@@ -32,10 +32,16 @@ void PrintInfo(const Area& area) {
   }
   std::printf("nodes: %zu (", area.topo.nodes.size());
   const char* sep = "";
-  for (auto& [k, v] : kinds) { std::printf("%s%s %d", sep, k.c_str(), v); sep = ", "; }
+  for (auto& [k, v] : kinds) {
+    std::printf("%s%s %d", sep, k.c_str(), v);
+    sep = ", ";
+  }
   std::printf("; by category: ");
   sep = "";
-  for (auto& [k, v] : categories) { std::printf("%s%s %d", sep, k.c_str(), v); sep = ", "; }
+  for (auto& [k, v] : categories) {
+    std::printf("%s%s %d", sep, k.c_str(), v);
+    sep = ", ";
+  }
   std::printf(")\nedges: %zu (", area.topo.edges.size());
   sep = "";
   for (Behavior b : kAllBehaviors) {
@@ -46,20 +52,28 @@ void PrintInfo(const Area& area) {
   for (const Room& r : area.rooms) ++room_categories[PlaceCategoryName(r.category)];
   std::printf(")\nrooms: %zu (", area.rooms.size());
   sep = "";
-  for (auto& [k, v] : room_categories) { std::printf("%s%s %d", sep, k.c_str(), v); sep = ", "; }
+  for (auto& [k, v] : room_categories) {
+    std::printf("%s%s %d", sep, k.c_str(), v);
+    sep = ", ";
+  }
   std::printf(")\ninvalid rooms: %zu", area.invalid_rooms.size());
   sep = " (";
-  for (const auto& r : area.invalid_rooms) { std::printf("%s%s", sep, r.c_str()); sep = ", "; }
+  for (const auto& r : area.invalid_rooms) {
+    std::printf("%s%s", sep, r.c_str());
+    sep = ", ";
+  }
   std::printf("%s\n", area.invalid_rooms.empty() ? "" : ")");
   for (const auto& w : area.warnings) std::printf("warning: %s\n", w.c_str());
 }
 
 void PrintPlan(const Area& area, const Plan& plan) {
   const TopoMap& t = area.topo;
-  std::printf("plan: %zu nodes, %zu edges, %.2f m\n", plan.nodes.size(), plan.edges.size(), plan.length_m);
+  std::printf("plan: %zu nodes, %zu edges, %.2f m\n", plan.nodes.size(), plan.edges.size(),
+              plan.length_m);
   std::printf("  %s\n", t.nodes[plan.nodes[0]].name.c_str());
   for (size_t i = 0; i < plan.edges.size(); ++i) {
-    std::printf("  -%s-> %s\n", BehaviorName(plan.behaviors[i]), t.nodes[plan.nodes[i + 1]].name.c_str());
+    std::printf("  -%s-> %s\n", BehaviorName(plan.behaviors[i]),
+                t.nodes[plan.nodes[i + 1]].name.c_str());
   }
 }
 
@@ -73,7 +87,8 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "nodes, edges per behaviour, rooms per category, size");
   info->add_option("AREA_YAML", yaml, "area_X.yaml")->required();
   bool json = false;
-  info->add_flag("--json", json, "print the whole area (rooms, nodes, edges) as JSON of proto AreaInfo");
+  info->add_flag("--json", json,
+                 "print the whole area (rooms, nodes, edges) as JSON of proto AreaInfo");
   auto* plan = app.add_subcommand("plan", "shortest plan (fewest edges) between two nodes");
   plan->add_option("AREA_YAML", yaml)->required();
   plan->add_option("START", start, "start node name")->required();
@@ -114,7 +129,8 @@ int main(int argc, char** argv) {
         const ConvertedTask c = ConvertAuthorTask(area, t);
         if (!c.error.empty()) {
           ++broken;
-          std::printf("%5d  %-18s %-18s error: %s\n", t.index, t.start_room.c_str(), t.end_room.c_str(), c.error.c_str());
+          std::printf("%5d  %-18s %-18s error: %s\n", t.index, t.start_room.c_str(),
+                      t.end_room.c_str(), c.error.c_str());
           continue;
         }
         const std::string& sn = area.topo.nodes[c.start_node].name;
@@ -122,7 +138,8 @@ int main(int argc, char** argv) {
         if (c.plan) {
           ++with_plan;
           std::printf("%5d  %-18s %-18s %-20s %-20s %6zu %8.2f\n", t.index, t.start_room.c_str(),
-                      t.end_room.c_str(), sn.c_str(), gn.c_str(), c.plan->edges.size(), c.plan->length_m);
+                      t.end_room.c_str(), sn.c_str(), gn.c_str(), c.plan->edges.size(),
+                      c.plan->length_m);
         } else {
           ++without;
           std::printf("%5d  %-18s %-18s %-20s %-20s %6s %8s\n", t.index, t.start_room.c_str(),
@@ -139,7 +156,8 @@ int main(int argc, char** argv) {
       if (!draw_plan.empty()) {
         p = PlanPath(area.topo, NodeOrFail(area, draw_plan[0]), NodeOrFail(area, draw_plan[1]));
         if (!p) {
-          std::fprintf(stderr, "no plan: %s is unreachable from %s\n", draw_plan[1].c_str(), draw_plan[0].c_str());
+          std::fprintf(stderr, "no plan: %s is unreachable from %s\n", draw_plan[1].c_str(),
+                       draw_plan[0].c_str());
           return 1;
         }
         options.plan = &*p;

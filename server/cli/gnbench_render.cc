@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     if (!(in >> pose.x >> c1 >> pose.y >> c2 >> pose.yaw) || c1 != ',' || c2 != ',' || !in.eof()) {
       throw std::invalid_argument("--pose: expected x,y,yaw, got '" + pose_text + "'");
     }
-    if (const std::string err = camera.Validate(); !err.empty()) throw std::invalid_argument("--width/--height: " + err);
+    if (const std::string err = camera.Validate(); !err.empty())
+      throw std::invalid_argument("--width/--height: " + err);
     const Area area = LoadArea(yaml);
     const auto scene = CompiledScene::Compile(area, {}, camera);
     Sim sim(scene);
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
     r->Render(pose, depth);
     WriteDepthPng16(out, depth);
     if (!preview.empty()) WritePngRgb(preview, DepthPreview(depth, camera.clip));
-    std::printf("wrote %s (%dx%d, %s renderer)\n", out.c_str(), depth.width, depth.height, renderer.c_str());
+    std::printf("wrote %s (%dx%d, %s renderer)\n", out.c_str(), depth.width, depth.height,
+                renderer.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-render: %s\n", e.what());
     return 2;

@@ -28,9 +28,9 @@ struct TrajectoryStats {
   long unlabelled = 0, agreeing = 0, compared = 0, learner = 0;
 };
 
-TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executor, RayCastRenderer& renderer,
-                                const NodeAnnotator& annotator, int index, const DatasetOptions& options,
-                                const fs::path& path) {
+TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executor,
+                                RayCastRenderer& renderer, const NodeAnnotator& annotator,
+                                int index, const DatasetOptions& options, const fs::path& path) {
   const Area& area = *where.area;
   const unsigned seed = EpisodeSeed(options.seed, index);
   EpisodeOptions eo;
@@ -53,9 +53,9 @@ TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executo
     if (options.learner.empty()) {
       agent = std::make_unique<NoisyAgent>(std::make_unique<ExpertAgent>(expert));
     } else {
-      agent = std::make_unique<RelabelAgent>(std::make_unique<ExpertAgent>(expert),
-                                             options.registry->Make({options.learner, options.learner_models}),
-                                             options.relabel);
+      agent = std::make_unique<RelabelAgent>(
+          std::make_unique<ExpertAgent>(expert),
+          options.registry->Make({options.learner, options.learner_models}), options.relabel);
     }
     rec = executor.Run(where, task, *agent, s, eo);
     labels = agent->labels();
@@ -141,21 +141,25 @@ std::string DatasetSummary::ToText() const {
   o << "frames per behaviour (annotation heuristics):";
   for (int b = 0; b < 5; ++b) o << " " << names[b] << " " << frames_per_behavior[b];
   o << ", none " << frames_unlabelled << "\n";
-  o << "heuristic behaviour equals the plan's on " << frames_agreeing << " of " << frames_compared << " frames\n";
-  if (frames_learner > 0) o << "the learner drove " << frames_learner << " of " << frames << " frames\n";
+  o << "heuristic behaviour equals the plan's on " << frames_agreeing << " of " << frames_compared
+    << " frames\n";
+  if (frames_learner > 0)
+    o << "the learner drove " << frames_learner << " of " << frames << " frames\n";
   for (size_t i = 0; i < frames_per_area.size(); ++i) {
-    o << "  " << frames_per_area[i].first << ": " << trajectories_per_area[i].second << " trajectories, "
-      << frames_per_area[i].second << " frames\n";
+    o << "  " << frames_per_area[i].first << ": " << trajectories_per_area[i].second
+      << " trajectories, " << frames_per_area[i].second << " frames\n";
   }
   return o.str();
 }
 
 DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std::string& out_dir,
-                               const DatasetOptions& options, const std::function<void(int, int)>& progress) {
+                               const DatasetOptions& options,
+                               const std::function<void(int, int)>& progress) {
   if (areas.empty()) throw std::invalid_argument("--areas: none");
   if (options.trajectories < 1) throw std::invalid_argument("--trajectories: must be at least 1");
   if (const std::string e = options.camera.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (!options.learner.empty() && !options.registry) throw std::invalid_argument("--learner: no agent registry");
+  if (!options.learner.empty() && !options.registry)
+    throw std::invalid_argument("--learner: no agent registry");
   fs::create_directories(out_dir);
   std::vector<std::shared_ptr<const CompiledScene>> scenes;
   for (const Area* a : areas) scenes.push_back(CompiledScene::Compile(*a));
@@ -176,8 +180,8 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
         const size_t a = static_cast<size_t>(i) % areas.size();
         char name[32];
         std::snprintf(name, sizeof name, "traj_%05d.npz", i);
-        stats[i] = WriteTrajectory({areas[a], scenes[a]}, executor, *renderers[a], *annotators[a], i, options,
-                                   fs::path(out_dir) / name);
+        stats[i] = WriteTrajectory({areas[a], scenes[a]}, executor, *renderers[a], *annotators[a],
+                                   i, options, fs::path(out_dir) / name);
         const int d = ++done;
         if (progress) {
           std::lock_guard<std::mutex> lock(mu);
@@ -221,14 +225,19 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
   nlohmann::ordered_json m;
   m["format"] = "gnbench-dataset 1";
   m["seed"] = options.seed;
-  m["camera"] = {{"width", options.camera.width}, {"height", options.camera.height},
-                 {"hfov_deg", options.camera.hfov_deg}, {"clip_m", options.camera.clip}};
+  m["camera"] = {{"width", options.camera.width},
+                 {"height", options.camera.height},
+                 {"hfov_deg", options.camera.hfov_deg},
+                 {"clip_m", options.camera.clip}};
   m["rate_hz"] = 5;
   if (options.learner.empty()) {
     m["collection"] = {{"driver", "expert with velocity noise"}};
   } else {
-    m["collection"] = {{"driver", "relabelling"}, {"learner", options.learner}, {"learner_models", options.learner_models},
-                       {"learner_share", options.relabel.learner_share}, {"block_steps", options.relabel.block_steps},
+    m["collection"] = {{"driver", "relabelling"},
+                       {"learner", options.learner},
+                       {"learner_models", options.learner_models},
+                       {"learner_share", options.relabel.learner_share},
+                       {"block_steps", options.relabel.block_steps},
                        {"learner_frames", s.frames_learner}};
   }
   m["collection"]["starts"] = StartPlacementName(options.starts);
@@ -241,14 +250,15 @@ DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std:
   for (const Area* a : areas) {
     nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
     for (const auto& n : a->topo.nodes) nodes.push_back(n.name);
-    m["areas"][a->name] = {{"nodes", nodes}, {"trajectories", per_area[a->name].first},
+    m["areas"][a->name] = {{"nodes", nodes},
+                           {"trajectories", per_area[a->name].first},
                            {"frames", per_area[a->name].second}};
   }
   m["trajectories"] = traj;
   m["frames"] = s.frames;
   m["frames_per_behavior"] = {{"cf", s.frames_per_behavior[0]}, {"fd", s.frames_per_behavior[1]},
                               {"tl", s.frames_per_behavior[2]}, {"tr", s.frames_per_behavior[3]},
-                              {"s", s.frames_per_behavior[4]}, {"none", s.frames_unlabelled}};
+                              {"s", s.frames_per_behavior[4]},  {"none", s.frames_unlabelled}};
   std::ofstream(fs::path(out_dir) / "manifest.json") << m.dump(1) << "\n";
   return s;
 }

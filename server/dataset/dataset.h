@@ -12,19 +12,19 @@
 //   pose           float64 [T, 3]    x, y, yaw before the frame's command
 //   cmd            float32 [T, 2]    executed (v, w), with the noise
 //   label          float32 [T, 2]    the expert's (v, w): what the networks learn
-//   node, edge     int32 [T]         dataset annotator's node / edge index (-1: none, -2: unlabelled)
-//   room           int32 [T]         semantic room id (0: none)
-//   plan_behavior  int8 [T]          behaviour of the plan edge the robot is on (-1: none)
-//   behavior       int8 [T]          the annotation heuristics' behaviour (-1: none)
-//   driver         int8 [T]          0: the expert with noise drove the frame, 1: the learner
+//   node, edge     int32 [T]         dataset annotator's node / edge index (-1: none, -2:
+//   unlabelled) room           int32 [T]         semantic room id (0: none) plan_behavior  int8 [T]
+//   behaviour of the plan edge the robot is on (-1: none) behavior       int8 [T]          the
+//   annotation heuristics' behaviour (-1: none) driver         int8 [T]          0: the expert with
+//   noise drove the frame, 1: the learner
 // Behaviours: 0 cf, 1 fd, 2 tl, 3 tr, 4 s.
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "server/area/area.h"
 #include "server/agents/registry.h"
 #include "server/agents/relabel_agent.h"
+#include "server/area/area.h"
 #include "server/eval/task.h"
 #include "server/sim/camera.h"
 
@@ -64,9 +64,9 @@ struct DatasetSummary {
   int trajectories = 0;
   long frames = 0;
   long frames_per_behavior[5] = {0, 0, 0, 0, 0};
-  long frames_unlabelled = 0;      // no behaviour from the heuristics
-  long frames_learner = 0;         // relabelling: frames whose command was the learner's
-  long frames_agreeing = 0;        // heuristic behaviour equals the plan's (where both exist)
+  long frames_unlabelled = 0;  // no behaviour from the heuristics
+  long frames_learner = 0;     // relabelling: frames whose command was the learner's
+  long frames_agreeing = 0;    // heuristic behaviour equals the plan's (where both exist)
   long frames_compared = 0;
   std::vector<std::pair<std::string, long>> frames_per_area;
   std::vector<std::pair<std::string, int>> trajectories_per_area;
@@ -77,6 +77,7 @@ struct DatasetSummary {
 // i mod n, its plan and noise seeded by (seed, i)), with `options.workers` threads; the files do
 // not depend on the number of workers. `progress(done, total)` after each trajectory.
 DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std::string& out_dir,
-                               const DatasetOptions& options, const std::function<void(int, int)>& progress = {});
+                               const DatasetOptions& options,
+                               const std::function<void(int, int)>& progress = {});
 
 }  // namespace gnbench

@@ -32,7 +32,7 @@ struct EpisodeContext {
   int start_node = -1;
   // Privileged: set only for agents whose needs include pose or node.
   const NodeAnnotator* annotator = nullptr;
-  unsigned seed = 0;  // per-episode seed for agents that draw random numbers
+  unsigned seed = 0;                // per-episode seed for agents that draw random numbers
   bool neighbour_protocol = false;  // episodes judged with the dataset annotator's neighbour rule
 };
 

@@ -18,10 +18,14 @@ std::vector<int> AnnotateBehaviors(const Area& area, const std::vector<Pose2>& p
     if (!room[i] && i > 0) room[i] = room[i - 1];
   }
   for (int i = 0; i < n && !room[i]; ++i) labels[i] = -1;
-  auto dist = [&](int a, int b) { return std::hypot(poses[a].x - poses[b].x, poses[a].y - poses[b].y); };
+  auto dist = [&](int a, int b) {
+    return std::hypot(poses[a].x - poses[b].x, poses[a].y - poses[b].y);
+  };
   // Rooms in the paper's sense for "entered a room" and "left a room": offices, conference rooms,
   // copy rooms, storage rooms, pantries and bathrooms.
-  auto is_room = [](const Room* r) { return r && r->category == PlaceCategory::kRoom && r->prefix != "auditorium"; };
+  auto is_room = [](const Room* r) {
+    return r && r->category == PlaceCategory::kRoom && r->prefix != "auditorium";
+  };
   // 1. Transition points: turns, else straight into a room, else corridor follow.
   for (int t = 1; t < n; ++t) {
     if (!room[t] || !room[t - 1] || room[t] == room[t - 1]) continue;

@@ -6,22 +6,32 @@ namespace gnbench {
 
 const char* OutcomeName(Outcome o) {
   switch (o) {
-    case Outcome::kSuccess: return "success";
-    case Outcome::kDeviation: return "deviation";
-    case Outcome::kCollision: return "collision";
-    case Outcome::kStuck: return "stuck";
-    case Outcome::kStepLimit: return "step limit";
-    case Outcome::kNoConsistentPath: return "no plan-consistent path";
-    case Outcome::kNoPlan: return "no plan";
-    case Outcome::kInvalid: return "invalid task";
-    case Outcome::kAgentFailure: return "agent failure";
+    case Outcome::kSuccess:
+      return "success";
+    case Outcome::kDeviation:
+      return "deviation";
+    case Outcome::kCollision:
+      return "collision";
+    case Outcome::kStuck:
+      return "stuck";
+    case Outcome::kStepLimit:
+      return "step limit";
+    case Outcome::kNoConsistentPath:
+      return "no plan-consistent path";
+    case Outcome::kNoPlan:
+      return "no plan";
+    case Outcome::kInvalid:
+      return "invalid task";
+    case Outcome::kAgentFailure:
+      return "agent failure";
   }
   return "?";
 }
 
 Outcome OutcomeFromName(const std::string& name) {
-  for (Outcome o : {Outcome::kSuccess, Outcome::kDeviation, Outcome::kCollision, Outcome::kStuck, Outcome::kStepLimit,
-                    Outcome::kNoConsistentPath, Outcome::kNoPlan, Outcome::kInvalid, Outcome::kAgentFailure}) {
+  for (Outcome o : {Outcome::kSuccess, Outcome::kDeviation, Outcome::kCollision, Outcome::kStuck,
+                    Outcome::kStepLimit, Outcome::kNoConsistentPath, Outcome::kNoPlan,
+                    Outcome::kInvalid, Outcome::kAgentFailure}) {
     if (name == OutcomeName(o)) return o;
   }
   throw std::invalid_argument("unknown outcome '" + name + "'");

@@ -14,19 +14,29 @@
 
 namespace gnbench {
 
-enum class Outcome { kSuccess, kDeviation, kCollision, kStuck, kStepLimit, kNoConsistentPath, kNoPlan, kInvalid, kAgentFailure };
+enum class Outcome {
+  kSuccess,
+  kDeviation,
+  kCollision,
+  kStuck,
+  kStepLimit,
+  kNoConsistentPath,
+  kNoPlan,
+  kInvalid,
+  kAgentFailure
+};
 // Inverse of OutcomeName; throws std::invalid_argument for an unknown name.
 Outcome OutcomeFromName(const std::string& name);
 const char* OutcomeName(Outcome o);
 
 struct StepRecord {
   int step = 0;
-  Pose2 pose;            // before the action
-  double v = 0, w = 0;   // the command the agent gave
-  int node = -1;         // ground-truth node at `pose` (-1: none)
-  int plan_index = -1;   // index of the last valid node in the plan so far
+  Pose2 pose;           // before the action
+  double v = 0, w = 0;  // the command the agent gave
+  int node = -1;        // ground-truth node at `pose` (-1: none)
+  int plan_index = -1;  // index of the last valid node in the plan so far
   int agent_behavior = -1;
-  int true_behavior = -1;  // the behaviour the ground-truth node implies on the plan
+  int true_behavior = -1;                // the behaviour the ground-truth node implies on the plan
   int agent_node = -1, agent_edge = -1;  // the agent's localisation estimate (-1: none)
 };
 
@@ -41,7 +51,7 @@ struct EpisodeRecord {
   int task_id = 0;
   std::string area, agent;
   Outcome outcome = Outcome::kInvalid;
-  std::string reason;          // e.g. "deviated at node hallway_2-3l", "collision with wall"
+  std::string reason;  // e.g. "deviated at node hallway_2-3l", "collision with wall"
   int plan_nodes = 0;
   Difficulty difficulty = Difficulty::kI;
   int last_valid_index = 0;
@@ -49,9 +59,9 @@ struct EpisodeRecord {
   double plan_completion = 0;  // (last valid index + 1) / plan nodes
   std::vector<EdgeOutcome> edges;
   int steps = 0;
-  double path_length = 0;      // metres driven
-  double sim_time = 0;         // seconds
-  double wall_time = 0;        // seconds (not part of deterministic reports)
+  double path_length = 0;  // metres driven
+  double sim_time = 0;     // seconds
+  double wall_time = 0;    // seconds (not part of deterministic reports)
   // Wall seconds per phase (not part of deterministic reports): depth rendering, the agent
   // (its Reset included), Sim::Step, the annotator.
   double time_render = 0, time_agent = 0, time_physics = 0, time_annotate = 0;
@@ -64,9 +74,9 @@ struct EpisodeOptions {
   // 150 + 4 * (plan length / 0.5 m/s) * 5 Hz steps.
   int base_steps = 150;
   double steps_per_metre = 40.0;
-  int max_steps = 0;           // when > 0, overrides the rule above
-  int stuck_window = 50;       // steps (10 s)
-  double stuck_distance = 0.5; // metres driven within the window
+  int max_steps = 0;                                          // when > 0, overrides the rule above
+  int stuck_window = 50;                                      // steps (10 s)
+  double stuck_distance = 0.5;                                // metres driven within the window
   double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
   bool keep_trace = true;
   CameraSpec camera;           // the depth camera the agent sees through

@@ -19,8 +19,7 @@ unsigned EpisodeSeed(unsigned run_seed, int task_id) {
 namespace {
 
 bool SameCamera(const CameraSpec& a, const CameraSpec& b) {
-  return a.width == b.width && a.height == b.height && a.hfov_deg == b.hfov_deg &&
-         a.clip == b.clip;
+  return a.width == b.width && a.height == b.height && a.hfov_deg == b.hfov_deg && a.clip == b.clip;
 }
 
 // The judge of one episode: the plan's nodes in order, the farthest reached, and the verdict of
@@ -93,7 +92,7 @@ struct EpisodeExecutor::AreaState {
   AreaScene where;
   NodeAnnotator annotator;
   Sim sim;
-  std::unique_ptr<RayCastRenderer> renderer;  // at the options' camera
+  std::unique_ptr<RayCastRenderer> renderer;        // at the options' camera
   std::unique_ptr<RayCastRenderer> agent_renderer;  // at the size the agent asked for
   RayCastRenderer& RendererFor(const CameraSpec& camera, std::unique_ptr<RayCastRenderer>& slot) {
     if (!slot || !SameCamera(slot->camera(), camera)) {
@@ -135,8 +134,7 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
   rec.difficulty = TaskDifficulty(task);
   const ResolvedTask rt = ResolveTask(area, task);
   if (!rt.error.empty()) {
-    rec.outcome =
-        task.plan.empty() && task.error.empty() ? Outcome::kNoPlan : Outcome::kInvalid;
+    rec.outcome = task.plan.empty() && task.error.empty() ? Outcome::kNoPlan : Outcome::kInvalid;
     rec.reason = rt.error;
     return rec;
   }
@@ -154,8 +152,7 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
   const AgentNeeds needs = agent.needs();
   RayCastRenderer* renderer = &state.RendererFor(options.camera, state.renderer);
   if (needs.depth_width > 0 && needs.depth_height > 0 &&
-      (needs.depth_width != options.camera.width ||
-       needs.depth_height != options.camera.height)) {
+      (needs.depth_width != options.camera.width || needs.depth_height != options.camera.height)) {
     CameraSpec cam = options.camera;
     cam.width = needs.depth_width;
     cam.height = needs.depth_height;
@@ -199,9 +196,8 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
   int node = annotate(pose);
   DepthImage depth;
   auto true_behavior = [&](int index) {
-    return index + 1 < static_cast<int>(plan.nodes.size())
-               ? static_cast<int>(plan.behaviors[index])
-               : -1;
+    return index + 1 < static_cast<int>(plan.nodes.size()) ? static_cast<int>(plan.behaviors[index])
+                                                           : -1;
   };
   // The start pose is not judged: the robot is told its start node, and the authors' start
   // headings (the first edge's plus up to 20 degrees, or more where the start node is not the

@@ -47,9 +47,12 @@ bool IsJunction(const TopoMap& t, int n) {
 
 }  // namespace
 
-std::string RateCell(const Rate& r) { return Pct(r.value()) + " (" + std::to_string(r.attempts) + ")"; }
+std::string RateCell(const Rate& r) {
+  return Pct(r.value()) + " (" + std::to_string(r.attempts) + ")";
+}
 
-RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks, const std::vector<EpisodeRecord>& episodes) {
+RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks,
+                     const std::vector<EpisodeRecord>& episodes) {
   RunSummary s;
   s.area = area.name;
   s.agent = episodes.empty() ? "" : episodes[0].agent;
@@ -103,8 +106,9 @@ RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks, const 
         j.successes += eo.succeeded;
       }
     }
-    if (std::any_of(e.trace.begin(), e.trace.end(),
-                    [](const StepRecord& st) { return st.agent_node >= 0 || st.agent_edge >= 0; })) {
+    if (std::any_of(e.trace.begin(), e.trace.end(), [](const StepRecord& st) {
+          return st.agent_node >= 0 || st.agent_edge >= 0;
+        })) {
       s.has_localization = true;
       std::vector<int> nodes;
       for (const StepRecord& st : e.trace) nodes.push_back(st.node);
@@ -138,27 +142,30 @@ std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& task
                            const std::vector<EpisodeRecord>& episodes) {
   std::ostringstream o;
   o << "# " << s.agent << " on " << s.area << "\n\n";
-  o << "Tasks: " << s.tasks << ", episodes run: " << s.episodes << ", not run (no plan or invalid): " << s.not_run
-    << ".\n\n";
+  o << "Tasks: " << s.tasks << ", episodes run: " << s.episodes
+    << ", not run (no plan or invalid): " << s.not_run << ".\n\n";
   o << "| Area | Model | cf | fd | tr | tl | s | I | II | III | Total SR / PC |\n";
   o << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   o << "| " << s.area << " | " << s.agent;
-  for (Behavior b : {Behavior::kCorridorFollow, Behavior::kFindDoor, Behavior::kTurnRight, Behavior::kTurnLeft,
-                     Behavior::kStraight}) {
+  for (Behavior b : {Behavior::kCorridorFollow, Behavior::kFindDoor, Behavior::kTurnRight,
+                     Behavior::kTurnLeft, Behavior::kStraight}) {
     o << " | " << RateCell(s.per_behavior[static_cast<int>(b)]);
   }
-  for (const DifficultyStats& d : s.per_difficulty) o << " | " << Pct(d.success.value()) << " / " << Pct(d.completion());
+  for (const DifficultyStats& d : s.per_difficulty)
+    o << " | " << Pct(d.success.value()) << " / " << Pct(d.completion());
   o << " | " << Pct(s.success.value()) << " / " << Pct(s.plan_completion()) << " |\n\n";
   o << "Protocol ceiling (tasks with a plan-consistent path): "
-    << (s.ceiling.attempts ? Pct(s.ceiling.value()) + "% (" + std::to_string(s.ceiling.successes) + " of " +
-                                 std::to_string(s.ceiling.attempts) + ")"
+    << (s.ceiling.attempts ? Pct(s.ceiling.value()) + "% (" + std::to_string(s.ceiling.successes) +
+                                 " of " + std::to_string(s.ceiling.attempts) + ")"
                            : std::string("-"))
     << "; success within the ceiling: "
-    << (s.success_within_ceiling.attempts ? RateCell(s.success_within_ceiling) : std::string("-")) << ".\n\n";
+    << (s.success_within_ceiling.attempts ? RateCell(s.success_within_ceiling) : std::string("-"))
+    << ".\n\n";
   if (s.has_prediction) {
-    o << "Behaviour prediction accuracy (Table III):\n\n| cf | fd | tl | tr | s |\n| --- | --- | --- | --- | --- |\n|";
-    for (Behavior b : {Behavior::kCorridorFollow, Behavior::kFindDoor, Behavior::kTurnLeft, Behavior::kTurnRight,
-                       Behavior::kStraight}) {
+    o << "Behaviour prediction accuracy (Table III):\n\n| cf | fd | tl | tr | s |\n| --- | --- | "
+         "--- | --- | --- |\n|";
+    for (Behavior b : {Behavior::kCorridorFollow, Behavior::kFindDoor, Behavior::kTurnLeft,
+                       Behavior::kTurnRight, Behavior::kStraight}) {
       o << " " << RateCell(s.prediction[static_cast<int>(b)]) << " |";
     }
     o << "\n\n";
@@ -170,36 +177,43 @@ std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& task
   o << "Failures:";
   if (s.failures.empty()) o << " none";
   for (const auto& [k, v] : s.failures) o << " " << k << " " << v << ";";
-  o << "\n\nTurns into rooms: " << RateCell(s.turns_into_rooms) << "; turns out of rooms: " << RateCell(s.turns_out_of_rooms)
-    << ".\n\n";
+  o << "\n\nTurns into rooms: " << RateCell(s.turns_into_rooms)
+    << "; turns out of rooms: " << RateCell(s.turns_out_of_rooms) << ".\n\n";
   if (!s.junctions.empty()) {
     o << "| Junction | success (attempts) |\n| --- | --- |\n";
     for (const auto& [name, r] : s.junctions) o << "| " << name << " | " << RateCell(r) << " |\n";
     o << "\n";
   }
-  o << "| Task | Start | Goal | Nodes | Outcome | Reason | PC |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  o << "| Task | Start | Goal | Nodes | Outcome | Reason | PC |\n| --- | --- | --- | --- | --- | "
+       "--- | --- |\n";
   for (size_t i = 0; i < episodes.size(); ++i) {
     const EpisodeRecord& e = episodes[i];
-    o << "| " << e.task_id << " | " << tasks[i].start_node << " | " << tasks[i].goal_node << " | " << e.plan_nodes << " | "
-      << OutcomeName(e.outcome) << " | " << e.reason << " | "
-      << (e.outcome == Outcome::kNoPlan || e.outcome == Outcome::kInvalid ? "-" : Pct(e.plan_completion)) << " |\n";
+    o << "| " << e.task_id << " | " << tasks[i].start_node << " | " << tasks[i].goal_node << " | "
+      << e.plan_nodes << " | " << OutcomeName(e.outcome) << " | " << e.reason << " | "
+      << (e.outcome == Outcome::kNoPlan || e.outcome == Outcome::kInvalid ? "-"
+                                                                          : Pct(e.plan_completion))
+      << " |\n";
   }
   return o.str();
 }
 
-std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<EpisodeRecord>& episodes) {
+std::string CsvReport(const std::vector<NavTask>& tasks,
+                      const std::vector<EpisodeRecord>& episodes) {
   std::ostringstream o;
-  o << "task_id,area,agent,start_node,goal_node,plan_nodes,difficulty,outcome,reason,plan_completion,steps,"
+  o << "task_id,area,agent,start_node,goal_node,plan_nodes,difficulty,outcome,reason,plan_"
+       "completion,steps,"
        "path_length_m,sim_time_s,consistent_path\n";
   for (size_t i = 0; i < episodes.size(); ++i) {
     const EpisodeRecord& e = episodes[i];
     std::string reason = e.reason;
     std::replace(reason.begin(), reason.end(), ',', ';');
     const bool ran = e.outcome != Outcome::kNoPlan && e.outcome != Outcome::kInvalid;
-    o << e.task_id << "," << e.area << "," << e.agent << "," << tasks[i].start_node << "," << tasks[i].goal_node << ","
-      << e.plan_nodes << "," << DifficultyName(e.difficulty) << "," << OutcomeName(e.outcome) << "," << reason << ","
-      << (ran ? Fmt("%.4f", e.plan_completion) : "-") << "," << e.steps << "," << Fmt("%.3f", e.path_length) << ","
-      << Fmt("%.1f", e.sim_time) << "," << (e.consistent_path ? (*e.consistent_path ? "yes" : "no") : "-") << "\n";
+    o << e.task_id << "," << e.area << "," << e.agent << "," << tasks[i].start_node << ","
+      << tasks[i].goal_node << "," << e.plan_nodes << "," << DifficultyName(e.difficulty) << ","
+      << OutcomeName(e.outcome) << "," << reason << ","
+      << (ran ? Fmt("%.4f", e.plan_completion) : "-") << "," << e.steps << ","
+      << Fmt("%.3f", e.path_length) << "," << Fmt("%.1f", e.sim_time) << ","
+      << (e.consistent_path ? (*e.consistent_path ? "yes" : "no") : "-") << "\n";
   }
   return o.str();
 }
@@ -207,21 +221,28 @@ std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<Episo
 std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episodes) {
   std::ostringstream o;
   o << "task_id,step,x,y,yaw,v,w,node,plan_index,agent_behavior,true_behavior\n";
-  auto node = [&](int n) { return n >= 0 && n < static_cast<int>(area.topo.nodes.size()) ? area.topo.nodes[n].name : std::string("-"); };
-  auto behavior = [](int b) { return b >= 0 && b < kNumBehaviors ? std::string(BehaviorName(static_cast<Behavior>(b))) : std::string("-"); };
+  auto node = [&](int n) {
+    return n >= 0 && n < static_cast<int>(area.topo.nodes.size()) ? area.topo.nodes[n].name
+                                                                  : std::string("-");
+  };
+  auto behavior = [](int b) {
+    return b >= 0 && b < kNumBehaviors ? std::string(BehaviorName(static_cast<Behavior>(b)))
+                                       : std::string("-");
+  };
   for (const EpisodeRecord& e : episodes) {
     for (const StepRecord& r : e.trace) {
-      o << e.task_id << "," << r.step << "," << Fmt("%.4f", r.pose.x) << "," << Fmt("%.4f", r.pose.y) << ","
-        << Fmt("%.4f", r.pose.yaw) << "," << Fmt("%.4f", r.v) << "," << Fmt("%.4f", r.w) << "," << node(r.node) << ","
-        << r.plan_index << "," << behavior(r.agent_behavior) << "," << behavior(r.true_behavior) << "\n";
+      o << e.task_id << "," << r.step << "," << Fmt("%.4f", r.pose.x) << ","
+        << Fmt("%.4f", r.pose.y) << "," << Fmt("%.4f", r.pose.yaw) << "," << Fmt("%.4f", r.v) << ","
+        << Fmt("%.4f", r.w) << "," << node(r.node) << "," << r.plan_index << ","
+        << behavior(r.agent_behavior) << "," << behavior(r.true_behavior) << "\n";
     }
   }
   return o.str();
 }
 
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
-                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec,
-                       const std::string& protocol) {
+                       const std::vector<EpisodeRecord>& episodes, unsigned seed,
+                       const std::string& task_spec, const std::string& protocol) {
   nlohmann::ordered_json j;
   j["software"] = {{"name", "gnbench"}, {"version", kSoftwareVersion}};
   j["area"] = s.area;
@@ -239,7 +260,8 @@ std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
   sum["not_run"] = s.not_run;
   sum["successes"] = s.success.successes;
   j["summary"] = sum;
-  for (Behavior b : kAllBehaviors) j["per_behavior"][BehaviorName(b)] = RateJson(s.per_behavior[static_cast<int>(b)]);
+  for (Behavior b : kAllBehaviors)
+    j["per_behavior"][BehaviorName(b)] = RateJson(s.per_behavior[static_cast<int>(b)]);
   for (int d = 0; d < 3; ++d) {
     const DifficultyStats& ds = s.per_difficulty[d];
     j["per_difficulty"][DifficultyName(static_cast<Difficulty>(d))] = {
@@ -253,7 +275,8 @@ std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
     j["behavior_prediction"] = nullptr;
   }
   if (s.has_localization) {
-    j["localization"] = {{"edge", RateJson(s.localization_edge)}, {"node", RateJson(s.localization_node)}};
+    j["localization"] = {{"edge", RateJson(s.localization_edge)},
+                         {"node", RateJson(s.localization_node)}};
   } else {
     j["localization"] = nullptr;
   }
@@ -276,10 +299,13 @@ std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
     o["steps"] = e.steps;
     o["path_length_m"] = e.path_length;
     o["sim_time_s"] = e.sim_time;
-    o["consistent_path"] = e.consistent_path ? nlohmann::ordered_json(*e.consistent_path) : nlohmann::ordered_json(nullptr);
+    o["consistent_path"] = e.consistent_path ? nlohmann::ordered_json(*e.consistent_path)
+                                             : nlohmann::ordered_json(nullptr);
     o["edges"] = nlohmann::ordered_json::array();
     for (const EdgeOutcome& eo : e.edges) {
-      o["edges"].push_back({{"behavior", BehaviorName(eo.behavior)}, {"attempted", eo.attempted}, {"succeeded", eo.succeeded}});
+      o["edges"].push_back({{"behavior", BehaviorName(eo.behavior)},
+                            {"attempted", eo.attempted},
+                            {"succeeded", eo.succeeded}});
     }
     j["episodes"].push_back(o);
   }
@@ -290,7 +316,9 @@ std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
 std::string TimingsJson(const std::vector<EpisodeRecord>& episodes) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const EpisodeRecord& e : episodes) {
-    j.push_back({{"task_id", e.task_id}, {"wall_time_s", e.wall_time}, {"steps", e.steps},
+    j.push_back({{"task_id", e.task_id},
+                 {"wall_time_s", e.wall_time},
+                 {"steps", e.steps},
                  {"realtime_factor", e.wall_time > 0 ? e.sim_time / e.wall_time : 0.0}});
   }
   return j.dump(1) + "\n";

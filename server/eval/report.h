@@ -12,7 +12,8 @@ struct Rate {
   int successes = 0;
   int attempts = 0;
   std::optional<double> value() const {
-    return attempts ? std::optional<double>(static_cast<double>(successes) / attempts) : std::nullopt;
+    return attempts ? std::optional<double>(static_cast<double>(successes) / attempts)
+                    : std::nullopt;
   }
 };
 
@@ -20,21 +21,22 @@ struct DifficultyStats {
   Rate success;
   double completion_sum = 0;
   std::optional<double> completion() const {
-    return success.attempts ? std::optional<double>(completion_sum / success.attempts) : std::nullopt;
+    return success.attempts ? std::optional<double>(completion_sum / success.attempts)
+                            : std::nullopt;
   }
 };
 
 struct RunSummary {
   std::string area, agent;
-  int tasks = 0;              // in the task list
-  int episodes = 0;           // run (tasks with a valid plan)
-  int not_run = 0;            // no plan or invalid
+  int tasks = 0;     // in the task list
+  int episodes = 0;  // run (tasks with a valid plan)
+  int not_run = 0;   // no plan or invalid
   Rate success;
   double completion_sum = 0;
   std::optional<double> plan_completion() const {
     return episodes ? std::optional<double>(completion_sum / episodes) : std::nullopt;
   }
-  Rate ceiling;               // tasks with a plan-consistent path (expert's finding) / episodes
+  Rate ceiling;                 // tasks with a plan-consistent path (expert's finding) / episodes
   Rate success_within_ceiling;  // successes among tasks that have a plan-consistent path
   Rate per_behavior[kNumBehaviors];
   DifficultyStats per_difficulty[3];
@@ -51,13 +53,15 @@ struct RunSummary {
   std::vector<std::pair<std::string, Rate>> junctions;  // per junction node, sorted by name
 };
 
-RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks, const std::vector<EpisodeRecord>& episodes);
+RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks,
+                     const std::vector<EpisodeRecord>& episodes);
 
 // "91.3 (438)" / "-" and "56.7 / 81.0" as the paper prints them.
 std::string RateCell(const Rate& r);
 std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& tasks,
                            const std::vector<EpisodeRecord>& episodes);
-std::string CsvReport(const std::vector<NavTask>& tasks, const std::vector<EpisodeRecord>& episodes);
+std::string CsvReport(const std::vector<NavTask>& tasks,
+                      const std::vector<EpisodeRecord>& episodes);
 // Every step of every episode, a row each: task_id, step, pose before the action (x, y, yaw), the
 // agent's command (v, w), the ground-truth node ("-": none), the plan index so far, the behaviour
 // the agent ran and the one the ground truth implies ("-": none).
@@ -65,8 +69,8 @@ std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episode
 // Complete and machine-readable; top level has summary.success_rate, summary.plan_completion,
 // summary.protocol_ceiling (fractions, null when undefined) and summary.episodes.
 std::string JsonReport(const RunSummary& s, const std::vector<NavTask>& tasks,
-                       const std::vector<EpisodeRecord>& episodes, unsigned seed, const std::string& task_spec,
-                       const std::string& protocol = "authors");
+                       const std::vector<EpisodeRecord>& episodes, unsigned seed,
+                       const std::string& task_spec, const std::string& protocol = "authors");
 // Wall-clock timings, kept apart so the reports above are byte-identical across runs.
 std::string TimingsJson(const std::vector<EpisodeRecord>& episodes);
 

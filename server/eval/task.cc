@@ -14,9 +14,12 @@ namespace gnbench {
 
 const char* DifficultyName(Difficulty d) {
   switch (d) {
-    case Difficulty::kI: return "I";
-    case Difficulty::kII: return "II";
-    case Difficulty::kIII: return "III";
+    case Difficulty::kI:
+      return "I";
+    case Difficulty::kII:
+      return "II";
+    case Difficulty::kIII:
+      return "III";
   }
   return "?";
 }
@@ -25,7 +28,9 @@ Difficulty DifficultyOf(int plan_nodes) {
   return plan_nodes <= 10 ? Difficulty::kI : plan_nodes <= 20 ? Difficulty::kII : Difficulty::kIII;
 }
 
-Difficulty TaskDifficulty(const NavTask& t) { return DifficultyOf(static_cast<int>(t.plan.size())); }
+Difficulty TaskDifficulty(const NavTask& t) {
+  return DifficultyOf(static_cast<int>(t.plan.size()));
+}
 
 ResolvedTask ResolveTask(const Area& area, const NavTask& task) {
   ResolvedTask r;
@@ -39,18 +44,21 @@ ResolvedTask ResolveTask(const Area& area, const NavTask& task) {
     r.error = "task " + std::to_string(task.id) + ": area '" + task.area + "' is not " + area.name;
     return r;
   }
-  if (!std::isfinite(task.start.x) || !std::isfinite(task.start.y) || !std::isfinite(task.start.yaw)) {
+  if (!std::isfinite(task.start.x) || !std::isfinite(task.start.y) ||
+      !std::isfinite(task.start.yaw)) {
     r.error = "task " + std::to_string(task.id) + ": start pose must be finite";
     return r;
   }
   r.start_node = topo.FindNode(task.start_node);
   r.goal_node = topo.FindNode(task.goal_node);
   if (r.start_node < 0 || r.goal_node < 0) {
-    r.error = "task " + std::to_string(task.id) + ": unknown node '" + (r.start_node < 0 ? task.start_node : task.goal_node) + "'";
+    r.error = "task " + std::to_string(task.id) + ": unknown node '" +
+              (r.start_node < 0 ? task.start_node : task.goal_node) + "'";
     return r;
   }
   if (task.plan.empty()) {
-    r.error = "task " + std::to_string(task.id) + ": no plan from " + task.start_node + " to " + task.goal_node;
+    r.error = "task " + std::to_string(task.id) + ": no plan from " + task.start_node + " to " +
+              task.goal_node;
     return r;
   }
   if (task.plan.front() != task.start_node || task.plan.back() != task.goal_node) {
@@ -60,14 +68,16 @@ ResolvedTask ResolveTask(const Area& area, const NavTask& task) {
   for (size_t i = 0; i < task.plan.size(); ++i) {
     const int n = topo.FindNode(task.plan[i]);
     if (n < 0) {
-      r.error = "task " + std::to_string(task.id) + ": plan names unknown node '" + task.plan[i] + "'";
+      r.error =
+          "task " + std::to_string(task.id) + ": plan names unknown node '" + task.plan[i] + "'";
       return r;
     }
     r.plan.nodes.push_back(n);
     if (i == 0) continue;
     const int e = topo.FindEdge(r.plan.nodes[i - 1], n);
     if (e < 0) {
-      r.error = "task " + std::to_string(task.id) + ": plan has no edge " + task.plan[i - 1] + " -> " + task.plan[i];
+      r.error = "task " + std::to_string(task.id) + ": plan has no edge " + task.plan[i - 1] +
+                " -> " + task.plan[i];
       return r;
     }
     r.plan.edges.push_back(e);
@@ -78,8 +88,8 @@ ResolvedTask ResolveTask(const Area& area, const NavTask& task) {
 }
 
 namespace {
-NavTask FromPlan(const Area& area, int id, const Pose2& start, int s, int g, const std::optional<Plan>& plan,
-                 const std::string& source) {
+NavTask FromPlan(const Area& area, int id, const Pose2& start, int s, int g,
+                 const std::optional<Plan>& plan, const std::string& source) {
   NavTask t;
   t.id = id;
   t.area = area.name;
@@ -111,12 +121,15 @@ std::vector<NavTask> AuthorsTasks(const Area& area, const std::string& tasks_jso
       out.push_back(std::move(bad));
       continue;
     }
-    out.push_back(FromPlan(area, static_cast<int>(out.size()), c.start_pose, c.start_node, c.goal_node, c.plan, source));
+    out.push_back(FromPlan(area, static_cast<int>(out.size()), c.start_pose, c.start_node,
+                           c.goal_node, c.plan, source));
   }
   return out;
 }
 
-const char* StartPlacementName(StartPlacement p) { return p == StartPlacement::kRoom ? "room" : "node"; }
+const char* StartPlacementName(StartPlacement p) {
+  return p == StartPlacement::kRoom ? "room" : "node";
+}
 
 StartPlacement StartPlacementFromName(const std::string& name, const std::string& field) {
   if (name == "node") return StartPlacement::kNode;
@@ -128,14 +141,16 @@ std::string RandomTaskSpec(int count, StartPlacement start) {
   return "random:" + std::to_string(count) + (start == StartPlacement::kRoom ? ",starts=room" : "");
 }
 
-std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter) {
+std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed,
+                                 const RandomTaskFilter& filter) {
   if (count < 1) throw std::invalid_argument("random tasks: count must be at least 1");
   const TopoMap& topo = area.topo;
   std::vector<int> rooms;
   for (const Room& r : area.rooms) {
     if (r.node >= 0 && !r.invalid && r.category == PlaceCategory::kRoom) rooms.push_back(r.node);
   }
-  if (rooms.size() < 2) throw std::invalid_argument(area.name + ": fewer than two valid room nodes for random tasks");
+  if (rooms.size() < 2)
+    throw std::invalid_argument(area.name + ": fewer than two valid room nodes for random tasks");
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, rooms.size() - 1);
   std::uniform_real_distribution<double> noise(-20.0, 20.0);
@@ -148,7 +163,8 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, con
       if (r.node != node) continue;
       for (int row = r.bbox_min.row; row <= r.bbox_max.row; ++row) {
         for (int col = r.bbox_min.col; col <= r.bbox_max.col; ++col) {
-          if (area.semantic.at(row, col) == r.id && area.clearance.at(row, col) >= filter.start_clearance) {
+          if (area.semantic.at(row, col) == r.id &&
+              area.clearance.at(row, col) >= filter.start_clearance) {
             it->second.push_back({row, col});
           }
         }
@@ -159,7 +175,8 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, con
   std::vector<NavTask> out;
   const int max_tries = 200 * count + 1000;
   for (int tries = 0; static_cast<int>(out.size()) < count; ++tries) {
-    if (tries > max_tries) throw std::invalid_argument(area.name + ": no random task satisfies the filter");
+    if (tries > max_tries)
+      throw std::invalid_argument(area.name + ": no random task satisfies the filter");
     const int s = rooms[pick(rng)], g = rooms[pick(rng)];
     const double yaw_noise = noise(rng);
     if (s == g) continue;
@@ -175,9 +192,11 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, con
       const Pixel c = cells[std::uniform_int_distribution<size_t>(0, cells.size() - 1)(rng)];
       start = area.PixelToWorld(c.row, c.col);
     }
-    const double yaw = WrapAngle(topo.edges[plan->edges[0]].heading + yaw_noise * std::numbers::pi / 180.0);
-    out.push_back(FromPlan(area, static_cast<int>(out.size()), {start.x(), start.y(), yaw}, s, g, plan,
-                           "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size())));
+    const double yaw =
+        WrapAngle(topo.edges[plan->edges[0]].heading + yaw_noise * std::numbers::pi / 180.0);
+    out.push_back(
+        FromPlan(area, static_cast<int>(out.size()), {start.x(), start.y(), yaw}, s, g, plan,
+                 "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size())));
   }
   return out;
 }
@@ -216,13 +235,15 @@ std::vector<NavTask> TasksFromJson(const std::string& text, const std::string& w
     const auto& o = j["tasks"][i];
     const std::string item = what + ": tasks[" + std::to_string(i) + "]";
     auto str = [&](const char* key) {
-      if (!o.contains(key) || !o[key].is_string()) throw std::invalid_argument(item + "." + key + ": must be a string");
+      if (!o.contains(key) || !o[key].is_string())
+        throw std::invalid_argument(item + "." + key + ": must be a string");
       return o[key].get<std::string>();
     };
     NavTask t;
     t.id = static_cast<int>(i);
     t.area = o.contains("area") ? str("area") : j.value("area", "");
-    if (!o.contains("start") || !o["start"].is_object()) throw std::invalid_argument(item + ".start: must be {x, y, yaw}");
+    if (!o.contains("start") || !o["start"].is_object())
+      throw std::invalid_argument(item + ".start: must be {x, y, yaw}");
     for (const char* k : {"x", "y", "yaw"}) {
       if (!o["start"].contains(k) || !o["start"][k].is_number()) {
         throw std::invalid_argument(item + ".start." + k + ": must be a number");
@@ -231,7 +252,8 @@ std::vector<NavTask> TasksFromJson(const std::string& text, const std::string& w
     t.start = {o["start"]["x"], o["start"]["y"], o["start"]["yaw"]};
     t.start_node = str("start_node");
     t.goal_node = str("goal_node");
-    if (!o.contains("plan") || !o["plan"].is_array()) throw std::invalid_argument(item + ".plan: must be a list of node names");
+    if (!o.contains("plan") || !o["plan"].is_array())
+      throw std::invalid_argument(item + ".plan: must be a list of node names");
     for (const auto& n : o["plan"]) {
       if (!n.is_string()) throw std::invalid_argument(item + ".plan: must be a list of node names");
       t.plan.push_back(n);

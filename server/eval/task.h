@@ -15,13 +15,13 @@ const char* DifficultyName(Difficulty d);
 Difficulty DifficultyOf(int plan_nodes);
 
 struct NavTask {
-  int id = 0;                         // index in its list
+  int id = 0;  // index in its list
   std::string area;
   Pose2 start;
   std::string start_node, goal_node;  // node names
   std::vector<std::string> plan;      // node names, start ... goal
   std::string source;                 // "authors:area_3_tasks.json#12", "random:seed=7#3", "file"
-  std::string error;                  // non-empty: the task could not be converted (reported, not run)
+  std::string error;  // non-empty: the task could not be converted (reported, not run)
 };
 
 // Resolves a task against its area: node indices and the plan's edges. Empty error when valid.
@@ -60,7 +60,8 @@ struct RandomTaskFilter {
 // invalid_rooms, the shortest plan, the start pose in the start room (see StartPlacement) facing
 // the first edge with up to 20 degrees of uniform noise. kNode draws the same tasks as before
 // kRoom existed. Throws std::invalid_argument when no task can satisfy the filter.
-std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed, const RandomTaskFilter& filter = {});
+std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed,
+                                 const RandomTaskFilter& filter = {});
 // How reports name a random suite: "random:N", with ",starts=room" for room starts.
 std::string RandomTaskSpec(int count, StartPlacement start);
 

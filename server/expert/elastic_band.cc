@@ -48,7 +48,8 @@ struct ClearanceResidual {
 
 }  // namespace
 
-std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eigen::Vector2d>& points,
+std::vector<Eigen::Vector2d> SmoothPath(const Area& area,
+                                        const std::vector<Eigen::Vector2d>& points,
                                         const ElasticBandOptions& o) {
   if (points.size() < 3) return points;
   // Resample densely so the band can bend.
@@ -66,11 +67,14 @@ std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eige
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AnchorResidual, 2, 2>(
                                  new AnchorResidual{orig[i].x(), orig[i].y(), o.anchor_weight}),
                              nullptr, band[i].data());
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ClearanceResidual, 1, 2>(new ClearanceResidual{
-                                 &interp, area.meta.origin_x, area.meta.origin_y, area.resolution(), area.rows, o.safe_clearance, o.clearance_weight}),
-                             nullptr, band[i].data());
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<ClearanceResidual, 1, 2>(new ClearanceResidual{
+            &interp, area.meta.origin_x, area.meta.origin_y, area.resolution(), area.rows,
+            o.safe_clearance, o.clearance_weight}),
+        nullptr, band[i].data());
     if (i > 0 && i + 1 < band.size()) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessResidual, 2, 2, 2, 2>(new SmoothnessResidual{o.smoothness_weight}),
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SmoothnessResidual, 2, 2, 2, 2>(
+                                   new SmoothnessResidual{o.smoothness_weight}),
                                nullptr, band[i - 1].data(), band[i].data(), band[i + 1].data());
     }
   }
@@ -84,6 +88,5 @@ std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eige
   ceres::Solve(options, &problem, &summary);
   return band;
 }
-
 
 }  // namespace gnbench

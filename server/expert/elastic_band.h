@@ -25,7 +25,8 @@ struct ElasticBandOptions {
 
 // The smoothed band: the resampled points after optimisation. Paths of fewer than three points
 // come back as they are.
-std::vector<Eigen::Vector2d> SmoothPath(const Area& area, const std::vector<Eigen::Vector2d>& points,
+std::vector<Eigen::Vector2d> SmoothPath(const Area& area,
+                                        const std::vector<Eigen::Vector2d>& points,
                                         const ElasticBandOptions& options = {});
 
 }  // namespace gnbench

@@ -14,9 +14,9 @@ namespace {
 constexpr int kH = PlanConsistentSearch::kHeadings;
 
 // 16 lattice moves (row, col), counter-clockwise from +x (col up is -row).
-constexpr int kMoves[kH][2] = {{0, 1},  {-1, 2}, {-1, 1}, {-2, 1}, {-1, 0}, {-2, -1},
+constexpr int kMoves[kH][2] = {{0, 1},   {-1, 2},  {-1, 1}, {-2, 1}, {-1, 0}, {-2, -1},
                                {-1, -1}, {-1, -2}, {0, -1}, {1, -2}, {1, -1}, {2, -1},
-                               {1, 0},  {2, 1},   {1, 1},  {1, 2}};
+                               {1, 0},   {2, 1},   {1, 1},  {1, 2}};
 // The headings' spacing, the unit of turn_cost.
 constexpr double kHeadingStep = M_PI / 8;
 // Sample points along a forward move, as fractions of it.
@@ -341,10 +341,10 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     if (q < 0) continue;
     const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
     const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
-    const double penalty = clear < options_.near_wall
-                               ? options_.wall_cost * (options_.near_wall - clear) /
-                                     options_.near_wall_span
-                               : 0.0;
+    const double penalty =
+        clear < options_.near_wall
+            ? options_.wall_cost * (options_.near_wall - clear) / options_.near_wall_span
+            : 0.0;
     sr.Relax(id, next_lattice * kH + k, q, g + static_cast<float>(len * (1.0 + penalty)));
   }
   if (found < 0) return result;

@@ -14,8 +14,8 @@
 namespace gnbench {
 
 struct PathSearchOptions {
-  double clearance = 0.2;  // m from a lattice point's cell centre to the nearest non-free cell
-  int lattice_step = 2;    // map cells between lattice points (0.1 m on 0.05 m maps)
+  double clearance = 0.2;   // m from a lattice point's cell centre to the nearest non-free cell
+  int lattice_step = 2;     // map cells between lattice points (0.1 m on 0.05 m maps)
   double turn_cost = 0.08;  // metres-equivalent per 22.5 degrees (one heading) turned in place
   // Driving close to obstacles costs more: per metre driven, wall_cost * (near_wall - c) /
   // near_wall_span extra where the clearance c of the move's ends is below near_wall.

@@ -8,9 +8,10 @@ namespace {
 
 void CheckSizes(const SequenceNet& s, const BehaviorExecutor& e) {
   if (s.config().width != e.config().width || s.config().height != e.config().height) {
-    throw std::invalid_argument(s.kind() + ": takes " + std::to_string(s.config().width) + "x" + std::to_string(s.config().height) +
-                                " frames, the behaviour networks " + std::to_string(e.config().width) + "x" +
-                                std::to_string(e.config().height));
+    throw std::invalid_argument(
+        s.kind() + ": takes " + std::to_string(s.config().width) + "x" +
+        std::to_string(s.config().height) + " frames, the behaviour networks " +
+        std::to_string(e.config().width) + "x" + std::to_string(e.config().height));
   }
 }
 
@@ -26,10 +27,12 @@ AgentNeeds DepthOnly(const BehaviorExecutor& e) {
 
 PhaseNetAgent::PhaseNetAgent(const BehaviorNets& nets, const SequenceNet& phasenet)
     : executor_(nets), net_(std::make_unique<SequenceNet>(phasenet)) {
-  if (net_->kind() != "phasenet") throw std::invalid_argument("phasenet agent: the network is a " + net_->kind());
+  if (net_->kind() != "phasenet")
+    throw std::invalid_argument("phasenet agent: the network is a " + net_->kind());
   CheckSizes(*net_, executor_);
   switch_at_ = net_->meta().value("switch_at", 0.9);
-  if (!(switch_at_ > 0.0 && switch_at_ <= 1.0)) throw std::invalid_argument("phasenet: meta.switch_at out of (0, 1]");
+  if (!(switch_at_ > 0.0 && switch_at_ <= 1.0))
+    throw std::invalid_argument("phasenet: meta.switch_at out of (0, 1]");
 }
 
 AgentNeeds PhaseNetAgent::needs() const { return DepthOnly(executor_); }
@@ -44,7 +47,9 @@ void PhaseNetAgent::Reset(const EpisodeContext& context) {
 Action PhaseNetAgent::Act(const Observation& o) {
   executor_.Push(*o.depth);
   const int last = static_cast<int>(plan_->behaviors.size()) - 1;
-  const double phase = 1.0 / (1.0 + std::exp(-net_->Step(executor_.frame(), static_cast<int>(plan_->behaviors[index_]))[0]));
+  const double phase =
+      1.0 / (1.0 + std::exp(-net_->Step(executor_.frame(),
+                                        static_cast<int>(plan_->behaviors[index_]))[0]));
   if (phase >= switch_at_ && index_ < last) {
     ++index_;  // the next behaviour starts with this frame
     net_->Reset();
@@ -60,7 +65,8 @@ Action PhaseNetAgent::Act(const Observation& o) {
 
 BehavRnnAgent::BehavRnnAgent(const BehaviorNets& nets, const SequenceNet& behavrnn)
     : executor_(nets), net_(std::make_unique<SequenceNet>(behavrnn)) {
-  if (net_->kind() != "behavrnn") throw std::invalid_argument("behavrnn agent: the network is a " + net_->kind());
+  if (net_->kind() != "behavrnn")
+    throw std::invalid_argument("behavrnn agent: the network is a " + net_->kind());
   CheckSizes(*net_, executor_);
 }
 

@@ -18,14 +18,16 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
       const std::string& path = paths[k];
       std::shared_ptr<BehaviorNet> net = BehaviorNet::Load(path);
       if (net->name() != names[b]) {
-        throw std::runtime_error(path + ": network: '" + net->name() + "', expected '" + names[b] + "'");
+        throw std::runtime_error(path + ": network: '" + net->name() + "', expected '" + names[b] +
+                                 "'");
       }
       if (k > 0) {
         const NetConfig& f = n.nets[b][0]->config();
         const NetConfig& o = net->config();
         if (!f.SameInput(o) || net->recurrent() != n.nets[b][0]->recurrent() ||
             o.seq_len != f.seq_len) {
-          throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/" + names[b] +
+          throw std::runtime_error(path + ": an ensemble member must take the input of " + dir +
+                                   "/" + names[b] +
                                    ".gnw and be of its kind (image, stack, recurrence, seq_len)");
         }
       }
@@ -35,7 +37,8 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
   const NetConfig& c = n.nets[0][0]->config();
   for (int b = 1; b < kNumBehaviors; ++b) {
     const NetConfig& o = n.nets[b][0]->config();
-    if (o.width != c.width || o.height != c.height) throw std::runtime_error(dir + ": the networks take different image sizes");
+    if (o.width != c.width || o.height != c.height)
+      throw std::runtime_error(dir + ": the networks take different image sizes");
   }
   // A burn-in is an LSTM's, and no longer than the windows it learnt from (the executor keeps as
   // many frames as the longest burn-in and the current frame need, cf's stack at least).
@@ -43,9 +46,10 @@ BehaviorNets BehaviorNets::Load(const std::string& dir) {
     for (std::size_t k = 0; k < n.nets[b].size(); ++k) {
       const NetConfig& o = n.nets[b][k]->config();
       if (o.burn_in > 0 && (!n.nets[b][k]->recurrent() || o.burn_in > o.seq_len)) {
-        throw std::runtime_error(EnsembleMemberPaths(dir, names[b])[k] + ": burn_in " + std::to_string(o.burn_in) +
-                                 ": only an LSTM behaviour's, and at most " + std::to_string(o.seq_len) +
-                                 " (its seq_len, the frames of the windows it learnt from)");
+        throw std::runtime_error(
+            EnsembleMemberPaths(dir, names[b])[k] + ": burn_in " + std::to_string(o.burn_in) +
+            ": only an LSTM behaviour's, and at most " + std::to_string(o.seq_len) +
+            " (its seq_len, the frames of the windows it learnt from)");
       }
     }
   }
@@ -58,13 +62,15 @@ FeatureMap DepthFrame(const DepthImage& depth) {
   f.height = depth.height;
   f.width = depth.width;
   f.data.resize(1, static_cast<Eigen::Index>(f.height) * f.width);
-  for (int i = 0; i < f.height * f.width; ++i) f.data(0, i) = NormaliseDepth(std::round(depth.depth[i] * 1000.0f) / 1000.0f);
+  for (int i = 0; i < f.height * f.width; ++i)
+    f.data(0, i) = NormaliseDepth(std::round(depth.depth[i] * 1000.0f) / 1000.0f);
   return f;
 }
 
 BehaviorExecutor::BehaviorExecutor(const BehaviorNets& nets) {
   for (int b = 0; b < kNumBehaviors; ++b) {
-    if (nets.nets[b].empty()) throw std::invalid_argument("behaviour networks: none for behaviour " + std::to_string(b));
+    if (nets.nets[b].empty())
+      throw std::invalid_argument("behaviour networks: none for behaviour " + std::to_string(b));
     for (const auto& n : nets.nets[b]) {
       Member m;
       m.net = std::make_unique<BehaviorNet>(*n);
@@ -92,8 +98,9 @@ void BehaviorExecutor::Reset() {
 
 void BehaviorExecutor::Push(const DepthImage& depth) {
   if (depth.width != config_.width || depth.height != config_.height) {
-    throw std::invalid_argument("behaviour networks take " + std::to_string(config_.width) + "x" + std::to_string(config_.height) +
-                                " images, got " + std::to_string(depth.width) + "x" + std::to_string(depth.height));
+    throw std::invalid_argument("behaviour networks take " + std::to_string(config_.width) + "x" +
+                                std::to_string(config_.height) + " images, got " +
+                                std::to_string(depth.width) + "x" + std::to_string(depth.height));
   }
   FeatureMap f = DepthFrame(depth);
   if (frames_.empty()) {
@@ -106,7 +113,8 @@ void BehaviorExecutor::Push(const DepthImage& depth) {
 }
 
 FeatureMap BehaviorExecutor::Stack(int n) const {
-  if (n < 1 || n > static_cast<int>(frames_.size())) throw std::invalid_argument("depth stack: " + std::to_string(n) + " frames asked");
+  if (n < 1 || n > static_cast<int>(frames_.size()))
+    throw std::invalid_argument("depth stack: " + std::to_string(n) + " frames asked");
   const FeatureMap& f = frames_.back();
   FeatureMap x;
   x.channels = n;
@@ -167,7 +175,8 @@ Eigen::Vector2f BehaviorExecutor::RunMember(Member& m, const FeatureMap& stack) 
 }
 
 BehaviorExecutor::Command BehaviorExecutor::Run(int behavior) {
-  if (behavior < 0 || behavior >= kNumBehaviors) throw std::invalid_argument("behaviour out of range");
+  if (behavior < 0 || behavior >= kNumBehaviors)
+    throw std::invalid_argument("behaviour out of range");
   if (behavior != running_) steps_ = 0;  // a behaviour starts: its LSTMs restart
   // An ensemble's command is the mean of its members', in member order (deterministic).
   std::vector<Member>& members = members_[behavior];

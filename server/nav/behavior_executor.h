@@ -56,7 +56,8 @@ class BehaviorExecutor {
     // (-1: none); net and twin share weights, so one encoding serves both.
     std::vector<std::pair<long, Eigen::VectorXf>> encoded;
   };
-  // One member's command; `stack` is the depth stack of a non-recurrent behaviour (unused by an LSTM).
+  // One member's command; `stack` is the depth stack of a non-recurrent behaviour (unused by an
+  // LSTM).
   Eigen::Vector2f RunMember(Member& m, const FeatureMap& stack);
   // The encoding of frames_[pos] by the member's CNN, made once per frame and member.
   const Eigen::VectorXf& Encoded(Member& m, int pos);
@@ -67,9 +68,10 @@ class BehaviorExecutor {
   NetConfig config_;
   int running_ = -1;  // the behaviour of the previous Run
   int steps_ = 0;     // Runs of the running behaviour before this one
-  int history_ = 0;  // frames kept: cf's stack, or a longer burn-in and the current frame
+  int history_ = 0;   // frames kept: cf's stack, or a longer burn-in and the current frame
   std::deque<FeatureMap> frames_;  // newest last, history_ of them
-  long pushed_ = 0;   // frames pushed this episode: frames_[pos] is frame max(0, pushed_ - size + pos)
+  long pushed_ =
+      0;  // frames pushed this episode: frames_[pos] is frame max(0, pushed_ - size + pos)
   long encodes_ = 0;
 };
 

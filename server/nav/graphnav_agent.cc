@@ -20,13 +20,15 @@ LocalizerGraph ToLocalizerGraph(const TopoMap& topo, const Subgraph& s) {
   return g;
 }
 
-GraphNavAgent::GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln, int particles)
+GraphNavAgent::GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln,
+                             int particles)
     : executor_(nets), gln_(std::move(gln)), particles_(particles) {
   const NetConfig& g = gln_->config();
   const NetConfig& b = executor_.config();
   if (g.width != b.width || g.height != b.height || g.stack > b.stack) {
-    throw std::invalid_argument("gln: takes " + std::to_string(g.width) + "x" + std::to_string(g.height) + "x" +
-                                std::to_string(g.stack) + " stacks, the behaviour networks " + std::to_string(b.width) + "x" +
+    throw std::invalid_argument("gln: takes " + std::to_string(g.width) + "x" +
+                                std::to_string(g.height) + "x" + std::to_string(g.stack) +
+                                " stacks, the behaviour networks " + std::to_string(b.width) + "x" +
                                 std::to_string(b.height) + "x" + std::to_string(b.stack));
   }
 }
@@ -62,13 +64,15 @@ Action GraphNavAgent::Act(const Observation& o) {
   int estimate = centre_;
   int edge_estimate = -1;
   if (!crop.edges.empty()) {
-    const Eigen::VectorXf prob = gln_->Probabilities(executor_.Stack(gln_->config().stack), ToLocalizerGraph(*topo_, crop));
+    const Eigen::VectorXf prob =
+        gln_->Probabilities(executor_.Stack(gln_->config().stack), ToLocalizerGraph(*topo_, crop));
     Eigen::Index best = 0;
     prob.maxCoeff(&best);  // the first of equal maxima: the smaller edge index
     edge_estimate = crop.edges[static_cast<size_t>(best)];
     if (filter_) {
       std::vector<double> edge_p(topo_->edges.size(), 0.0);
-      for (size_t k = 0; k < crop.edges.size(); ++k) edge_p[crop.edges[k]] = prob[static_cast<Eigen::Index>(k)];
+      for (size_t k = 0; k < crop.edges.size(); ++k)
+        edge_p[crop.edges[k]] = prob[static_cast<Eigen::Index>(k)];
       filter_->Predict();
       filter_->Update(ParticleFilter::NodeLikelihood(*topo_, edge_p));
       estimate = filter_->Estimate();
@@ -82,7 +86,10 @@ Action GraphNavAgent::Act(const Observation& o) {
   }
   centre_ = estimate;
   int b = selector_->Select(estimate);
-  if (b < 0) b = behavior_ >= 0 ? behavior_ : static_cast<int>(plan_->behaviors.back());  // believes it is at the goal: go on
+  if (b < 0)
+    b = behavior_ >= 0
+            ? behavior_
+            : static_cast<int>(plan_->behaviors.back());  // believes it is at the goal: go on
   behavior_ = b;
   Action a;
   a.behavior = b;

@@ -23,10 +23,10 @@ namespace gnbench {
 // One step of localisation, kept when recording (the Fig. 6 picture).
 struct LocalizationStep {
   int step = 0;
-  int centre = -1;                  // the crop centre this step
-  std::vector<int> edges;           // the subgraph's edges (map indices)
-  std::vector<float> probability;   // the GLN's softmax over them (the members' mean)
-  int estimate = -1;                // the node the agent is at after this step
+  int centre = -1;                 // the crop centre this step
+  std::vector<int> edges;          // the subgraph's edges (map indices)
+  std::vector<float> probability;  // the GLN's softmax over them (the members' mean)
+  int estimate = -1;               // the node the agent is at after this step
   int behavior = -1;
 };
 
@@ -36,7 +36,8 @@ LocalizerGraph ToLocalizerGraph(const TopoMap& topo, const Subgraph& s);
 class GraphNavAgent final : public Agent {
  public:
   // `particles` > 0 makes it GraphNavPF.
-  GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln, int particles);
+  GraphNavAgent(const BehaviorNets& nets, std::shared_ptr<const LocalizerEnsemble> gln,
+                int particles);
   std::string name() const override { return particles_ > 0 ? "graphnav_pf" : "graphnav"; }
   AgentNeeds needs() const override;
   void Reset(const EpisodeContext& context) override;

@@ -16,14 +16,16 @@ AgentNeeds GtlAgent::needs() const {
 void GtlAgent::Reset(const EpisodeContext& context) {
   plan_ = context.plan;
   plan_index_.assign(context.area->topo.nodes.size(), -1);
-  for (size_t i = 0; i < plan_->nodes.size(); ++i) plan_index_[plan_->nodes[i]] = static_cast<int>(i);
+  for (size_t i = 0; i < plan_->nodes.size(); ++i)
+    plan_index_[plan_->nodes[i]] = static_cast<int>(i);
   last_index_ = 0;
   executor_.Reset();
 }
 
 Action GtlAgent::Act(const Observation& o) {
   Action a;
-  if (o.node >= 0 && plan_index_[o.node] >= 0) last_index_ = plan_index_[o.node];  // off the plan: keep the last
+  if (o.node >= 0 && plan_index_[o.node] >= 0)
+    last_index_ = plan_index_[o.node];  // off the plan: keep the last
   if (last_index_ + 1 >= static_cast<int>(plan_->nodes.size())) return a;  // at the goal: stop
   a.behavior = static_cast<int>(plan_->behaviors[last_index_]);
   executor_.Push(*o.depth);

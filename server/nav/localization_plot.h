@@ -13,7 +13,8 @@ namespace gnbench {
 
 // `trace` is the agent's recorded localisation of the episode `record` (its trace kept).
 // `half_m`: half the side of each panel in metres.
-RgbImage PaintLocalization(const Area& area, const EpisodeRecord& record, const std::vector<LocalizationStep>& trace,
-                           int panels = 4, double half_m = 5.0, int scale = 3);
+RgbImage PaintLocalization(const Area& area, const EpisodeRecord& record,
+                           const std::vector<LocalizationStep>& trace, int panels = 4,
+                           double half_m = 5.0, int scale = 3);
 
 }  // namespace gnbench

@@ -17,7 +17,8 @@ class ParticleFilter {
   // Where a particle that moves may go: a node at the end of one of its edges (kSuccessors) or at
   // either end of an edge it is on, the map's edges read both ways (kNeighbours).
   enum class Motion { kSuccessors, kNeighbours };
-  ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay = 0.8, Motion motion = Motion::kSuccessors);
+  ParticleFilter(const TopoMap& topo, int particles, unsigned seed, double stay = 0.8,
+                 Motion motion = Motion::kSuccessors);
   // The nodes a particle at `node` may move to, each once: its successors in edge order, then
   // (kNeighbours) its predecessors.
   const std::vector<int>& moves(int node) const { return moves_[node]; }
@@ -28,8 +29,9 @@ class ParticleFilter {
   // they are.
   void Update(const std::vector<double>& likelihood);
   // p(z | node) from edge probabilities: each node sums its outgoing edges'.
-  static std::vector<double> NodeLikelihood(const TopoMap& topo, const std::vector<double>& edge_probability);
-  int Estimate() const;  // most particles; ties to the smaller index
+  static std::vector<double> NodeLikelihood(const TopoMap& topo,
+                                            const std::vector<double>& edge_probability);
+  int Estimate() const;                   // most particles; ties to the smaller index
   std::vector<double> Histogram() const;  // fraction of particles per node
   const std::vector<int>& particles() const { return particles_; }
 
@@ -46,7 +48,8 @@ class ParticleFilter {
 // position.
 class BehaviorSelector {
  public:
-  BehaviorSelector(const TopoMap& topo, const std::vector<int>& plan_nodes, const std::vector<Behavior>& plan_behaviors);
+  BehaviorSelector(const TopoMap& topo, const std::vector<int>& plan_nodes,
+                   const std::vector<Behavior>& plan_behaviors);
   // -1 once the goal is the estimate (nothing left to run).
   int Select(int estimated_node);
   int last_valid_index() const { return last_; }

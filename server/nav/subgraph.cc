@@ -33,7 +33,8 @@ bool Subgraph::HasEdge(int e) const { return std::binary_search(edges.begin(), e
 bool Subgraph::HasNode(int n) const { return std::binary_search(nodes.begin(), nodes.end(), n); }
 
 Subgraph CropSubgraph(const TopoMap& topo, int centre, int ahead, int behind) {
-  if (centre < 0 || centre >= static_cast<int>(topo.nodes.size())) throw std::out_of_range("crop centre out of range");
+  if (centre < 0 || centre >= static_cast<int>(topo.nodes.size()))
+    throw std::out_of_range("crop centre out of range");
   const std::vector<int> fwd = Within(topo, centre, ahead, true);
   const std::vector<int> bwd = Within(topo, centre, behind, false);
   Subgraph s;
@@ -42,7 +43,8 @@ Subgraph CropSubgraph(const TopoMap& topo, int centre, int ahead, int behind) {
     if (fwd[n] >= 0 || bwd[n] >= 0) s.nodes.push_back(static_cast<int>(n));
   }
   for (size_t e = 0; e < topo.edges.size(); ++e) {
-    if (s.HasNode(topo.edges[e].source) && s.HasNode(topo.edges[e].target)) s.edges.push_back(static_cast<int>(e));
+    if (s.HasNode(topo.edges[e].source) && s.HasNode(topo.edges[e].target))
+      s.edges.push_back(static_cast<int>(e));
   }
   return s;
 }

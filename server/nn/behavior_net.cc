@@ -20,9 +20,11 @@ NetConfig NetConfig::FromHeader(const WeightFile& w) {
       throw std::runtime_error("inconsistent layer lists");
     }
     c.seq_len = j.value("seq_len", 0);
-    if (c.seq_len < 0 || c.seq_len == 1) throw std::runtime_error("seq_len: " + std::to_string(c.seq_len) + " (0, or at least 2)");
+    if (c.seq_len < 0 || c.seq_len == 1)
+      throw std::runtime_error("seq_len: " + std::to_string(c.seq_len) + " (0, or at least 2)");
     c.burn_in = j.value("burn_in", 0);
-    if (c.burn_in < 0) throw std::runtime_error("burn_in: " + std::to_string(c.burn_in) + " (0 or more frames)");
+    if (c.burn_in < 0)
+      throw std::runtime_error("burn_in: " + std::to_string(c.burn_in) + " (0 or more frames)");
     c.head_h = head[0];
     c.head_w = head[1];
   } catch (const std::exception& e) {
@@ -31,11 +33,13 @@ NetConfig NetConfig::FromHeader(const WeightFile& w) {
   return c;
 }
 
-Cnn::Cnn(const WeightFile& w, const std::string& prefix, const NetConfig& c, int in_channels, int out, bool relu_out) {
+Cnn::Cnn(const WeightFile& w, const std::string& prefix, const NetConfig& c, int in_channels,
+         int out, bool relu_out) {
   int in = in_channels;
   for (size_t i = 0; i < c.channels.size(); ++i) {
     const std::string p = prefix + ".blocks." + std::to_string(i);
-    layers_.emplace_back(w, p + ".conv", in, c.channels[i], c.kernels[i], c.kernels[i], 2, p + ".bn", true);
+    layers_.emplace_back(w, p + ".conv", in, c.channels[i], c.kernels[i], c.kernels[i], 2,
+                         p + ".bn", true);
     in = c.channels[i];
   }
   layers_.emplace_back(w, prefix + ".head", in, out, c.head_h, c.head_w, 1, "", relu_out);
@@ -45,8 +49,8 @@ Eigen::VectorXf Cnn::Forward(const FeatureMap& x) const {
   FeatureMap y = layers_.front().Forward(x);
   for (size_t i = 1; i < layers_.size(); ++i) y = layers_[i].Forward(y);
   if (y.height != 1 || y.width != 1) {
-    throw std::invalid_argument("cnn: the input does not reduce to 1x1 (got " + std::to_string(y.height) + "x" +
-                                std::to_string(y.width) + ")");
+    throw std::invalid_argument("cnn: the input does not reduce to 1x1 (got " +
+                                std::to_string(y.height) + "x" + std::to_string(y.width) + ")");
   }
   return Eigen::Map<const Eigen::VectorXf>(y.data.data(), y.channels);
 }
@@ -64,7 +68,8 @@ std::unique_ptr<BehaviorNet> BehaviorNet::Load(const std::string& path) {
     net->lstm_.emplace(w, "lstm", c.feature, c.hidden, 2);
     net->fc_ = std::make_shared<Linear>(w, "fc", c.hidden, 2);
   } else {
-    throw std::runtime_error(path + ": kind: '" + w.kind() + "' is not a behaviour network (cnn or lstm)");
+    throw std::runtime_error(path + ": kind: '" + w.kind() +
+                             "' is not a behaviour network (cnn or lstm)");
   }
   return net;
 }

@@ -27,14 +27,17 @@ struct NetConfig {
   static NetConfig FromHeader(const WeightFile& w);  // throws naming the file and field
   // Whether a network of `o` reads the same input (image size and stack) as this one's: the
   // members of an ensemble must.
-  bool SameInput(const NetConfig& o) const { return width == o.width && height == o.height && stack == o.stack; }
+  bool SameInput(const NetConfig& o) const {
+    return width == o.width && height == o.height && stack == o.stack;
+  }
 };
 
 // A CNN as the supplement's tables: conv k/2 blocks (folded BN, ReLU, no padding), then a conv
 // over what remains of the image to `out` values.
 class Cnn {
  public:
-  Cnn(const WeightFile& w, const std::string& prefix, const NetConfig& c, int in_channels, int out, bool relu_out);
+  Cnn(const WeightFile& w, const std::string& prefix, const NetConfig& c, int in_channels, int out,
+      bool relu_out);
   Eigen::VectorXf Forward(const FeatureMap& x) const;
 
  private:

@@ -8,7 +8,9 @@ namespace gnbench {
 
 std::unique_ptr<GraphLocalizer> GraphLocalizer::Load(const std::string& path) {
   const WeightFile w = WeightFile::Load(path);
-  if (w.kind() != "gln") throw std::runtime_error(path + ": kind: '" + w.kind() + "' is not a graph localisation network");
+  if (w.kind() != "gln")
+    throw std::runtime_error(path + ": kind: '" + w.kind() +
+                             "' is not a graph localisation network");
   auto g = std::make_unique<GraphLocalizer>();
   g->config_ = NetConfig::FromHeader(w);
   int D = 0, E = 0, H = 0;
@@ -35,16 +37,19 @@ std::unique_ptr<GraphLocalizer> GraphLocalizer::Load(const std::string& path) {
 
 Eigen::VectorXf GraphLocalizer::Logits(const FeatureMap& stack, const LocalizerGraph& lg) const {
   const size_t n = lg.node_kind.size(), m = lg.edge_kind.size();
-  if (lg.senders.size() != m || lg.receivers.size() != m) throw std::invalid_argument("gln: one sender and receiver per edge");
+  if (lg.senders.size() != m || lg.receivers.size() != m)
+    throw std::invalid_argument("gln: one sender and receiver per edge");
   Graph g;
   g.nodes.resize(static_cast<Eigen::Index>(n), embed_);
   g.edges.resize(static_cast<Eigen::Index>(m), embed_);
   for (size_t i = 0; i < n; ++i) {
-    if (lg.node_kind[i] < 0 || lg.node_kind[i] > 2) throw std::invalid_argument("gln: node kind out of range");
+    if (lg.node_kind[i] < 0 || lg.node_kind[i] > 2)
+      throw std::invalid_argument("gln: node kind out of range");
     g.nodes.row(static_cast<Eigen::Index>(i)) = node_embed_.row(lg.node_kind[i]);
   }
   for (size_t k = 0; k < m; ++k) {
-    if (lg.edge_kind[k] < 0 || lg.edge_kind[k] > 4) throw std::invalid_argument("gln: edge behaviour out of range");
+    if (lg.edge_kind[k] < 0 || lg.edge_kind[k] > 4)
+      throw std::invalid_argument("gln: edge behaviour out of range");
     g.edges.row(static_cast<Eigen::Index>(k)) = edge_embed_.row(lg.edge_kind[k]);
   }
   g.senders = lg.senders;
@@ -53,8 +58,8 @@ Eigen::VectorXf GraphLocalizer::Logits(const FeatureMap& stack, const LocalizerG
   const Graph h = block1_->Forward(g);
   RowMatrix in(static_cast<Eigen::Index>(m), h.edges.cols() + 2 * h.nodes.cols() + h.global.size());
   for (size_t k = 0; k < m; ++k) {
-    in.row(static_cast<Eigen::Index>(k)) << h.edges.row(static_cast<Eigen::Index>(k)), h.nodes.row(lg.receivers[k]),
-        h.nodes.row(lg.senders[k]), h.global.transpose();
+    in.row(static_cast<Eigen::Index>(k)) << h.edges.row(static_cast<Eigen::Index>(k)),
+        h.nodes.row(lg.receivers[k]), h.nodes.row(lg.senders[k]), h.global.transpose();
   }
   return edge2_.Forward(in).col(0);
 }
@@ -64,15 +69,17 @@ Eigen::VectorXf Softmax(const Eigen::VectorXf& logits) {
   return p / p.sum();
 }
 
-LocalizerEnsemble::LocalizerEnsemble(std::vector<std::shared_ptr<const GraphLocalizer>> members) : members_(std::move(members)) {
+LocalizerEnsemble::LocalizerEnsemble(std::vector<std::shared_ptr<const GraphLocalizer>> members)
+    : members_(std::move(members)) {
   if (members_.empty()) throw std::invalid_argument("gln ensemble: no member");
   const NetConfig& f = members_.front()->config();
   for (size_t k = 1; k < members_.size(); ++k) {
     const NetConfig& o = members_[k]->config();
     if (!f.SameInput(o)) {
-      throw std::invalid_argument("gln ensemble: member " + std::to_string(k + 1) + " takes " + std::to_string(o.width) + "x" +
-                                  std::to_string(o.height) + "x" + std::to_string(o.stack) + " stacks, the first " +
-                                  std::to_string(f.width) + "x" + std::to_string(f.height) + "x" + std::to_string(f.stack));
+      throw std::invalid_argument(
+          "gln ensemble: member " + std::to_string(k + 1) + " takes " + std::to_string(o.width) +
+          "x" + std::to_string(o.height) + "x" + std::to_string(o.stack) + " stacks, the first " +
+          std::to_string(f.width) + "x" + std::to_string(f.height) + "x" + std::to_string(f.stack));
     }
   }
 }
@@ -83,7 +90,8 @@ std::shared_ptr<const LocalizerEnsemble> LocalizerEnsemble::Load(const std::stri
     std::shared_ptr<const GraphLocalizer> g = GraphLocalizer::Load(path);
     if (!members.empty()) {
       if (!members.front()->config().SameInput(g->config())) {
-        throw std::runtime_error(path + ": an ensemble member must take the input of " + dir + "/gln.gnw (image, stack)");
+        throw std::runtime_error(path + ": an ensemble member must take the input of " + dir +
+                                 "/gln.gnw (image, stack)");
       }
     }
     members.push_back(std::move(g));
@@ -91,7 +99,8 @@ std::shared_ptr<const LocalizerEnsemble> LocalizerEnsemble::Load(const std::stri
   return std::make_shared<const LocalizerEnsemble>(std::move(members));
 }
 
-Eigen::VectorXf LocalizerEnsemble::Probabilities(const FeatureMap& stack, const LocalizerGraph& g) const {
+Eigen::VectorXf LocalizerEnsemble::Probabilities(const FeatureMap& stack,
+                                                 const LocalizerGraph& g) const {
   Eigen::VectorXf sum = Softmax(members_.front()->Logits(stack, g));
   for (size_t k = 1; k < members_.size(); ++k) sum += Softmax(members_[k]->Logits(stack, g));
   return sum / static_cast<float>(members_.size());

@@ -12,9 +12,9 @@
 namespace gnbench {
 
 struct LocalizerGraph {
-  std::vector<int> node_kind;            // 0 room, 1 hallway, 2 open space
-  std::vector<int> edge_kind;            // a Behavior
-  std::vector<int> senders, receivers;   // per edge, indices into node_kind
+  std::vector<int> node_kind;           // 0 room, 1 hallway, 2 open space
+  std::vector<int> edge_kind;           // a Behavior
+  std::vector<int> senders, receivers;  // per edge, indices into node_kind
 };
 
 class GraphLocalizer {

@@ -4,7 +4,8 @@
 
 namespace gnbench {
 
-Mlp Mlp::Load(const WeightFile& w, const std::string& prefix, const std::vector<int>& sizes, float bn_eps) {
+Mlp Mlp::Load(const WeightFile& w, const std::string& prefix, const std::vector<int>& sizes,
+              float bn_eps) {
   std::vector<Layer> layers;
   for (size_t i = 0; i + 1 < sizes.size(); ++i) {
     const std::string p = prefix + ".layers." + std::to_string(i);
@@ -20,9 +21,11 @@ Mlp Mlp::Load(const WeightFile& w, const std::string& prefix, const std::vector<
         const NamedTensor& t = w.Get(bn + "." + n, {sizes[i + 1]});
         return Eigen::Map<const Eigen::VectorXf>(t.data.data(), sizes[i + 1]).eval();
       };
-      const Eigen::VectorXf scale = vec("weight").array() / (vec("running_var").array() + bn_eps).sqrt();
+      const Eigen::VectorXf scale =
+          vec("weight").array() / (vec("running_var").array() + bn_eps).sqrt();
       l.weight = scale.asDiagonal() * l.weight;
-      l.bias = ((l.bias - vec("running_mean")).array() * scale.array() + vec("bias").array()).matrix();
+      l.bias =
+          ((l.bias - vec("running_mean")).array() * scale.array() + vec("bias").array()).matrix();
     }
     layers.push_back(std::move(l));
   }
@@ -32,7 +35,8 @@ Mlp Mlp::Load(const WeightFile& w, const std::string& prefix, const std::vector<
 RowMatrix Mlp::Forward(const RowMatrix& x) const {
   RowMatrix y = x;
   for (const Layer& l : layers_) {
-    if (y.cols() != l.weight.cols()) throw std::invalid_argument("mlp: input width does not match the layer");
+    if (y.cols() != l.weight.cols())
+      throw std::invalid_argument("mlp: input width does not match the layer");
     RowMatrix z = y * l.weight.transpose();
     z.rowwise() += l.bias.transpose();
     y = l.relu ? RowMatrix(z.cwiseMax(0.0f)) : z;
@@ -42,7 +46,8 @@ RowMatrix Mlp::Forward(const RowMatrix& x) const {
 
 Graph GnBlock::Forward(const Graph& g) const {
   const Eigen::Index n = g.nodes.rows(), m = g.edges.rows();
-  if (static_cast<Eigen::Index>(g.senders.size()) != m || static_cast<Eigen::Index>(g.receivers.size()) != m) {
+  if (static_cast<Eigen::Index>(g.senders.size()) != m ||
+      static_cast<Eigen::Index>(g.receivers.size()) != m) {
     throw std::invalid_argument("graph: one sender and one receiver per edge");
   }
   const Eigen::Index du = g.global.size(), dv = g.nodes.cols(), de = g.edges.cols();
@@ -50,9 +55,11 @@ Graph GnBlock::Forward(const Graph& g) const {
   RowMatrix ein(m, de + 2 * dv + du);
   for (Eigen::Index k = 0; k < m; ++k) {
     if (g.senders[k] < 0 || g.senders[k] >= n || g.receivers[k] < 0 || g.receivers[k] >= n) {
-      throw std::invalid_argument("graph: edge " + std::to_string(k) + " names a node out of range");
+      throw std::invalid_argument("graph: edge " + std::to_string(k) +
+                                  " names a node out of range");
     }
-    ein.row(k) << g.edges.row(k), g.nodes.row(g.receivers[k]), g.nodes.row(g.senders[k]), g.global.transpose();
+    ein.row(k) << g.edges.row(k), g.nodes.row(g.receivers[k]), g.nodes.row(g.senders[k]),
+        g.global.transpose();
   }
   Graph out;
   out.senders = g.senders;
@@ -62,7 +69,8 @@ Graph GnBlock::Forward(const Graph& g) const {
   RowMatrix agg = RowMatrix::Zero(n, out.edges.cols());
   for (Eigen::Index k = 0; k < m; ++k) agg.row(g.receivers[k]) += out.edges.row(k);
   RowMatrix vin(n, agg.cols() + dv + du);
-  for (Eigen::Index i = 0; i < n; ++i) vin.row(i) << agg.row(i), g.nodes.row(i), g.global.transpose();
+  for (Eigen::Index i = 0; i < n; ++i)
+    vin.row(i) << agg.row(i), g.nodes.row(i), g.global.transpose();
   out.nodes = node_.Forward(vin);
   // Global update.
   RowMatrix uin(1, out.edges.cols() + out.nodes.cols() + du);

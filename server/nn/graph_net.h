@@ -12,10 +12,10 @@
 namespace gnbench {
 
 struct Graph {
-  RowMatrix nodes;   // N x dv
-  RowMatrix edges;   // M x de
+  RowMatrix nodes;                      // N x dv
+  RowMatrix edges;                      // M x de
   std::vector<int> senders, receivers;  // M each
-  Eigen::VectorXf global;  // du
+  Eigen::VectorXf global;               // du
 };
 
 class Mlp {
@@ -29,7 +29,8 @@ class Mlp {
   explicit Mlp(std::vector<Layer> layers) : layers_(std::move(layers)) {}
   // PREFIX.layers.I.weight / .bias for I = 0.., with PREFIX.norms.I (BatchNorm1d) folded into
   // every layer but the last; ReLU after every layer but the last.
-  static Mlp Load(const WeightFile& w, const std::string& prefix, const std::vector<int>& sizes, float bn_eps = 1e-5f);
+  static Mlp Load(const WeightFile& w, const std::string& prefix, const std::vector<int>& sizes,
+                  float bn_eps = 1e-5f);
   // Rows are items: X is n x in, the result n x out.
   RowMatrix Forward(const RowMatrix& x) const;
   int in() const { return static_cast<int>(layers_.front().weight.cols()); }
@@ -41,7 +42,8 @@ class Mlp {
 
 class GnBlock {
  public:
-  GnBlock(Mlp edge, Mlp node, Mlp global) : edge_(std::move(edge)), node_(std::move(node)), global_(std::move(global)) {}
+  GnBlock(Mlp edge, Mlp node, Mlp global)
+      : edge_(std::move(edge)), node_(std::move(node)), global_(std::move(global)) {}
   // Throws std::invalid_argument when the graph's sizes do not fit the MLPs.
   Graph Forward(const Graph& g) const;
 

@@ -16,8 +16,8 @@ Eigen::VectorXf AsVector(const NamedTensor& t) {
 
 }  // namespace
 
-Conv2d::Conv2d(const WeightFile& w, const std::string& prefix, int in, int out, int kh, int kw, int stride,
-               const std::string& bn_prefix, bool relu, float bn_eps)
+Conv2d::Conv2d(const WeightFile& w, const std::string& prefix, int in, int out, int kh, int kw,
+               int stride, const std::string& bn_prefix, bool relu, float bn_eps)
     : in_(in), out_(out), kh_(kh), kw_(kw), stride_(stride), relu_(relu) {
   weight_ = AsMatrix(w.Get(prefix + ".weight", {out, in, kh, kw}), out, in * kh * kw);
   bias_ = AsVector(w.Get(prefix + ".bias", {out}));
@@ -33,12 +33,15 @@ Conv2d::Conv2d(const WeightFile& w, const std::string& prefix, int in, int out, 
 }
 
 FeatureMap Conv2d::Forward(const FeatureMap& x) const {
-  if (x.channels != in_) throw std::invalid_argument("conv: input has " + std::to_string(x.channels) + " channels, expected " + std::to_string(in_));
+  if (x.channels != in_)
+    throw std::invalid_argument("conv: input has " + std::to_string(x.channels) +
+                                " channels, expected " + std::to_string(in_));
   FeatureMap y;
   y.channels = out_;
   y.height = (x.height - kh_) / stride_ + 1;
   y.width = (x.width - kw_) / stride_ + 1;
-  if (y.height < 1 || y.width < 1) throw std::invalid_argument("conv: input smaller than the kernel");
+  if (y.height < 1 || y.width < 1)
+    throw std::invalid_argument("conv: input smaller than the kernel");
   const int cols = y.height * y.width;
   thread_local RowMatrix columns_;  // im2col scratch, one per thread
   columns_.resize(static_cast<Eigen::Index>(in_) * kh_ * kw_, cols);
@@ -61,15 +64,20 @@ FeatureMap Conv2d::Forward(const FeatureMap& x) const {
 }
 
 Linear::Linear(const WeightFile& w, const std::string& prefix, int in, int out)
-    : weight_(AsMatrix(w.Get(prefix + ".weight", {out, in}), out, in)), bias_(AsVector(w.Get(prefix + ".bias", {out}))) {}
+    : weight_(AsMatrix(w.Get(prefix + ".weight", {out, in}), out, in)),
+      bias_(AsVector(w.Get(prefix + ".bias", {out}))) {}
 
-LstmStack::LstmStack(const WeightFile& w, const std::string& prefix, int input, int hidden, int layers) : hidden_(hidden) {
+LstmStack::LstmStack(const WeightFile& w, const std::string& prefix, int input, int hidden,
+                     int layers)
+    : hidden_(hidden) {
   for (int l = 0; l < layers; ++l) {
     const std::string s = "_l" + std::to_string(l);
     const int in = l == 0 ? input : hidden;
     w_ih_.push_back(AsMatrix(w.Get(prefix + ".weight_ih" + s, {4 * hidden, in}), 4 * hidden, in));
-    w_hh_.push_back(AsMatrix(w.Get(prefix + ".weight_hh" + s, {4 * hidden, hidden}), 4 * hidden, hidden));
-    bias_.push_back(AsVector(w.Get(prefix + ".bias_ih" + s, {4 * hidden})) + AsVector(w.Get(prefix + ".bias_hh" + s, {4 * hidden})));
+    w_hh_.push_back(
+        AsMatrix(w.Get(prefix + ".weight_hh" + s, {4 * hidden, hidden}), 4 * hidden, hidden));
+    bias_.push_back(AsVector(w.Get(prefix + ".bias_ih" + s, {4 * hidden})) +
+                    AsVector(w.Get(prefix + ".bias_hh" + s, {4 * hidden})));
   }
   Reset();
 }
@@ -80,9 +88,11 @@ void LstmStack::Reset() {
 }
 
 void LstmStack::set_state(const State& s) {
-  if (s.h.size() != h_.size() || s.c.size() != c_.size()) throw std::invalid_argument("lstm: state of another depth");
+  if (s.h.size() != h_.size() || s.c.size() != c_.size())
+    throw std::invalid_argument("lstm: state of another depth");
   for (size_t l = 0; l < h_.size(); ++l) {
-    if (s.h[l].size() != hidden_ || s.c[l].size() != hidden_) throw std::invalid_argument("lstm: state of another width");
+    if (s.h[l].size() != hidden_ || s.c[l].size() != hidden_)
+      throw std::invalid_argument("lstm: state of another width");
   }
   h_ = s.h;
   c_ = s.c;

@@ -16,21 +16,22 @@ struct FeatureMap {
   RowMatrix data;  // channels x (height * width)
 };
 
-// Conv2d without padding (weights immutable after loading: one layer may serve many threads), with an optional BatchNorm folded in at load time
-// (w' = w * gamma / sqrt(var + eps), b' = (b - mean) * gamma / sqrt(var + eps) + beta) and ReLU.
+// Conv2d without padding (weights immutable after loading: one layer may serve many threads), with
+// an optional BatchNorm folded in at load time (w' = w * gamma / sqrt(var + eps), b' = (b - mean) *
+// gamma / sqrt(var + eps) + beta) and ReLU.
 class Conv2d {
  public:
   // Loads PREFIX.weight [out, in, kh, kw] and PREFIX.bias; with `bn_prefix`, its weight, bias,
   // running_mean and running_var.
-  Conv2d(const WeightFile& w, const std::string& prefix, int in, int out, int kh, int kw, int stride,
-         const std::string& bn_prefix, bool relu, float bn_eps = 1e-5f);
+  Conv2d(const WeightFile& w, const std::string& prefix, int in, int out, int kh, int kw,
+         int stride, const std::string& bn_prefix, bool relu, float bn_eps = 1e-5f);
   FeatureMap Forward(const FeatureMap& x) const;
   int out_channels() const { return out_; }
 
  private:
   int in_, out_, kh_, kw_, stride_;
   bool relu_;
-  RowMatrix weight_;           // out x (in * kh * kw)
+  RowMatrix weight_;  // out x (in * kh * kw)
   Eigen::VectorXf bias_;
 };
 

@@ -7,7 +7,8 @@ namespace gnbench {
 std::unique_ptr<SequenceNet> SequenceNet::Load(const std::string& path) {
   const WeightFile w = WeightFile::Load(path);
   if (w.kind() != "phasenet" && w.kind() != "behavrnn") {
-    throw std::runtime_error(path + ": kind: '" + w.kind() + "' is not a baseline network (phasenet or behavrnn)");
+    throw std::runtime_error(path + ": kind: '" + w.kind() +
+                             "' is not a baseline network (phasenet or behavrnn)");
   }
   auto net = std::make_unique<SequenceNet>();
   net->kind_ = w.kind();
@@ -32,7 +33,8 @@ void SequenceNet::EncodePlan(const std::vector<int>& behaviors) {
   if (!plan_lstm_) throw std::logic_error(kind_ + ": only behavrnn encodes a plan");
   plan_lstm_->Reset();
   for (int b : behaviors) {
-    if (b < 0 || b >= kNumBehaviors) throw std::invalid_argument("behavrnn: plan behaviour out of range");
+    if (b < 0 || b >= kNumBehaviors)
+      throw std::invalid_argument("behavrnn: plan behaviour out of range");
     plan_lstm_->Step(Eigen::VectorXf::Unit(kNumBehaviors, b));
   }
   lstm_->set_state(plan_lstm_->state());
@@ -41,7 +43,8 @@ void SequenceNet::EncodePlan(const std::vector<int>& behaviors) {
 Eigen::VectorXf SequenceNet::Step(const FeatureMap& frame, int behavior) {
   const Eigen::VectorXf f = cnn_->Forward(frame);
   if (plan_lstm_) return fc_->Forward(lstm_->Step(f));
-  if (behavior < 0 || behavior >= kNumBehaviors) throw std::invalid_argument("phasenet: behaviour out of range");
+  if (behavior < 0 || behavior >= kNumBehaviors)
+    throw std::invalid_argument("phasenet: behaviour out of range");
   Eigen::VectorXf in(f.size() + kNumBehaviors);
   in << f, Eigen::VectorXf::Unit(kNumBehaviors, behavior);
   return fc_->Forward(lstm_->Step(in));

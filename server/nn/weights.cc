@@ -35,8 +35,10 @@ WeightFile WeightFile::Load(const std::string& path) {
     throw std::runtime_error(path + ": not a gnbench weight file (bad magic)");
   }
   uint32_t n = 0;
-  for (int i = 0; i < 4; ++i) n |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[8 + i])) << (8 * i);
-  if (12 + static_cast<size_t>(n) > bytes.size()) throw std::runtime_error(path + ": truncated header");
+  for (int i = 0; i < 4; ++i)
+    n |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[8 + i])) << (8 * i);
+  if (12 + static_cast<size_t>(n) > bytes.size())
+    throw std::runtime_error(path + ": truncated header");
   WeightFile w;
   w.path_ = path;
   try {
@@ -60,13 +62,16 @@ WeightFile WeightFile::Load(const std::string& path) {
       const uint64_t offset = e.at("offset").get<uint64_t>();
       const uint64_t need = static_cast<uint64_t>(count) * 4;
       if (base + offset + need > bytes.size()) {
-        throw std::runtime_error("truncated: " + std::to_string(need) + " bytes at offset " + std::to_string(offset) +
-                                 ", the file holds " +
-                                 std::to_string(bytes.size() > base + offset ? bytes.size() - base - offset : 0));
+        throw std::runtime_error(
+            "truncated: " + std::to_string(need) + " bytes at offset " + std::to_string(offset) +
+            ", the file holds " +
+            std::to_string(bytes.size() > base + offset ? bytes.size() - base - offset : 0));
       }
       const char* p = bytes.data() + base + offset;
-      const uint32_t crc = static_cast<uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(p), static_cast<uInt>(need)));
-      if (crc != e.at("crc32").get<uint32_t>()) throw std::runtime_error("checksum mismatch (the file is corrupted)");
+      const uint32_t crc = static_cast<uint32_t>(
+          crc32(0L, reinterpret_cast<const Bytef*>(p), static_cast<uInt>(need)));
+      if (crc != e.at("crc32").get<uint32_t>())
+        throw std::runtime_error("checksum mismatch (the file is corrupted)");
       t.data.resize(static_cast<size_t>(count));
       std::memcpy(t.data.data(), p, need);  // float32 little-endian, as this machine stores floats
       if (w.tensors_.count(name)) throw std::runtime_error("given twice");
@@ -86,11 +91,12 @@ const NamedTensor& WeightFile::Get(const std::string& name) const {
   return it->second;
 }
 
-const NamedTensor& WeightFile::Get(const std::string& name, const std::vector<int64_t>& shape) const {
+const NamedTensor& WeightFile::Get(const std::string& name,
+                                   const std::vector<int64_t>& shape) const {
   const NamedTensor& t = Get(name);
   if (t.shape != shape) {
-    throw std::runtime_error(path_ + ": tensor '" + name + "': shape " + ShapeText(t.shape) + ", expected " +
-                             ShapeText(shape));
+    throw std::runtime_error(path_ + ": tensor '" + name + "': shape " + ShapeText(t.shape) +
+                             ", expected " + ShapeText(shape));
   }
   return t;
 }

@@ -4,10 +4,9 @@
 // shape, byte offset and CRC-32), then float32 little-endian data.
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace gnbench {
 

@@ -10,7 +10,8 @@ namespace fs = std::filesystem;
 
 AreaRegistry::AreaRegistry(const std::vector<std::string>& folders) {
   for (const std::string& folder : folders) {
-    if (!fs::is_directory(folder)) throw std::invalid_argument("--maps: " + folder + " is not a folder");
+    if (!fs::is_directory(folder))
+      throw std::invalid_argument("--maps: " + folder + " is not a folder");
     std::vector<fs::path> yamls;
     for (const auto& entry : fs::directory_iterator(folder)) {
       if (entry.path().extension() == ".yaml") yamls.push_back(entry.path());

@@ -16,7 +16,8 @@ grpc::Status AreasService::GetArea(grpc::ServerContext*, const proto::GetAreaReq
   return HandleGetArea(areas_, *request, response);
 }
 
-grpc::Status AreasService::RenderDepth(grpc::ServerContext*, const proto::RenderDepthRequest* request,
+grpc::Status AreasService::RenderDepth(grpc::ServerContext*,
+                                       const proto::RenderDepthRequest* request,
                                        proto::DepthImage* response) {
   return HandleRenderDepth(areas_, max_image_side_, *request, response);
 }

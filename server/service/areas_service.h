@@ -7,7 +7,8 @@ namespace gnbench {
 
 class AreasService final : public proto::Areas::Service {
  public:
-  AreasService(const AreaRegistry& areas, int max_image_side) : areas_(areas), max_image_side_(max_image_side) {}
+  AreasService(const AreaRegistry& areas, int max_image_side)
+      : areas_(areas), max_image_side_(max_image_side) {}
   grpc::Status ListAreas(grpc::ServerContext*, const proto::ListAreasRequest* request,
                          proto::ListAreasResponse* response) override;
   grpc::Status GetArea(grpc::ServerContext*, const proto::GetAreaRequest* request,

@@ -10,7 +10,8 @@ namespace {
 // Compares without an early exit, so the time taken does not tell how much of a token matched.
 bool SameSecret(const std::string& a, const std::string& b) {
   unsigned char diff = a.size() != b.size();
-  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i % (b.empty() ? 1 : b.size())]);
+  for (size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned char>(a[i] ^ b[i % (b.empty() ? 1 : b.size())]);
   return diff == 0 && !b.empty();
 }
 
@@ -30,13 +31,16 @@ TokenTable TokenTable::Load(const std::string& path) {
     std::string name, token, extra;
     if (!(fields >> name)) continue;
     if (!(fields >> token) || (fields >> extra)) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": expected 'NAME TOKEN'");
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+                                  ": expected 'NAME TOKEN'");
     }
     if (token.size() < 8) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": token shorter than 8 characters");
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+                                  ": token shorter than 8 characters");
     }
     if (t.names_by_token_.count(token)) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) + ": token given twice");
+      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+                                  ": token given twice");
     }
     t.names_by_token_[token] = name;
   }
@@ -44,7 +48,8 @@ TokenTable TokenTable::Load(const std::string& path) {
   return t;
 }
 
-grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context, std::string* owner) const {
+grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
+                                      std::string* owner) const {
   if (!enabled_) {
     *owner = "anonymous";
     return grpc::Status::OK;
@@ -52,11 +57,13 @@ grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context, std::s
   const auto& md = context.client_metadata();
   auto it = md.find("authorization");
   if (it == md.end()) {
-    return {grpc::StatusCode::UNAUTHENTICATED, "authorization: missing (send 'authorization: Bearer TOKEN')"};
+    return {grpc::StatusCode::UNAUTHENTICATED,
+            "authorization: missing (send 'authorization: Bearer TOKEN')"};
   }
   const std::string value(it->second.data(), it->second.size());
   const std::string prefix = "Bearer ";
-  if (value.rfind(prefix, 0) != 0) return {grpc::StatusCode::UNAUTHENTICATED, "authorization: expected 'Bearer TOKEN'"};
+  if (value.rfind(prefix, 0) != 0)
+    return {grpc::StatusCode::UNAUTHENTICATED, "authorization: expected 'Bearer TOKEN'"};
   const std::string token = value.substr(prefix.size());
   for (const auto& [known, name] : names_by_token_) {
     if (SameSecret(token, known)) {

@@ -9,12 +9,14 @@
 
 namespace gnbench {
 
-grpc::Status BenchmarkService::Submit(grpc::ServerContext* context, const proto::SubmitRequest* request,
+grpc::Status BenchmarkService::Submit(grpc::ServerContext* context,
+                                      const proto::SubmitRequest* request,
                                       proto::SubmitResponse* response) {
   return HandleSubmit(ctx_, *context, *request, response);
 }
 
-grpc::Status BenchmarkService::Watch(grpc::ServerContext* context, const proto::WatchRequest* request,
+grpc::Status BenchmarkService::Watch(grpc::ServerContext* context,
+                                     const proto::WatchRequest* request,
                                      grpc::ServerWriter<proto::JobEvent>* writer) {
   return HandleWatch(ctx_, *context, *request, writer);
 }
@@ -24,7 +26,8 @@ grpc::Status BenchmarkService::GetReport(grpc::ServerContext*, const proto::Repo
   return HandleReport(ctx_, *request, response);
 }
 
-grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context, const proto::CancelRequest* request,
+grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context,
+                                      const proto::CancelRequest* request,
                                       proto::CancelResponse* response) {
   return HandleCancel(ctx_, *context, *request, response);
 }
@@ -34,8 +37,9 @@ grpc::Status BenchmarkService::ListJobs(grpc::ServerContext*, const proto::ListJ
   return HandleListJobs(ctx_, *request, response);
 }
 
-grpc::Status RemoteAgentService::Run(grpc::ServerContext* context,
-                                     grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) {
+grpc::Status RemoteAgentService::Run(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) {
   return HandleRemoteRun(ctx_, *context, stream);
 }
 

@@ -26,8 +26,9 @@ class BenchmarkService final : public proto::Benchmark::Service {
 class RemoteAgentService final : public proto::RemoteAgent::Service {
  public:
   explicit RemoteAgentService(const ServiceContext& ctx) : ctx_(ctx) {}
-  grpc::Status Run(grpc::ServerContext* context,
-                   grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) override;
+  grpc::Status Run(
+      grpc::ServerContext* context,
+      grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) override;
 
  private:
   ServiceContext ctx_;

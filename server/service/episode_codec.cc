@@ -59,18 +59,25 @@ EpisodeRecord DecodeEpisode(const proto::EpisodeResult& p) {
   r.reason = p.reason();
   r.plan_nodes = p.plan_nodes();
   const std::string& d = p.difficulty();
-  if (d == "I") r.difficulty = Difficulty::kI;
-  else if (d == "II") r.difficulty = Difficulty::kII;
-  else if (d == "III") r.difficulty = Difficulty::kIII;
-  else throw std::invalid_argument("episode " + std::to_string(p.index()) + ": difficulty: unknown '" + d + "'");
+  if (d == "I")
+    r.difficulty = Difficulty::kI;
+  else if (d == "II")
+    r.difficulty = Difficulty::kII;
+  else if (d == "III")
+    r.difficulty = Difficulty::kIII;
+  else
+    throw std::invalid_argument("episode " + std::to_string(p.index()) + ": difficulty: unknown '" +
+                                d + "'");
   r.last_valid_index = p.last_valid_index();
   r.max_index = p.max_index();
   r.plan_completion = p.plan_completion();
   for (const auto& pe : p.edges()) {
     if (pe.behavior() < 0 || pe.behavior() >= kNumBehaviors) {
-      throw std::invalid_argument("episode " + std::to_string(p.index()) + ": edges.behavior out of range");
+      throw std::invalid_argument("episode " + std::to_string(p.index()) +
+                                  ": edges.behavior out of range");
     }
-    r.edges.push_back({pe.edge(), static_cast<Behavior>(static_cast<int>(pe.behavior())), pe.attempted(), pe.succeeded()});
+    r.edges.push_back({pe.edge(), static_cast<Behavior>(static_cast<int>(pe.behavior())),
+                       pe.attempted(), pe.succeeded()});
   }
   r.steps = p.steps();
   r.path_length = p.path_length();

@@ -20,8 +20,8 @@ std::string Percent(int num, int den) {
 std::string Describe(const proto::JobSpec& spec, const ExpandedJob& e) {
   std::string areas;
   for (const auto& a : spec.areas()) areas += (areas.empty() ? "" : ",") + a;
-  return spec.agent() + " on " + areas + ", " + e.task_spec + " tasks, seed " + std::to_string(spec.seed()) + ", " +
-         std::to_string(e.total) + " episodes";
+  return spec.agent() + " on " + areas + ", " + e.task_spec + " tasks, seed " +
+         std::to_string(spec.seed()) + ", " + std::to_string(e.total) + " episodes";
 }
 
 bool Active(proto::JobState s) { return s == proto::JOB_QUEUED || s == proto::JOB_RUNNING; }
@@ -81,7 +81,8 @@ void JobManager::Resume() {
     }
     if (!s.ok() || job->expanded.total != job->info.total()) {
       job->info.set_state(proto::JOB_FAILED);
-      job->info.set_error("cannot resume: " + (s.ok() ? std::string("the areas' tasks changed") : s.error_message()));
+      job->info.set_error("cannot resume: " +
+                          (s.ok() ? std::string("the areas' tasks changed") : s.error_message()));
       store_.SetState(job->info.id(), job->info.state(), job->info.error());
       log_("job " + job->info.id() + " failed: " + job->info.error());
       std::lock_guard<std::mutex> lock(mu_);
@@ -119,7 +120,9 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
                                std::shared_ptr<Job>* out) {
   auto job = std::make_shared<Job>();
   try {
-    if (grpc::Status s = ExpandJob(spec, areas_, limits_, remote ? nullptr : &agents_, &job->expanded); !s.ok()) {
+    if (grpc::Status s =
+            ExpandJob(spec, areas_, limits_, remote ? nullptr : &agents_, &job->expanded);
+        !s.ok()) {
       return s;
     }
   } catch (const std::exception& e) {
@@ -129,9 +132,10 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
   int active = 0;
   for (const auto& j : jobs_) active += j->info.owner() == owner && Active(j->info.state());
   if (active >= limits_.max_active_jobs_per_owner) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "jobs: " + owner + " already has " + std::to_string(active) +
-                                                      " queued or running jobs, the limit is " +
-                                                      std::to_string(limits_.max_active_jobs_per_owner)};
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "jobs: " + owner + " already has " + std::to_string(active) +
+                " queued or running jobs, the limit is " +
+                std::to_string(limits_.max_active_jobs_per_owner)};
   }
   job->info.set_owner(owner);
   *job->info.mutable_spec() = spec;
@@ -159,7 +163,8 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::Submit(const std::string& owner, const proto::JobSpec& spec, proto::JobInfo* out) {
+grpc::Status JobManager::Submit(const std::string& owner, const proto::JobSpec& spec,
+                                proto::JobInfo* out) {
   std::shared_ptr<Job> job;
   if (grpc::Status s = Admit(owner, spec, false, &job); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
@@ -167,7 +172,8 @@ grpc::Status JobManager::Submit(const std::string& owner, const proto::JobSpec& 
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::CreateRemote(const std::string& owner, const proto::JobSpec& spec, std::shared_ptr<Job>* out) {
+grpc::Status JobManager::CreateRemote(const std::string& owner, const proto::JobSpec& spec,
+                                      std::shared_ptr<Job>* out) {
   return Admit(owner, spec, true, out);
 }
 
@@ -206,8 +212,9 @@ void JobManager::WorkerLoop(int) {
       auto& agent = agents[job->info.spec().agent()];
       if (!agent) agent = agents_.Make(job->info.spec().agent());
       const NavTask& task = at.tasks[t];
-      const EpisodeRecord rec = executor.Run({at.area, areas_.Scene(at.area->name)}, task, *agent,
-                                             EpisodeSeed(job->info.spec().seed(), task.id), job->expanded.episode);
+      const EpisodeRecord rec =
+          executor.Run({at.area, areas_.Scene(at.area->name)}, task, *agent,
+                       EpisodeSeed(job->info.spec().seed(), task.id), job->expanded.episode);
       result = EncodeEpisode(rec, index);
       // Committed before it is reported; a cancelled job keeps no more episodes.
       bool cancelled;
@@ -240,12 +247,14 @@ void JobManager::Finish(const std::shared_ptr<Job>& job, int index, proto::Episo
   event_cv_.notify_all();
 }
 
-void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error) {
+void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
+                     const std::string& error) {
   if (state == proto::JOB_DONE) {
     std::vector<proto::EpisodeResult> episodes;
     for (auto& r : job->results) episodes.push_back(std::move(*r));
     job->info.set_state(state);
-    job->report = std::make_shared<const proto::JobReport>(BuildJobReport(job->info, job->expanded, episodes));
+    job->report = std::make_shared<const proto::JobReport>(
+        BuildJobReport(job->info, job->expanded, episodes));
     job->results.clear();
   }
   job->info.set_state(state);
@@ -254,22 +263,26 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state, con
   std::erase(queue_, job);
   store_.SetState(job->info.id(), state, error);
   if (state == proto::JOB_DONE) {
-    log_("job " + job->info.id() + " done: success " + Percent(job->info.successes(), job->info.total()) + " (" +
+    log_("job " + job->info.id() + " done: success " +
+         Percent(job->info.successes(), job->info.total()) + " (" +
          std::to_string(job->info.successes()) + "/" + std::to_string(job->info.total()) + ")");
   } else {
-    log_("job " + job->info.id() + (state == proto::JOB_CANCELLED ? " cancelled: " : " failed: ") + error);
+    log_("job " + job->info.id() + (state == proto::JOB_CANCELLED ? " cancelled: " : " failed: ") +
+         error);
   }
   event_cv_.notify_all();
 }
 
-void JobManager::FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index, const EpisodeRecord& record) {
+void JobManager::FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index,
+                                     const EpisodeRecord& record) {
   proto::EpisodeResult result = EncodeEpisode(record, index);
   store_.SaveEpisode(job->info.id(), result);
   std::lock_guard<std::mutex> lock(mu_);
   if (Active(job->info.state())) Finish(job, index, std::move(result));
 }
 
-void JobManager::EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error) {
+void JobManager::EndRemote(const std::shared_ptr<Job>& job, proto::JobState state,
+                           const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
   if (Active(job->info.state())) End(job, state, error);
 }
@@ -290,16 +303,18 @@ grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out) 
   return {grpc::StatusCode::NOT_FOUND, "job: unknown job '" + id + "'"};
 }
 
-grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, const std::string& id, proto::JobInfo* out) {
+grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, const std::string& id,
+                                proto::JobInfo* out) {
   std::shared_ptr<Job> job;
   if (grpc::Status s = Find(id, &job); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   if (check_owner && job->info.owner() != caller) {
-    return {grpc::StatusCode::PERMISSION_DENIED, "job: " + id + " belongs to " + job->info.owner() + ", not " + caller};
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            "job: " + id + " belongs to " + job->info.owner() + ", not " + caller};
   }
   if (!Active(job->info.state())) {
-    return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + " has already ended (" +
-                                                       proto::JobState_Name(job->info.state()) + ")"};
+    return {grpc::StatusCode::FAILED_PRECONDITION,
+            "job: " + id + " has already ended (" + proto::JobState_Name(job->info.state()) + ")"};
   }
   End(job, proto::JOB_CANCELLED, "cancelled by " + caller);
   *out = job->info;
@@ -315,7 +330,8 @@ std::vector<proto::JobInfo> JobManager::List(const std::string& owner) {
   return out;
 }
 
-grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out) {
+grpc::Status JobManager::Report(const std::string& id,
+                                std::shared_ptr<const proto::JobReport>* out) {
   std::shared_ptr<Job> job;
   if (grpc::Status s = Find(id, &job); !s.ok()) return s;
   proto::JobInfo info;
@@ -329,8 +345,9 @@ grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const pro
   }
   if (info.state() != proto::JOB_DONE) {
     return {grpc::StatusCode::FAILED_PRECONDITION,
-            "job: " + id + " is " + proto::JobState_Name(info.state()) + " (" + std::to_string(info.done()) + "/" +
-                std::to_string(info.total()) + " episodes)" + (info.error().empty() ? "" : ": " + info.error())};
+            "job: " + id + " is " + proto::JobState_Name(info.state()) + " (" +
+                std::to_string(info.done()) + "/" + std::to_string(info.total()) + " episodes)" +
+                (info.error().empty() ? "" : ": " + info.error())};
   }
   // A job that finished before this server started: its report is built from the store.
   ExpandedJob expanded;
@@ -340,11 +357,13 @@ grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const pro
   } catch (const std::exception& e) {
     s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
   }
-  if (!s.ok()) return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + ": " + s.error_message()};
+  if (!s.ok())
+    return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + ": " + s.error_message()};
   const std::vector<proto::EpisodeResult> episodes = store_.LoadEpisodes(id);
   if (static_cast<int>(episodes.size()) != expanded.total) {
-    return {grpc::StatusCode::DATA_LOSS, "job: " + id + ": " + std::to_string(episodes.size()) + " of " +
-                                             std::to_string(expanded.total) + " episodes stored"};
+    return {grpc::StatusCode::DATA_LOSS, "job: " + id + ": " + std::to_string(episodes.size()) +
+                                             " of " + std::to_string(expanded.total) +
+                                             " episodes stored"};
   }
   auto report = std::make_shared<const proto::JobReport>(BuildJobReport(info, expanded, episodes));
   std::lock_guard<std::mutex> lock(mu_);
@@ -356,8 +375,11 @@ grpc::Status JobManager::Report(const std::string& id, std::shared_ptr<const pro
 proto::JobEvent JobManager::EventLocked(const Job& job) const {
   proto::JobEvent e;
   *e.mutable_job() = job.info;
-  e.set_running_success_rate(job.info.done() ? static_cast<double>(job.info.successes()) / job.info.done() : 0.0);
-  if (job.started) e.set_elapsed_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - *job.started).count());
+  e.set_running_success_rate(
+      job.info.done() ? static_cast<double>(job.info.successes()) / job.info.done() : 0.0);
+  if (job.started)
+    e.set_elapsed_s(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - *job.started).count());
   return e;
 }
 
@@ -366,7 +388,8 @@ proto::JobEvent JobManager::Snapshot(const std::shared_ptr<Job>& job) {
   return EventLocked(*job);
 }
 
-bool JobManager::WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor, std::vector<proto::JobEvent>* events,
+bool JobManager::WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,
+                            std::vector<proto::JobEvent>* events,
                             std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(mu_);
   event_cv_.wait_for(lock, timeout, [&] {
@@ -379,7 +402,8 @@ bool JobManager::WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor, std
     e.mutable_job()->set_done(done);
     e.mutable_job()->set_successes(successes);
     e.set_running_success_rate(static_cast<double>(successes) / done);
-    if (*cursor + 1 < job->finished.size() || Active(job->info.state())) e.mutable_job()->set_state(proto::JOB_RUNNING);
+    if (*cursor + 1 < job->finished.size() || Active(job->info.state()))
+      e.mutable_job()->set_state(proto::JOB_RUNNING);
     *e.mutable_episode() = job->finished[*cursor];
     events->push_back(std::move(e));
   }

@@ -25,11 +25,13 @@ namespace gnbench {
 struct Job {
   proto::JobInfo info;
   ExpandedJob expanded;
-  std::vector<std::optional<proto::EpisodeResult>> results;  // by index; freed once the report is built
-  std::deque<int> pending;                                   // indices no worker has started (server jobs)
+  std::vector<std::optional<proto::EpisodeResult>>
+      results;              // by index; freed once the report is built
+  std::deque<int> pending;  // indices no worker has started (server jobs)
   int in_flight = 0;
-  std::vector<proto::EpisodeResult> finished;  // finished episodes without their traces, in finishing order
-  std::vector<int> successes_after;            // successes counted after each of them
+  std::vector<proto::EpisodeResult>
+      finished;                      // finished episodes without their traces, in finishing order
+  std::vector<int> successes_after;  // successes counted after each of them
   std::optional<std::chrono::steady_clock::time_point> started;
   std::shared_ptr<const proto::JobReport> report;
   // The task of episode `index`.
@@ -39,8 +41,8 @@ struct Job {
 class JobManager {
  public:
   using Log = std::function<void(const std::string&)>;
-  JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store, const ServerLimits& limits,
-             int workers, Log log);
+  JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store,
+             const ServerLimits& limits, int workers, Log log);
   ~JobManager();  // stops the workers (in-flight episodes finish first)
 
   // Loads the store: finished jobs as they are, unfinished server jobs back into the queue with
@@ -49,7 +51,8 @@ class JobManager {
 
   grpc::Status Submit(const std::string& owner, const proto::JobSpec& spec, proto::JobInfo* out);
   // A remote run: stored and listed like any job, but its episodes are run by the caller.
-  grpc::Status CreateRemote(const std::string& owner, const proto::JobSpec& spec, std::shared_ptr<Job>* out);
+  grpc::Status CreateRemote(const std::string& owner, const proto::JobSpec& spec,
+                            std::shared_ptr<Job>* out);
   // Stores a remote run's finished episode and tells watchers.
   void FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index, const EpisodeRecord& record);
   // Ends a remote run (done, cancelled or failed).
@@ -57,20 +60,23 @@ class JobManager {
   bool IsCancelled(const std::shared_ptr<Job>& job);
 
   // `caller` must own the job when `check_owner`.
-  grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id, proto::JobInfo* out);
+  grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id,
+                      proto::JobInfo* out);
   std::vector<proto::JobInfo> List(const std::string& owner);
   grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out);
 
-  // Watching: the job as it stands, then an event per finished episode (from the first), then the end.
+  // Watching: the job as it stands, then an event per finished episode (from the first), then the
+  // end.
   grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out);
   // Waits up to `timeout` for episodes after `cursor` or the end of the job. Fills `events`
   // (with the job's counts) and returns true when the job has ended and every event was given.
-  bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor, std::vector<proto::JobEvent>* events,
-                  std::chrono::milliseconds timeout);
+  bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,
+                  std::vector<proto::JobEvent>* events, std::chrono::milliseconds timeout);
   proto::JobEvent Snapshot(const std::shared_ptr<Job>& job);
 
  private:
-  grpc::Status Admit(const std::string& owner, const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out);
+  grpc::Status Admit(const std::string& owner, const proto::JobSpec& spec, bool remote,
+                     std::shared_ptr<Job>* out);
   void WorkerLoop(int worker);
   // With mu_ held: records a finished episode, ends the job when it was the last.
   void Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result);
@@ -84,9 +90,9 @@ class JobManager {
   Log log_;
   std::mutex mu_;
   std::condition_variable work_cv_, event_cv_;
-  std::vector<std::shared_ptr<Job>> jobs_;    // every job, oldest first
-  std::vector<std::shared_ptr<Job>> queue_;   // server jobs with episodes to start, oldest first
-  size_t next_job_ = 0;                       // round-robin position in queue_
+  std::vector<std::shared_ptr<Job>> jobs_;   // every job, oldest first
+  std::vector<std::shared_ptr<Job>> queue_;  // server jobs with episodes to start, oldest first
+  size_t next_job_ = 0;                      // round-robin position in queue_
   bool stopping_ = false;
   std::vector<std::thread> workers_;
 };

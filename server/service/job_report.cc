@@ -29,7 +29,8 @@ proto::JobReport BuildJobReport(const proto::JobInfo& job, const ExpandedJob& ex
   std::string markdown, csv;
   for (const AreaTasks& at : expanded.areas) {
     std::vector<EpisodeRecord> records;
-    for (size_t i = 0; i < at.tasks.size(); ++i) records.push_back(DecodeEpisode(episodes.at(index++)));
+    for (size_t i = 0; i < at.tasks.size(); ++i)
+      records.push_back(DecodeEpisode(episodes.at(index++)));
     const RunSummary s = Summarize(*at.area, at.tasks, records);
     proto::AreaReport* a = report.add_areas();
     a->set_area(at.area->name);
@@ -41,15 +42,18 @@ proto::JobReport BuildJobReport(const proto::JobInfo& job, const ExpandedJob& ex
     if (const auto pc = s.plan_completion()) a->set_plan_completion(*pc);
     SetRate(s.ceiling, a->mutable_protocol_ceiling());
     SetRate(s.success_within_ceiling, a->mutable_success_within_ceiling());
-    for (int b = 0; b < kNumBehaviors; ++b) SetRate(s.per_behavior[b], &(*a->mutable_per_behavior())[kBehaviorKeys[b]]);
+    for (int b = 0; b < kNumBehaviors; ++b)
+      SetRate(s.per_behavior[b], &(*a->mutable_per_behavior())[kBehaviorKeys[b]]);
     for (int d = 0; d < 3; ++d) {
       const std::string key = DifficultyName(static_cast<Difficulty>(d));
       SetRate(s.per_difficulty[d].success, &(*a->mutable_per_difficulty())[key]);
-      if (const auto c = s.per_difficulty[d].completion()) (*a->mutable_completion_per_difficulty())[key] = *c;
+      if (const auto c = s.per_difficulty[d].completion())
+        (*a->mutable_completion_per_difficulty())[key] = *c;
     }
     for (const auto& [name, count] : s.failures) (*a->mutable_failures())[name] = count;
     if (s.has_prediction) {
-      for (int b = 0; b < kNumBehaviors; ++b) SetRate(s.prediction[b], &(*a->mutable_prediction())[kBehaviorKeys[b]]);
+      for (int b = 0; b < kNumBehaviors; ++b)
+        SetRate(s.prediction[b], &(*a->mutable_prediction())[kBehaviorKeys[b]]);
     }
     a->set_markdown(MarkdownReport(s, at.tasks, records));
     a->set_json(JsonReport(s, at.tasks, records, job.spec().seed(), expanded.task_spec, protocol));

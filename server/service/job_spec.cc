@@ -3,7 +3,6 @@
 #include <cmath>
 #include <set>
 
-
 namespace gnbench {
 namespace {
 
@@ -12,7 +11,8 @@ grpc::Status Invalid(const std::string& msg) { return {grpc::StatusCode::INVALID
 bool ValidLabel(const std::string& s) {
   if (s.empty() || s.size() > 64) return false;
   for (char c : s) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      return false;
   }
   return true;
 }
@@ -26,7 +26,8 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
   for (int i = 0; i < list.tasks_size(); ++i) {
     const proto::Task& t = list.tasks(i);
     const std::string field = "tasks.list.tasks[" + std::to_string(i) + "]";
-    if (!ids.insert(t.id()).second) return Invalid(field + ".id: " + std::to_string(t.id()) + " given twice");
+    if (!ids.insert(t.id()).second)
+      return Invalid(field + ".id: " + std::to_string(t.id()) + " given twice");
     if (t.id() < 0) return Invalid(field + ".id: negative");
     if (!t.area().empty() && t.area() != area.name) {
       return Invalid(field + ".area: '" + t.area() + "' is not the job's area " + area.name);
@@ -35,7 +36,8 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
     const double xs[] = {t.start().x(), t.start().y(), t.start().yaw()};
     const char* names[] = {"x", "y", "yaw"};
     for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(xs[k])) return Invalid(field + ".start." + names[k] + ": not a finite number");
+      if (!std::isfinite(xs[k]))
+        return Invalid(field + ".start." + names[k] + ": not a finite number");
     }
     NavTask nt;
     nt.id = t.id();
@@ -52,7 +54,8 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
       return Invalid(field + ".goal_node: unknown node '" + nt.goal_node + "' in " + area.name);
     }
     if (nt.plan.empty()) {
-      const auto plan = PlanPath(area.topo, area.topo.FindNode(nt.start_node), area.topo.FindNode(nt.goal_node));
+      const auto plan =
+          PlanPath(area.topo, area.topo.FindNode(nt.start_node), area.topo.FindNode(nt.goal_node));
       if (!plan) return Invalid(field + ": no plan from " + nt.start_node + " to " + nt.goal_node);
       for (int n : plan->nodes) nt.plan.push_back(area.topo.nodes[n].name);
     }
@@ -65,12 +68,13 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
 
 }  // namespace
 
-grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry, const ServerLimits& limits,
-                       const AgentRegistry* agents, ExpandedJob* out) {
+grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
+                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out) {
   if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
   if (spec.areas_size() > limits.max_areas_per_job) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-            "areas: " + std::to_string(spec.areas_size()) + " areas, the limit is " + std::to_string(limits.max_areas_per_job)};
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "areas: " + std::to_string(spec.areas_size()) +
+                                                      " areas, the limit is " +
+                                                      std::to_string(limits.max_areas_per_job)};
   }
   if (agents) {
     try {
@@ -79,29 +83,36 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
       return Invalid(std::string("agent: ") + e.what());
     }
   } else if (!ValidLabel(spec.agent())) {
-    return Invalid("agent: '" + spec.agent() + "' is not a name (1-64 letters, digits, '_', '-', '.')");
+    return Invalid("agent: '" + spec.agent() +
+                   "' is not a name (1-64 letters, digits, '_', '-', '.')");
   }
   if (spec.max_steps() < 0) return Invalid("max_steps: negative");
   if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
   if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
   out->episode.max_steps = spec.max_steps();
-  out->episode.protocol =
-      spec.protocol() == proto::PROTOCOL_NEIGHBOUR ? EpisodeOptions::Protocol::kNeighbour : EpisodeOptions::Protocol::kAuthors;
+  out->episode.protocol = spec.protocol() == proto::PROTOCOL_NEIGHBOUR
+                              ? EpisodeOptions::Protocol::kNeighbour
+                              : EpisodeOptions::Protocol::kAuthors;
   const proto::TaskSpec& ts = spec.tasks();
-  if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET) return Invalid("tasks: empty (authors, random or list)");
-  if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors()) return Invalid("tasks.authors: must be true");
+  if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET)
+    return Invalid("tasks: empty (authors, random or list)");
+  if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors())
+    return Invalid("tasks.authors: must be true");
   if (ts.kind_case() == proto::TaskSpec::kList && spec.areas_size() != 1) {
-    return Invalid("tasks.list: a task list belongs to one area, the job names " + std::to_string(spec.areas_size()));
+    return Invalid("tasks.list: a task list belongs to one area, the job names " +
+                   std::to_string(spec.areas_size()));
   }
   if (ts.kind_case() == proto::TaskSpec::kRandom) {
     const auto& r = ts.random();
-    if (r.count() < 1) return Invalid("tasks.random.count: must be at least 1, got " + std::to_string(r.count()));
+    if (r.count() < 1)
+      return Invalid("tasks.random.count: must be at least 1, got " + std::to_string(r.count()));
     if (r.count() > limits.max_tasks_per_job) {
-      return {grpc::StatusCode::RESOURCE_EXHAUSTED, "tasks.random.count: " + std::to_string(r.count()) +
-                                                        " tasks, the limit per job is " +
-                                                        std::to_string(limits.max_tasks_per_job)};
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "tasks.random.count: " + std::to_string(r.count()) + " tasks, the limit per job is " +
+                  std::to_string(limits.max_tasks_per_job)};
     }
-    if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" && r.difficulty() != "III") {
+    if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" &&
+        r.difficulty() != "III") {
       return Invalid("tasks.random.difficulty: '" + r.difficulty() + "' is not I, II or III");
     }
     if (!r.starts().empty() && r.starts() != "node" && r.starts() != "room") {
@@ -120,7 +131,8 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     switch (ts.kind_case()) {
       case proto::TaskSpec::kAuthors: {
         const std::string file = registry.AuthorsTasksFile(name);
-        if (file.empty()) return Invalid("tasks.authors: area '" + name + "' has no authors' task file");
+        if (file.empty())
+          return Invalid("tasks.authors: area '" + name + "' has no authors' task file");
         at.tasks = AuthorsTasks(*area, file);
         out->task_spec = "authors";
         break;
@@ -131,7 +143,8 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
         if (d == "I") filter.difficulty = Difficulty::kI;
         if (d == "II") filter.difficulty = Difficulty::kII;
         if (d == "III") filter.difficulty = Difficulty::kIII;
-        if (!ts.random().starts().empty()) filter.start = StartPlacementFromName(ts.random().starts(), "tasks.random.starts");
+        if (!ts.random().starts().empty())
+          filter.start = StartPlacementFromName(ts.random().starts(), "tasks.random.starts");
         try {
           at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
         } catch (const std::invalid_argument& e) {

@@ -39,7 +39,7 @@ struct ExpandedJob {
 // specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
 // `agents`: the server's agents, one of which the spec must name (nullptr for remote runs, whose
 // agent name is the client's label).
-grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas, const ServerLimits& limits,
-                       const AgentRegistry* agents, ExpandedJob* out);
+grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas,
+                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out);
 
 }  // namespace gnbench

@@ -13,7 +13,7 @@
 namespace gnbench {
 
 struct StoredJob {
-  proto::JobInfo info;   // spec, owner, state, error, total, remote, created
+  proto::JobInfo info;                         // spec, owner, state, error, total, remote, created
   std::vector<proto::EpisodeResult> episodes;  // by index
 };
 
@@ -29,7 +29,8 @@ class JobStore {
   // Inserts a job and returns its id ("job-000001", from the row number).
   std::string CreateJob(const proto::JobInfo& info);
   void SetState(const std::string& id, proto::JobState state, const std::string& error);
-  // Stores one finished episode; a second write of the same (job, index) is refused (returns false).
+  // Stores one finished episode; a second write of the same (job, index) is refused (returns
+  // false).
   bool SaveEpisode(const std::string& id, const proto::EpisodeResult& episode);
   // Every job, oldest first; the stored episodes only of jobs still queued or running.
   std::vector<StoredJob> LoadAll();

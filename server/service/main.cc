@@ -57,28 +57,39 @@ int main(int argc, char** argv) {
   std::vector<std::string> maps;
   gnbench::ServerLimits limits;
   app.add_option("--host", host, "address to listen on (loopback by default)");
-  app.add_option("--port", port, "port; 0 picks a free one and prints it")->check(CLI::Range(0, 65535));
-  app.add_option("--maps", maps, "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
+  app.add_option("--port", port, "port; 0 picks a free one and prints it")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--maps", maps,
+                 "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   std::string models = gnbench::DefaultModelsDir();
-  app.add_option("--models", models, "folder of the built-in agents' weight files (default: $GNBENCH_MODELS, else models/compact)");
+  app.add_option("--models", models,
+                 "folder of the built-in agents' weight files (default: $GNBENCH_MODELS, else "
+                 "models/compact)");
   app.add_option("--db", db, "SQLite file of jobs and episodes (default: in memory, lost at exit)");
-  app.add_option("--workers", workers, "episode workers (default: the number of cores)")->check(CLI::Range(1, 256));
-  app.add_option("--tokens", tokens_file, "file of 'NAME TOKEN' lines; calls that start or stop work need a Bearer token");
+  app.add_option("--workers", workers, "episode workers (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  app.add_option("--tokens", tokens_file,
+                 "file of 'NAME TOKEN' lines; calls that start or stop work need a Bearer token");
   app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS");
   app.add_option("--tls-key", tls_key, "PEM private key of --tls-cert");
-  app.add_option("--max-tasks-per-job", limits.max_tasks_per_job, "episodes per job")->check(CLI::Range(1, 1000000));
-  app.add_option("--max-jobs-per-owner", limits.max_active_jobs_per_owner, "queued or running jobs per owner")
+  app.add_option("--max-tasks-per-job", limits.max_tasks_per_job, "episodes per job")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--max-jobs-per-owner", limits.max_active_jobs_per_owner,
+                 "queued or running jobs per owner")
       ->check(CLI::Range(1, 100000));
-  app.add_option("--max-image-side", limits.max_image_side, "largest depth image width or height")->check(CLI::Range(1, 4096));
+  app.add_option("--max-image-side", limits.max_image_side, "largest depth image width or height")
+      ->check(CLI::Range(1, 4096));
   app.add_option("--max-message-bytes", limits.max_message_bytes, "largest request accepted")
       ->check(CLI::Range(1024, 1 << 30));
   CLI11_PARSE(app, argc, argv);
   const gnbench::AgentRegistry agents = gnbench::BuiltinAgents(models);
   try {
-    if (tls_cert.empty() != tls_key.empty()) throw std::invalid_argument("--tls-cert and --tls-key go together");
+    if (tls_cert.empty() != tls_key.empty())
+      throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     const gnbench::AreaRegistry areas(maps);
-    const gnbench::TokenTable tokens = tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
+    const gnbench::TokenTable tokens =
+        tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
     gnbench::JobStore store(db);
     gnbench::JobManager jobs(areas, agents, store, limits, workers, Log);
     jobs.Resume();
@@ -91,7 +102,8 @@ int main(int argc, char** argv) {
     std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
     if (!tls_cert.empty()) {
       grpc::SslServerCredentialsOptions ssl;
-      ssl.pem_key_cert_pairs.push_back({Slurp(tls_key, "--tls-key"), Slurp(tls_cert, "--tls-cert")});
+      ssl.pem_key_cert_pairs.push_back(
+          {Slurp(tls_key, "--tls-key"), Slurp(tls_cert, "--tls-cert")});
       credentials = grpc::SslServerCredentials(ssl);
     }
     grpc::ServerBuilder builder;
@@ -108,8 +120,9 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGTERM, Stop);
     std::signal(SIGINT, Stop);
-    std::printf("listening on %s:%d (%zu areas, %d workers%s%s)\n", host.c_str(), bound, areas.Names().size(), workers,
-                tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
+    std::printf("listening on %s:%d (%zu areas, %d workers%s%s)\n", host.c_str(), bound,
+                areas.Names().size(), workers, tokens.enabled() ? ", tokens" : "",
+                tls_cert.empty() ? "" : ", TLS");
     std::fflush(stdout);
     g_server->Wait();
     g_server.reset();

@@ -27,16 +27,17 @@ Action RemoteAgent::Act(const Observation& obs) {
   return out;
 }
 
-std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs, const std::shared_ptr<Job>& job,
-                              const EpisodeOptions& options, Mailbox& mailbox, Outbox& outbox,
-                              RemoteAgent& agent) {
+std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
+                              const std::shared_ptr<Job>& job, const EpisodeOptions& options,
+                              Mailbox& mailbox, Outbox& outbox, RemoteAgent& agent) {
   EpisodeExecutor executor;
   int index = 0;
   for (const AreaTasks& at : job->expanded.areas) {
     const AreaScene where{at.area, areas.Scene(at.area->name)};
     for (const NavTask& task : at.tasks) {
       std::string ended = jobs.IsCancelled(job) ? "cancelled" : "";
-      if (const std::string c = mailbox.closed(); !c.empty()) ended = c;  // a gone client comes first
+      if (const std::string c = mailbox.closed(); !c.empty())
+        ended = c;  // a gone client comes first
       if (!ended.empty()) return ended;
       proto::ServerMessage em;
       auto* e = em.mutable_episode();
@@ -56,8 +57,10 @@ std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs, const
       e->set_max_steps(options.max_steps);
       outbox.Send(em);
       agent.SetEpisode(index);
-      const EpisodeRecord rec = executor.Run(where, task, agent, EpisodeSeed(job->info.spec().seed(), task.id), options);
-      if (rec.outcome == Outcome::kAgentFailure && rec.reason == "client disconnected") return rec.reason;
+      const EpisodeRecord rec =
+          executor.Run(where, task, agent, EpisodeSeed(job->info.spec().seed(), task.id), options);
+      if (rec.outcome == Outcome::kAgentFailure && rec.reason == "client disconnected")
+        return rec.reason;
       jobs.FinishRemoteEpisode(job, index, rec);
       proto::ServerMessage rm;
       *rm.mutable_result() = WithoutTrace(EncodeEpisode(rec, index));

@@ -35,7 +35,8 @@ class Mailbox {
     cv_.notify_all();
   }
   // The action for (episode, step); stale ones are dropped. Empty `why` when it came.
-  bool Wait(int episode, int step, std::chrono::steady_clock::time_point deadline, proto::RemoteAction* out, std::string* why) {
+  bool Wait(int episode, int step, std::chrono::steady_clock::time_point deadline,
+            proto::RemoteAction* out, std::string* why) {
     std::unique_lock<std::mutex> lock(mu_);
     for (;;) {
       while (!actions_.empty()) {
@@ -89,7 +90,9 @@ class Outbox {
   // Waits until everything queued was written (true) or the deadline passed.
   bool Drain(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock<std::mutex> lock(mu_);
-    return cv_.wait_until(lock, deadline, [&] { return (queue_.empty() && !writing_) || broken_; }) && !broken_;
+    return cv_.wait_until(lock, deadline, [&] {
+      return (queue_.empty() && !writing_) || broken_;
+    }) && !broken_;
   }
 
  private:
@@ -121,8 +124,13 @@ class Outbox {
 // the step deadline; otherwise Act throws AgentFailure ("agent timeout", "client disconnected").
 class RemoteAgent final : public Agent {
  public:
-  RemoteAgent(std::string name, Mailbox& mailbox, Outbox& outbox, std::chrono::milliseconds timeout, double clip)
-      : name_(std::move(name)), mailbox_(mailbox), outbox_(outbox), timeout_(timeout), clip_(clip) {}
+  RemoteAgent(std::string name, Mailbox& mailbox, Outbox& outbox, std::chrono::milliseconds timeout,
+              double clip)
+      : name_(std::move(name)),
+        mailbox_(mailbox),
+        outbox_(outbox),
+        timeout_(timeout),
+        clip_(clip) {}
   std::string name() const override { return name_; }
   AgentNeeds needs() const override { return {.depth = true}; }
   void Reset(const EpisodeContext&) override {}
@@ -142,8 +150,8 @@ class RemoteAgent final : public Agent {
 // (its task and plan); after it, the stored result. Stops when the job is cancelled or the client
 // goes. Returns "" when every episode ran, else why the run ended ("cancelled", "client
 // disconnected").
-std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs, const std::shared_ptr<Job>& job,
-                              const EpisodeOptions& options, Mailbox& mailbox, Outbox& outbox,
-                              RemoteAgent& agent);
+std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
+                              const std::shared_ptr<Job>& job, const EpisodeOptions& options,
+                              Mailbox& mailbox, Outbox& outbox, RemoteAgent& agent);
 
 }  // namespace gnbench

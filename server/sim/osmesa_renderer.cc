@@ -29,7 +29,8 @@ OsmesaRenderer::OsmesaRenderer(std::shared_ptr<const CompiledScene> scene, const
   p.context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!p.context) throw std::runtime_error("OSMesa: cannot create a context");
   p.window.resize(static_cast<size_t>(camera.width) * camera.height * 4);
-  if (!OSMesaMakeCurrent(p.context, p.window.data(), GL_UNSIGNED_BYTE, camera.width, camera.height)) {
+  if (!OSMesaMakeCurrent(p.context, p.window.data(), GL_UNSIGNED_BYTE, camera.width,
+                         camera.height)) {
     OSMesaDestroyContext(p.context);
     throw std::runtime_error("OSMesa: cannot make the context current");
   }
@@ -47,7 +48,8 @@ OsmesaRenderer::OsmesaRenderer(std::shared_ptr<const CompiledScene> scene, const
   mjv_makeScene(p.model, &p.scene, p.model->ngeom + 16);
   mjr_makeContext(p.model, &p.render, mjFONTSCALE_100);
   mjr_setBuffer(mjFB_OFFSCREEN, &p.render);
-  if (p.render.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("OSMesa: no offscreen buffer");
+  if (p.render.currentBuffer != mjFB_OFFSCREEN)
+    throw std::runtime_error("OSMesa: no offscreen buffer");
   p.camera.type = mjCAMERA_FIXED;
   p.camera.fixedcamid = scene_->camera();
   p.depth.resize(static_cast<size_t>(camera.width) * camera.height);
@@ -68,7 +70,8 @@ OsmesaRenderer::~OsmesaRenderer() {
 void OsmesaRenderer::Render(const Pose2& robot, DepthImage& out) {
   CameraPosition(robot);  // validates the pose
   Impl& p = *impl_;
-  if (!OSMesaMakeCurrent(p.context, p.window.data(), GL_UNSIGNED_BYTE, camera_.width, camera_.height)) {
+  if (!OSMesaMakeCurrent(p.context, p.window.data(), GL_UNSIGNED_BYTE, camera_.width,
+                         camera_.height)) {
     throw std::runtime_error("OSMesa: cannot make the context current");
   }
   p.data->qpos[scene_->joint_x()] = robot.x;
@@ -83,7 +86,8 @@ void OsmesaRenderer::Render(const Pose2& robot, DepthImage& out) {
   out.Resize(camera_.width, camera_.height);
   const double n = p.znear, f = p.zfar;
   for (int v = 0; v < camera_.height; ++v) {
-    const float* src = &p.depth[static_cast<size_t>(camera_.height - 1 - v) * camera_.width];  // GL rows go up
+    const float* src =
+        &p.depth[static_cast<size_t>(camera_.height - 1 - v) * camera_.width];  // GL rows go up
     for (int u = 0; u < camera_.width; ++u) {
       const double d = src[u];
       const double z = d >= 1.0 ? f : n * f / (f - d * (f - n));

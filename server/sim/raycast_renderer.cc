@@ -21,10 +21,12 @@ Eigen::Vector2d DepthRenderer::CameraPosition(const Pose2& robot) const {
   const Eigen::Vector2d c(robot.x + RobotSpec::kCameraForward * std::cos(robot.yaw),
                           robot.y + RobotSpec::kCameraForward * std::sin(robot.yaw));
   const int col = static_cast<int>(std::floor((c.x() - g.origin_x) / g.resolution + 0.5));
-  const int row = g.rows - 1 - static_cast<int>(std::floor((c.y() - g.origin_y) / g.resolution + 0.5));
+  const int row =
+      g.rows - 1 - static_cast<int>(std::floor((c.y() - g.origin_y) / g.resolution + 0.5));
   std::ostringstream msg;
   if (!g.kind.contains(row, col)) {
-    msg << "pose: (" << robot.x << ", " << robot.y << ") puts the camera outside the map of " << g.area;
+    msg << "pose: (" << robot.x << ", " << robot.y << ") puts the camera outside the map of "
+        << g.area;
     throw std::invalid_argument(msg.str());
   }
   if (g.kind.at(row, col) != 0) {
@@ -35,7 +37,8 @@ Eigen::Vector2d DepthRenderer::CameraPosition(const Pose2& robot) const {
   return c;
 }
 
-RayCastRenderer::RayCastRenderer(std::shared_ptr<const CompiledScene> scene, const CameraSpec& camera)
+RayCastRenderer::RayCastRenderer(std::shared_ptr<const CompiledScene> scene,
+                                 const CameraSpec& camera)
     : DepthRenderer(std::move(scene), camera) {}
 
 void RayCastRenderer::Render(const Pose2& robot, DepthImage& out) {
@@ -47,7 +50,7 @@ void RayCastRenderer::Render(const Pose2& robot, DepthImage& out) {
   const double clip = k.clip;
   const double inf = std::numeric_limits<double>::infinity();
   const double fx = std::cos(robot.yaw), fy = std::sin(robot.yaw);  // forward
-  const double rx = fy, ry = -fx;                                     // right
+  const double rx = fy, ry = -fx;                                   // right
   // Continuous grid coordinates: cell (row, col) covers [col, col+1) x [row, row+1).
   const double gx0 = (cam.x() - g.origin_x) / g.resolution + 0.5;
   const double gy0 = (g.rows - 1) - (cam.y() - g.origin_y) / g.resolution + 0.5;

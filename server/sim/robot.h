@@ -11,16 +11,17 @@
 namespace gnbench {
 
 struct RobotSpec {
-  // Base radius (plan-view disc). A Kobuki base is 0.176 m; the authors' own task starts lie down to
-  // 0.175 m from the nearest obstacle cell (area_5b task 47), so their robot was no wider: 0.17 m.
+  // Base radius (plan-view disc). A Kobuki base is 0.176 m; the authors' own task starts lie down
+  // to 0.175 m from the nearest obstacle cell (area_5b task 47), so their robot was no wider: 0.17
+  // m.
   static constexpr double kRadius = 0.17;
-  static constexpr double kHeight = 0.40;          // m
-  static constexpr double kMaxLinear = 0.5;        // m/s (the paper's cap)
-  static constexpr double kMaxAngular = 1.5;       // rad/s (Turtlebot 2 turns at up to ~3; halved)
-  static constexpr double kControlPeriod = 0.2;    // s, 5 Hz
-  static constexpr double kPhysicsTimestep = 0.02; // s, MuJoCo's step (Euler): 10 per period
-  static constexpr double kCameraHeight = 0.45;    // m above the floor
-  static constexpr double kCameraForward = 0.08;   // m ahead of the base centre
+  static constexpr double kHeight = 0.40;           // m
+  static constexpr double kMaxLinear = 0.5;         // m/s (the paper's cap)
+  static constexpr double kMaxAngular = 1.5;        // rad/s (Turtlebot 2 turns at up to ~3; halved)
+  static constexpr double kControlPeriod = 0.2;     // s, 5 Hz
+  static constexpr double kPhysicsTimestep = 0.02;  // s, MuJoCo's step (Euler): 10 per period
+  static constexpr double kCameraHeight = 0.45;     // m above the floor
+  static constexpr double kCameraForward = 0.08;    // m ahead of the base centre
 };
 
 // A command in the robot frame: v in m/s forward, w in rad/s counter-clockwise.

@@ -12,9 +12,12 @@ namespace gnbench {
 
 const char* ObstacleName(Obstacle o) {
   switch (o) {
-    case Obstacle::kNone: return "none";
-    case Obstacle::kFurniture: return "furniture";
-    case Obstacle::kWall: return "wall";
+    case Obstacle::kNone:
+      return "none";
+    case Obstacle::kFurniture:
+      return "furniture";
+    case Obstacle::kWall:
+      return "wall";
   }
   return "?";
 }
@@ -52,7 +55,8 @@ SceneGeometry BuildSceneGeometry(const Area& area, const SceneOptions& options) 
       if (options.merge == SceneOptions::Merge::kRectangles) {
         for (; r + h < g.rows; ++h) {
           bool same = true;
-          for (int i = 0; i < w && same; ++i) same = g.kind.at(r + h, c + i) == k && !used.at(r + h, c + i);
+          for (int i = 0; i < w && same; ++i)
+            same = g.kind.at(r + h, c + i) == k && !used.at(r + h, c + i);
           if (!same) break;
         }
       }
@@ -89,8 +93,12 @@ SceneGeometry BuildSceneGeometry(const Area& area, const SceneOptions& options) 
 
 std::vector<int> SceneGeometry::BoxesNear(double x0, double y0, double x1, double y1) const {
   // Cells whose extent meets the rectangle, then their buckets.
-  auto col_of = [&](double x) { return static_cast<int>(std::floor((x - origin_x) / resolution + 0.5)); };
-  auto row_of = [&](double y) { return rows - 1 - static_cast<int>(std::floor((y - origin_y) / resolution + 0.5)); };
+  auto col_of = [&](double x) {
+    return static_cast<int>(std::floor((x - origin_x) / resolution + 0.5));
+  };
+  auto row_of = [&](double y) {
+    return rows - 1 - static_cast<int>(std::floor((y - origin_y) / resolution + 0.5));
+  };
   const int c0 = std::max(0, col_of(x0)), c1 = std::min(cols - 1, col_of(x1));
   const int r0 = std::max(0, row_of(y1)), r1 = std::min(rows - 1, row_of(y0));
   std::vector<int> out;
@@ -117,30 +125,32 @@ std::string SceneMjcf(const SceneGeometry& g, const CameraSpec& camera) {
   x << "<mujoco model=\"gnbench_" << g.area << "\">\n"
     << "  <compiler angle=\"degree\"/>\n"
     // 0.02 s steps: 10 per 0.2 s control period; the robot moves at most 1 cm per step.
-    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
+    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep
+    << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
     << "  <statistic extent=\"" << extent << "\" center=\"" << cx << " " << cy << " 1\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"" << camera.width << "\" offheight=\"" << camera.height << "\"/>\n"
     << "    <quality shadowsize=\"0\" offsamples=\"0\"/>\n"
     // near 1 cm, far a little beyond the clip distance (metres = value * extent)
-    << "    <map znear=\"" << 0.01 / extent << "\" zfar=\"" << (camera.clip + 0.5) / extent << "\"/>\n"
+    << "    <map znear=\"" << 0.01 / extent << "\" zfar=\"" << (camera.clip + 0.5) / extent
+    << "\"/>\n"
     << "  </visual>\n"
     << "  <default>\n"
     << "    <geom type=\"box\" contype=\"0\" conaffinity=\"0\" group=\"0\"/>\n"
     << "    <default class=\"obstacle\"><geom conaffinity=\"1\"/></default>\n"
     << "  </default>\n"
     << "  <worldbody>\n"
-    << "    <geom name=\"floor\" pos=\"" << cx << " " << cy << " -0.05\" size=\"" << w / 2 << " " << h / 2
-    << " 0.05\" rgba=\"0.6 0.6 0.6 1\"/>\n"
-    << "    <geom name=\"ceiling\" pos=\"" << cx << " " << cy << " " << g.ceiling + 0.05 << "\" size=\"" << w / 2
-    << " " << h / 2 << " 0.05\" rgba=\"0.9 0.9 0.9 1\"/>\n";
+    << "    <geom name=\"floor\" pos=\"" << cx << " " << cy << " -0.05\" size=\"" << w / 2 << " "
+    << h / 2 << " 0.05\" rgba=\"0.6 0.6 0.6 1\"/>\n"
+    << "    <geom name=\"ceiling\" pos=\"" << cx << " " << cy << " " << g.ceiling + 0.05
+    << "\" size=\"" << w / 2 << " " << h / 2 << " 0.05\" rgba=\"0.9 0.9 0.9 1\"/>\n";
   for (size_t i = 0; i < g.boxes.size(); ++i) {
     const ObstacleBox& b = g.boxes[i];
     const bool wall = b.kind == Obstacle::kWall;
-    x << "    <geom class=\"obstacle\" name=\"" << (wall ? "w" : "f") << i << "\" pos=\"" << (b.x0 + b.x1) / 2
-      << " " << (b.y0 + b.y1) / 2 << " " << b.height / 2 << "\" size=\"" << (b.x1 - b.x0) / 2 << " "
-      << (b.y1 - b.y0) / 2 << " " << b.height / 2 << "\" rgba=\"" << (wall ? "0.8 0.8 0.75 1" : "0.55 0.35 0.2 1")
-      << "\"/>\n";
+    x << "    <geom class=\"obstacle\" name=\"" << (wall ? "w" : "f") << i << "\" pos=\""
+      << (b.x0 + b.x1) / 2 << " " << (b.y0 + b.y1) / 2 << " " << b.height / 2 << "\" size=\""
+      << (b.x1 - b.x0) / 2 << " " << (b.y1 - b.y0) / 2 << " " << b.height / 2 << "\" rgba=\""
+      << (wall ? "0.8 0.8 0.75 1" : "0.55 0.35 0.2 1") << "\"/>\n";
   }
   x << "    <include file=\"turtlebot.xml\"/>\n"
     << "  </worldbody>\n"
@@ -152,7 +162,8 @@ std::string ContactMjcf(int proxies) {
   std::ostringstream x;
   x << "<mujoco model=\"gnbench_contact\">\n"
     << "  <compiler angle=\"degree\"/>\n"
-    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
+    << "  <option timestep=\"" << RobotSpec::kPhysicsTimestep
+    << "\" gravity=\"0 0 0\" integrator=\"Euler\"/>\n"
     << "  <default><geom type=\"box\" contype=\"0\" conaffinity=\"0\"/></default>\n"
     << "  <worldbody>\n";
   for (int i = 0; i < proxies; ++i) {
@@ -188,8 +199,9 @@ ModelPtr CompileMjcf(const std::string& xml, const std::string& what) {
   return ModelPtr(m);
 }
 
-std::shared_ptr<const CompiledScene> CompiledScene::Compile(const Area& area, const SceneOptions& options,
-                                                             const CameraSpec& camera) {
+std::shared_ptr<const CompiledScene> CompiledScene::Compile(const Area& area,
+                                                            const SceneOptions& options,
+                                                            const CameraSpec& camera) {
   if (const std::string err = camera.Validate(); !err.empty()) throw std::invalid_argument(err);
   auto scene = std::shared_ptr<CompiledScene>(new CompiledScene());
   scene->geometry_ = BuildSceneGeometry(area, options);
@@ -203,7 +215,8 @@ std::shared_ptr<const CompiledScene> CompiledScene::Compile(const Area& area, co
   scene->qpos_y_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "robot_y")];
   scene->qpos_yaw_ = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "robot_yaw")];
   m->cam_fovy[scene->camera_] = camera.fovy_deg();
-  if (scene->robot_geom_ < 0 || scene->camera_ < 0) throw std::runtime_error("turtlebot.xml lacks robot_base or depth_camera");
+  if (scene->robot_geom_ < 0 || scene->camera_ < 0)
+    throw std::runtime_error("turtlebot.xml lacks robot_base or depth_camera");
   return scene;
 }
 

@@ -39,8 +39,8 @@ struct SceneGeometry {
   int rows = 0, cols = 0;
   double resolution = 0, origin_x = 0, origin_y = 0;
   double ceiling = 3.0;
-  Grid<uint8_t> kind;      // Obstacle per cell
-  Grid<float> height;      // metres per cell, 0 = free
+  Grid<uint8_t> kind;  // Obstacle per cell
+  Grid<float> height;  // metres per cell, 0 = free
   std::vector<ObstacleBox> boxes;
 
   // World edges of cell (row, col): cell centres follow the maps README transform.
@@ -80,7 +80,8 @@ ModelPtr CompileMjcf(const std::string& xml, const std::string& what);
 class CompiledScene {
  public:
   static constexpr int kProxies = 64;  // proxy boxes of the shared contact model
-  static std::shared_ptr<const CompiledScene> Compile(const Area& area, const SceneOptions& options = {},
+  static std::shared_ptr<const CompiledScene> Compile(const Area& area,
+                                                      const SceneOptions& options = {},
                                                       const CameraSpec& camera = {});
   const SceneGeometry& geometry() const { return geometry_; }
   const mjModel* model() const { return model_.get(); }

@@ -41,7 +41,8 @@ void Sim::ActivateBoxesNear(double x, double y, double reach) {
     while (n < next.size()) n *= 2;
     const mjtNum qpos[3] = {data_->qpos[0], data_->qpos[1], data_->qpos[2]};
     const mjtNum time = data_->time;
-    UseContactModel(CompileMjcf(ContactMjcf(static_cast<int>(n)), g.area + " contact model").release());
+    UseContactModel(
+        CompileMjcf(ContactMjcf(static_cast<int>(n)), g.area + " contact model").release());
     for (int i = 0; i < 3; ++i) data_->qpos[i] = qpos[i];
     data_->time = time;
   }
@@ -57,7 +58,8 @@ void Sim::ActivateBoxesNear(double x, double y, double reach) {
       size[0] = (b.x1 - b.x0) / 2;
       size[1] = (b.y1 - b.y0) / 2;
       size[2] = b.height / 2;
-      model_->geom_rbound[geom] = std::sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2]);
+      model_->geom_rbound[geom] =
+          std::sqrt(size[0] * size[0] + size[1] * size[1] + size[2] * size[2]);
       model_->geom_conaffinity[geom] = 1;
     } else if (k < active_.size()) {
       model_->geom_conaffinity[geom] = 0;
@@ -88,11 +90,12 @@ void Sim::Reset(const Pose2& p) {
     throw std::invalid_argument("pose: x, y and yaw must be finite numbers");
   }
   const SceneGeometry& g = scene_->geometry();
-  const double x0 = g.CellX0(0), x1 = g.CellX0(g.cols), y0 = g.CellY0(g.rows - 1), y1 = g.CellY0(-1);
+  const double x0 = g.CellX0(0), x1 = g.CellX0(g.cols), y0 = g.CellY0(g.rows - 1),
+               y1 = g.CellY0(-1);
   if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) {
     std::ostringstream msg;
-    msg << "pose: (" << p.x << ", " << p.y << ") lies outside the map of " << g.area << " (x in [" << x0 << ", "
-        << x1 << "], y in [" << y0 << ", " << y1 << "])";
+    msg << "pose: (" << p.x << ", " << p.y << ") lies outside the map of " << g.area << " (x in ["
+        << x0 << ", " << x1 << "], y in [" << y0 << ", " << y1 << "])";
     throw std::invalid_argument(msg.str());
   }
   mj_resetData(model_, data_);
@@ -110,12 +113,14 @@ void Sim::Reset(const Pose2& p) {
 }
 
 StepResult Sim::Step(double v, double w) {
-  if (!std::isfinite(v) || !std::isfinite(w)) throw std::invalid_argument("command: v and w must be finite numbers");
+  if (!std::isfinite(v) || !std::isfinite(w))
+    throw std::invalid_argument("command: v and w must be finite numbers");
   v = ClampLinear(v);
   w = ClampAngular(w);
   const Pose2 start = pose();
   // Everything the base can touch within one period lies within radius + travel of its start.
-  ActivateBoxesNear(start.x, start.y, RobotSpec::kRadius + RobotSpec::kMaxLinear * RobotSpec::kControlPeriod + 0.05);
+  ActivateBoxesNear(start.x, start.y,
+                    RobotSpec::kRadius + RobotSpec::kMaxLinear * RobotSpec::kControlPeriod + 0.05);
   const SceneGeometry& g = scene_->geometry();
   StepResult r;
   const int steps = static_cast<int>(std::lround(RobotSpec::kControlPeriod / model_->opt.timestep));
@@ -129,7 +134,8 @@ StepResult Sim::Step(double v, double w) {
       return true;
     }
     const Pose2 now = pose();
-    if (now.x < g.CellX0(0) || now.x > g.CellX0(g.cols) || now.y < g.CellY0(g.rows - 1) || now.y > g.CellY0(-1)) {
+    if (now.x < g.CellX0(0) || now.x > g.CellX0(g.cols) || now.y < g.CellY0(g.rows - 1) ||
+        now.y > g.CellY0(-1)) {
       r.collided = r.left_map = true;
       return true;
     }

@@ -13,10 +13,10 @@ namespace gnbench {
 
 struct StepResult {
   Pose2 pose;
-  double time = 0.0;        // simulated seconds since Reset
-  bool collided = false;    // the base touched a wall or furniture box (fatal to an episode)
+  double time = 0.0;      // simulated seconds since Reset
+  bool collided = false;  // the base touched a wall or furniture box (fatal to an episode)
   Obstacle hit = Obstacle::kNone;
-  bool left_map = false;    // the base centre left the map image
+  bool left_map = false;  // the base centre left the map image
 };
 
 // Owns per-worker state: a copy of the scene's contact model and its mjData. MuJoCo 2.2.2 has no
@@ -58,7 +58,7 @@ class Sim {
   mjData* data_ = nullptr;
   std::vector<int> proxies_;  // geom ids of the proxy boxes
   int robot_geom_ = -1;
-  std::vector<int> active_;   // box in proxy k
+  std::vector<int> active_;  // box in proxy k
 };
 
 }  // namespace gnbench

@@ -1,4 +1,6 @@
 // The paper's velocity-noise injection and the noisy expert's labels.
+#include "server/agents/noisy_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "server/agents/noisy_agent.h"
 #include "server/area/bundle.h"
 #include "server/expert/expert_agent.h"
 #include "tests/support/episodes.h"

@@ -1,4 +1,6 @@
 // Relabelling (DAgger) data collection.
+#include "server/agents/relabel_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 
 #include "server/agents/builtin.h"
 #include "server/agents/noisy_agent.h"
-#include "server/agents/relabel_agent.h"
 #include "server/area/bundle.h"
 #include "server/area/tasks.h"
 #include "server/eval/annotator.h"
@@ -63,7 +64,8 @@ TEST(Relabel, GtlDrivingIsGtlAndEveryLabelIsTheExperts) {
   int compared = 0, turned_back = 0;
   for (int t : {0, 5, 11}) {
     auto gtl = BuiltinAgents(DefaultModelsDir()).Make("gtl");
-    RelabelAgent relabel(std::make_unique<ExpertAgent>(), BuiltinAgents(DefaultModelsDir()).Make("gtl"), all);
+    RelabelAgent relabel(std::make_unique<ExpertAgent>(),
+                         BuiltinAgents(DefaultModelsDir()).Make("gtl"), all);
     const EpisodeRecord a = runner.Run(tasks[t], *gtl, 3), b = runner.Run(tasks[t], relabel, 3);
     ASSERT_EQ(a.trace.size(), b.trace.size()) << "task " << t;
     EXPECT_EQ(a.outcome, b.outcome) << "task " << t;
@@ -92,8 +94,10 @@ TEST(Relabel, GtlDrivingIsGtlAndEveryLabelIsTheExperts) {
     }
     EXPECT_EQ(std::count(relabel.driven().begin(), relabel.driven().end(), false), 0);
   }
-  std::printf("relabelled %d gtl-driven frames, %d of them labelled with a turn in place against gtl's command\n",
-              compared, turned_back);
+  std::printf(
+      "relabelled %d gtl-driven frames, %d of them labelled with a turn in place against gtl's "
+      "command\n",
+      compared, turned_back);
   EXPECT_GT(compared, 100);
 }
 

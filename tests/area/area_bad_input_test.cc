@@ -30,7 +30,8 @@ void Spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::
 Bundle CopyBundle(const std::string& yaml, const fs::path& dir) {
   const Area a = LoadArea(yaml);  // to learn the file names
   const fs::path src = fs::path(yaml).parent_path();
-  Bundle b{dir / fs::path(yaml).filename(), dir / a.meta.image, dir / a.meta.mat_file, dir / a.meta.graph_file};
+  Bundle b{dir / fs::path(yaml).filename(), dir / a.meta.image, dir / a.meta.mat_file,
+           dir / a.meta.graph_file};
   fs::copy_file(yaml, b.yaml);
   fs::copy_file(src / a.meta.image, b.png);
   fs::copy_file(src / a.meta.mat_file, b.mat);
@@ -46,7 +47,8 @@ void ExpectError(const Bundle& b, const fs::path& file, std::vector<std::string>
   } catch (const BundleError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
     std::printf("  %s\n", msg.c_str());
   }
 }
@@ -85,15 +87,18 @@ void RewriteMat(const Bundle& b, const std::string& drop_field, const std::strin
   Mat_Close(in);
   std::vector<std::string> names;
   for (unsigned i = 0; i < Mat_VarGetNumberOfFields(area); ++i) {
-    if (Mat_VarGetStructFieldnames(area)[i] != drop_field) names.push_back(Mat_VarGetStructFieldnames(area)[i]);
+    if (Mat_VarGetStructFieldnames(area)[i] != drop_field)
+      names.push_back(Mat_VarGetStructFieldnames(area)[i]);
   }
   std::vector<const char*> cnames;
   for (auto& n : names) cnames.push_back(n.c_str());
   size_t one[2] = {1, 1};
-  matvar_t* out_var = Mat_VarCreateStruct(var_name.c_str(), 2, one, cnames.data(), static_cast<unsigned>(cnames.size()));
+  matvar_t* out_var = Mat_VarCreateStruct(var_name.c_str(), 2, one, cnames.data(),
+                                          static_cast<unsigned>(cnames.size()));
   for (auto& n : names) {
-    Mat_VarSetStructFieldByName(out_var, n.c_str(), 0,
-                                Mat_VarDuplicate(Mat_VarGetStructFieldByName(area, n.c_str(), 0), 1));
+    Mat_VarSetStructFieldByName(
+        out_var, n.c_str(), 0,
+        Mat_VarDuplicate(Mat_VarGetStructFieldByName(area, n.c_str(), 0), 1));
   }
   mat_t* out = Mat_CreateVer(b.mat.c_str(), nullptr, MAT_FT_MAT5);
   ASSERT_NE(out, nullptr);
@@ -131,7 +136,8 @@ TEST_P(BadBundle, YamlThatDoesNotParse) {
 }
 
 TEST_P(BadBundle, MissingYamlKeys) {
-  for (const char* key : {"resolution", "origin", "image", "mat_filepath", "graph_filepath", "occupied_thresh"}) {
+  for (const char* key :
+       {"resolution", "origin", "image", "mat_filepath", "graph_filepath", "occupied_thresh"}) {
     fs::copy_file(source_, b_.yaml, fs::copy_options::overwrite_existing);
     EditYaml(b_, std::string("(^|\\n)") + key + ":[^\\n]*", "$1");
     ExpectError(b_, b_.yaml, {key, "missing key"});
@@ -170,7 +176,8 @@ TEST_P(BadBundle, MatWithoutAreaData) {
 
 TEST_P(BadBundle, MatWithoutAField) {
   for (const char* field : {"semantic_map", "rooms", "clutter_grid", "resolution"}) {
-    fs::copy_file(fs::path(source_).parent_path() / b_.mat.filename(), b_.mat, fs::copy_options::overwrite_existing);
+    fs::copy_file(fs::path(source_).parent_path() / b_.mat.filename(), b_.mat,
+                  fs::copy_options::overwrite_existing);
     RewriteMat(b_, field, "area_data");
     ExpectError(b_, b_.mat, {std::string("area_data.") + field, "missing field"});
   }
@@ -281,10 +288,18 @@ TEST(BadTasks, FieldsAreNamed) {
       EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
     }
   };
-  const std::string ok = R"({"start_room": "office_1", "end_room": "office_2", "start_px": [1, 2], "end_px": [3, 4], "start_orientation": 0.5})";
-  expect(R"({"tasks": [)" + ok + R"(, {"start_room": "a", "end_room": "b", "end_px": [3, 4], "start_orientation": 0}]})", "tasks[1].start_px");
-  expect(R"({"tasks": [{"start_room": 3, "end_room": "b", "start_px": [1,2], "end_px": [3, 4], "start_orientation": 0}]})", "tasks[0].start_room");
-  expect(R"({"tasks": [{"start_room": "a", "end_room": "b", "start_px": [1,2], "end_px": [3, 4]}]})", "tasks[0].start_orientation");
+  const std::string ok =
+      R"({"start_room": "office_1", "end_room": "office_2", "start_px": [1, 2], "end_px": [3, 4], "start_orientation": 0.5})";
+  expect(
+      R"({"tasks": [)" + ok +
+          R"(, {"start_room": "a", "end_room": "b", "end_px": [3, 4], "start_orientation": 0}]})",
+      "tasks[1].start_px");
+  expect(
+      R"({"tasks": [{"start_room": 3, "end_room": "b", "start_px": [1,2], "end_px": [3, 4], "start_orientation": 0}]})",
+      "tasks[0].start_room");
+  expect(
+      R"({"tasks": [{"start_room": "a", "end_room": "b", "start_px": [1,2], "end_px": [3, 4]}]})",
+      "tasks[0].start_orientation");
   expect(R"({"pixel_order": "col,row", "tasks": []})", "pixel_order");
   expect(R"({"tasks": )", "JSON parse error");
   expect(R"([1, 2])", "missing list");

@@ -33,7 +33,8 @@ JsonCounts CountJson(const std::string& graph_path) {
   std::set<std::string> edge_tags;
   for (const auto& l : j["line"]) edge_tags.insert(l[4]["tags"].get<std::string>());
   for (const auto& t : j["text"]) {
-    if (edge_tags.count(t[2]["tags"].get<std::string>())) ++c.labels[t[2]["text"].get<std::string>()];
+    if (edge_tags.count(t[2]["tags"].get<std::string>()))
+      ++c.labels[t[2]["text"].get<std::string>()];
   }
   return c;
 }
@@ -48,8 +49,10 @@ class SharedArea : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(SharedArea, CountsEqualTheFiles) {
-  const std::map<std::string, std::pair<size_t, size_t>> readme = {
-      {"area_1", {179, 304}}, {"area_3", {81, 127}}, {"area_5b", {190, 312}}, {"area_6", {202, 355}}};
+  const std::map<std::string, std::pair<size_t, size_t>> readme = {{"area_1", {179, 304}},
+                                                                   {"area_3", {81, 127}},
+                                                                   {"area_5b", {190, 312}},
+                                                                   {"area_6", {202, 355}}};
   const JsonCounts c = CountJson((testing::SharedMapsDir() / area_.meta.graph_file).string());
   EXPECT_EQ(area_.topo.nodes.size(), c.ovals);
   EXPECT_EQ(area_.topo.edges.size(), c.lines);
@@ -62,7 +65,8 @@ TEST_P(SharedArea, CountsEqualTheFiles) {
     ASSERT_TRUE(b.has_value()) << label;
     expected[*b] += n;
   }
-  for (Behavior b : kAllBehaviors) EXPECT_EQ(area_.topo.CountBehavior(b), expected[b]) << BehaviorName(b);
+  for (Behavior b : kAllBehaviors)
+    EXPECT_EQ(area_.topo.CountBehavior(b), expected[b]) << BehaviorName(b);
   EXPECT_EQ(area_.rows, area_.walls.rows);
   EXPECT_EQ(area_.cols, area_.semantic.cols);
   EXPECT_DOUBLE_EQ(area_.resolution(), 0.05);
@@ -88,7 +92,8 @@ TEST_P(SharedArea, TaskStartsLieInFreeSpaceWithClearance) {
   for (const AuthorTask& t : tasks) {
     ASSERT_TRUE(area_.InImage(t.start_px)) << t.index;
     EXPECT_EQ(area_.obstacles.at(t.start_px.row, t.start_px.col), Cell::kFree) << t.index;
-    min_clearance = std::min<double>(min_clearance, area_.clearance.at(t.start_px.row, t.start_px.col));
+    min_clearance =
+        std::min<double>(min_clearance, area_.clearance.at(t.start_px.row, t.start_px.col));
   }
   EXPECT_GE(min_clearance, 0.2 - 1e-6);
   std::printf("%s: smallest task-start clearance %.3f m\n", GetParam().c_str(), min_clearance);
@@ -173,7 +178,8 @@ TEST_P(SharedArea, NodeNamesParseIntoKindsAndRooms) {
         EXPECT_EQ(area_.topo.Partner(twin), n.index) << n.name;
         EXPECT_EQ(area_.topo.nodes[twin].direction, OppositeDirection(n.direction)) << n.name;
       } else {
-        std::printf("%s: corridor node %s has no twin in the published map\n", GetParam().c_str(), n.name.c_str());
+        std::printf("%s: corridor node %s has no twin in the published map\n", GetParam().c_str(),
+                    n.name.c_str());
       }
     }
     if (n.kind == NodeKind::kDoor || n.kind == NodeKind::kRoom) {
@@ -253,7 +259,8 @@ TEST(NodeNames, ParseThePublishedVariants) {
       {"office_4_door2", "office_4", NodeKind::kDoor, 0, ""},
       {"office_29_door-l", "office_29", NodeKind::kDoor, 'l', "office_29_door-r"},
       {"hallway_4-1l", "hallway_4", NodeKind::kCorridor, 'l', "hallway_4-1r"},
-      {"hallway_6_1u", "hallway_6", NodeKind::kCorridor, 'u', "hallway_6_1d"},  // area_1 pairs it with hallway_6-1d
+      {"hallway_6_1u", "hallway_6", NodeKind::kCorridor, 'u',
+       "hallway_6_1d"},  // area_1 pairs it with hallway_6-1d
       {"lounge_1_2d", "lounge_1", NodeKind::kCorridor, 'd', "lounge_1_2u"},
       {"office_29u", "office_29", NodeKind::kCorridor, 'u', "office_29d"},
       {"openspace_1-2r", "openspace_1", NodeKind::kCorridor, 'r', "openspace_1-2l"},

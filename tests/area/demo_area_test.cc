@@ -33,7 +33,8 @@ TEST_F(DemoArea, HasCorridorsJunctionRoomsDoorsAndClutter) {
   for (const Edge& e : area_.topo.edges) {
     const Node& a = N(e.source);
     const Node& b = N(e.target);
-    if (a.kind == NodeKind::kCorridor && b.kind == NodeKind::kCorridor && a.room != b.room) junction = true;
+    if (a.kind == NodeKind::kCorridor && b.kind == NodeKind::kCorridor && a.room != b.room)
+      junction = true;
   }
   EXPECT_TRUE(junction);
   int furniture = 0, walls = 0, overhead = 0;
@@ -78,7 +79,8 @@ TEST_F(DemoArea, ObeysTheSixRules) {
     const Node& a = N(e.source);
     const Node& b = N(e.target);
     if (e.behavior == Behavior::kFindDoor) {
-      EXPECT_TRUE(a.kind == NodeKind::kRoom && b.kind == NodeKind::kDoor && a.room == b.room) << e.tag;
+      EXPECT_TRUE(a.kind == NodeKind::kRoom && b.kind == NodeKind::kDoor && a.room == b.room)
+          << e.tag;
     }
     const bool a_in_room = a.category == PlaceCategory::kRoom;
     const bool b_in_room = b.category == PlaceCategory::kRoom;
@@ -101,10 +103,10 @@ TEST_F(DemoArea, ObeysTheSixRules) {
     EXPECT_LT((N(twin).world - n.world).norm(), 0.5) << n.name;
     for (int e : t.out_edges[n.index]) {
       if (t.edges[e].behavior != Behavior::kCorridorFollow) continue;
-      const Eigen::Vector2d axis = n.direction == 'r' ? Eigen::Vector2d(1, 0)
-                                 : n.direction == 'l' ? Eigen::Vector2d(-1, 0)
-                                 : n.direction == 'u' ? Eigen::Vector2d(0, 1)
-                                                      : Eigen::Vector2d(0, -1);
+      const Eigen::Vector2d axis = n.direction == 'r'   ? Eigen::Vector2d(1, 0)
+                                   : n.direction == 'l' ? Eigen::Vector2d(-1, 0)
+                                   : n.direction == 'u' ? Eigen::Vector2d(0, 1)
+                                                        : Eigen::Vector2d(0, -1);
       EXPECT_GT((N(t.edges[e].target).world - n.world).normalized().dot(axis), 0.99) << n.name;
     }
   }
@@ -133,14 +135,17 @@ TEST_F(DemoArea, NodesHaveClearanceAndTurnsPointTheRightWay) {
     const Node& s = N(e.source);
     Eigen::Vector2d in;
     if (s.kind == NodeKind::kCorridor) {
-      in = s.direction == 'r' ? Eigen::Vector2d(1, 0) : s.direction == 'l' ? Eigen::Vector2d(-1, 0)
-         : s.direction == 'u' ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(0, -1);
+      in = s.direction == 'r'   ? Eigen::Vector2d(1, 0)
+           : s.direction == 'l' ? Eigen::Vector2d(-1, 0)
+           : s.direction == 'u' ? Eigen::Vector2d(0, 1)
+                                : Eigen::Vector2d(0, -1);
     } else {  // a door node: facing out of its room, away from the room node
       in = (s.world - N(area_.topo.FindNode(s.room)).world).normalized();
     }
     const Eigen::Vector2d out = N(e.target).world - s.world;
     const double cross = in.x() * out.y() - in.y() * out.x();
-    EXPECT_EQ(cross > 0, e.behavior == Behavior::kTurnLeft) << e.tag << " " << s.name << " -> " << N(e.target).name;
+    EXPECT_EQ(cross > 0, e.behavior == Behavior::kTurnLeft)
+        << e.tag << " " << s.name << " -> " << N(e.target).name;
   }
 }
 
@@ -153,7 +158,8 @@ TEST_F(DemoArea, IsWhatTheGeneratorWrites) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path committed = testing::SourceDir() / "maps" / "demo";
   for (const char* f : {"demo.yaml", "demo.png", "demo_graph_v1.json", "demo_tasks.json"}) {
-    EXPECT_EQ(Slurp(tmp.path() / f), Slurp(committed / f)) << f << " differs: rerun gnbench-make-demo-area";
+    EXPECT_EQ(Slurp(tmp.path() / f), Slurp(committed / f))
+        << f << " differs: rerun gnbench-make-demo-area";
   }
   // The .mat header holds a creation date; compare its content instead.
   const Area fresh = LoadArea((tmp.path() / "demo.yaml").string());

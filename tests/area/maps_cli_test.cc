@@ -16,7 +16,8 @@ TEST(MapsCli, InfoOnTheDemo) {
   const auto r = testing::RunCommand(Tool() + " info " + testing::DemoYaml());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("nodes: 34"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("edges: 52 (cf 14, fd 8, tl 12, tr 12, s 6)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("edges: 52 (cf 14, fd 8, tl 12, tr 12, s 6)"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("rooms: 10 (hallway 2, room 8)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("24.00 x 16.00 m"), std::string::npos) << r.output;
 }
@@ -46,16 +47,20 @@ TEST(MapsCli, PlanAndItsErrors) {
 }
 
 TEST(MapsCli, TasksOnTheDemo) {
-  const auto r = testing::RunCommand(Tool() + " tasks " + testing::DemoYaml() + " " + testing::DemoTasks());
+  const auto r =
+      testing::RunCommand(Tool() + " tasks " + testing::DemoYaml() + " " + testing::DemoTasks());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("tasks: 24, with a plan: 24 (100.0%), without a plan: 0, not convertible: 0"),
-            std::string::npos) << r.output;
+  EXPECT_NE(
+      r.output.find("tasks: 24, with a plan: 24 (100.0%), without a plan: 0, not convertible: 0"),
+      std::string::npos)
+      << r.output;
 }
 
 TEST(MapsCli, TasksOnTheSharedAreas) {
   GNBENCH_REQUIRE_SHARED_MAPS();
   for (const auto& a : testing::kSharedAreas) {
-    const auto r = testing::RunCommand(Tool() + " tasks " + testing::SharedYaml(a) + " " + testing::SharedTasks(a));
+    const auto r = testing::RunCommand(Tool() + " tasks " + testing::SharedYaml(a) + " " +
+                                       testing::SharedTasks(a));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const auto line = r.output.substr(r.output.rfind("tasks: "));
     std::printf("%s: %s", a.c_str(), line.c_str());

@@ -1,4 +1,6 @@
 // Shortest plans against an independent BFS, and the authors' task conversion.
+#include "server/area/planner.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/area/planner.h"
 #include "server/area/tasks.h"
 #include "tests/support/test_support.h"
 
@@ -139,7 +140,8 @@ TEST_P(SharedPlans, AuthorsTasksConvert) {
       ExpectValidPlan(area_.topo, *c.plan, c.start_node, c.goal_node);
     }
   }
-  std::printf("%s: %d of %zu authors' tasks have a plan\n", GetParam().c_str(), with_plan, tasks.size());
+  std::printf("%s: %d of %zu authors' tasks have a plan\n", GetParam().c_str(), with_plan,
+              tasks.size());
   EXPECT_GE(with_plan, 95);  // maps README: all or nearly all
 }
 
@@ -173,7 +175,8 @@ TEST(DemoPlans, UnreachableIsReported) {
   TopoMap& t = area.topo;
   // Cut every edge into office_2: nothing reaches it any more.
   const int office_2 = t.FindNode("office_2");
-  t.edges.erase(std::remove_if(t.edges.begin(), t.edges.end(), [&](const Edge& e) { return e.target == office_2; }),
+  t.edges.erase(std::remove_if(t.edges.begin(), t.edges.end(),
+                               [&](const Edge& e) { return e.target == office_2; }),
                 t.edges.end());
   for (size_t i = 0; i < t.edges.size(); ++i) t.edges[i].index = static_cast<int>(i);
   t.Index();

@@ -1,5 +1,7 @@
 // gnbench-dataset on the demo area: files numpy reads, independent of the number of workers,
 // depth as rendered at the stored pose, labels consistent with the plan, and the .npy encoding.
+#include "server/dataset/dataset.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,7 +9,6 @@
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
-#include "server/dataset/dataset.h"
 #include "server/dataset/npz_writer.h"
 #include "server/sim/depth_renderer.h"
 #include "tests/support/test_support.h"
@@ -18,10 +19,12 @@ namespace {
 namespace fs = std::filesystem;
 
 // Runs a numpy script over a dataset folder (Debian's python3-numpy) and parses what it prints.
-nlohmann::json RunPython(const testing::TempDir& tmp, const std::string& script, const fs::path& folder) {
+nlohmann::json RunPython(const testing::TempDir& tmp, const std::string& script,
+                         const fs::path& folder) {
   const fs::path py = tmp.path() / "read.py";
   std::ofstream(py) << script;
-  const auto r = testing::RunCommand("/usr/bin/python3 " + py.string() + " " + folder.string(), false);
+  const auto r =
+      testing::RunCommand("/usr/bin/python3 " + py.string() + " " + folder.string(), false);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return r.exit_code == 0 ? nlohmann::json::parse(r.output) : nlohmann::json();
 }
@@ -55,7 +58,8 @@ TEST(Dataset, DemoTrajectoriesAreReadableDeterministicAndConsistentWithThePlan) 
     std::snprintf(name, sizeof name, "traj_%05d.npz", i);
     const std::string a = testing::ReadFile(tmp.path() / "a" / name);
     EXPECT_FALSE(a.empty()) << name;
-    EXPECT_EQ(a, testing::ReadFile(tmp.path() / "b" / name)) << name << " depends on the number of workers";
+    EXPECT_EQ(a, testing::ReadFile(tmp.path() / "b" / name))
+        << name << " depends on the number of workers";
   }
   // numpy alone reads it back.
   const std::string script = R"PY(
@@ -91,10 +95,12 @@ print(json.dumps(out))
   // other). A heuristic turn falls on a plan turn the other way only where the noise swings the
   // robot round next to a transition: under 1% of the frames.
   const double agree = static_cast<double>(j["agree"].get<long>()) / j["compared"].get<long>();
-  std::printf("heuristic behaviour equals the plan's on %.1f%% of %ld frames\n", 100 * agree, j["compared"].get<long>());
+  std::printf("heuristic behaviour equals the plan's on %.1f%% of %ld frames\n", 100 * agree,
+              j["compared"].get<long>());
   EXPECT_GE(agree, 0.40);
   EXPECT_LE(j["opposite_turns"].get<long>(), j["compared"].get<long>() / 100);
-  EXPECT_LE(j["label_cap"].get<double>(), 0.5 + 1e-6);  // the expert's labels respect the robot's cap
+  EXPECT_LE(j["label_cap"].get<double>(),
+            0.5 + 1e-6);  // the expert's labels respect the robot's cap
   EXPECT_GT(j["nodes_labelled"].get<int>(), j["T0"].get<int>() / 2);
   // The depth stored for frame 0 is what the renderer sees at the stored pose.
   const auto scene = CompiledScene::Compile(area);
@@ -113,11 +119,14 @@ print(json.dumps(out))
 TEST(Dataset, RelabellingWithGtlRecordsWhoDrove) {
   testing::TempDir tmp;
   const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
-  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 4 --seed 2 --workers 2 --learner gtl --learner-share 0.5 --out " +
+  const auto r = testing::RunCommand(bin +
+                                     " --areas demo --trajectories 4 --seed 2 --workers 2 "
+                                     "--learner gtl --learner-share 0.5 --out " +
                                      (tmp.path() / "d").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("the learner drove"), std::string::npos) << r.output;
-  const nlohmann::json m = nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
+  const nlohmann::json m =
+      nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
   EXPECT_EQ(m["collection"]["learner"], "gtl");
   EXPECT_EQ(m["collection"]["learner_share"], 0.5);
   const std::string script = R"PY(
@@ -134,8 +143,9 @@ print(json.dumps({'learner': n, 'frames': m['frames'], 'manifest': m['collection
   std::printf("the learner drove %.1f%% of %d frames\n", 100 * share, j["frames"].get<int>());
   EXPECT_GT(share, 0.25);  // blocks of 10 frames, each the learner's with probability 0.5
   EXPECT_LT(share, 0.75);
-  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --learner nobody --out " +
-                                       (tmp.path() / "never").string());
+  const auto bad =
+      testing::RunCommand(bin + " --areas demo --trajectories 1 --learner nobody --out " +
+                          (tmp.path() / "never").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.output.find("nobody"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
@@ -146,10 +156,12 @@ print(json.dumps({'learner': n, 'frames': m['frames'], 'manifest': m['collection
 TEST(Dataset, RoomStartsBeginInsideTheStartRoom) {
   testing::TempDir tmp;
   const std::string bin = (testing::BinaryDir() / "gnbench-dataset").string();
-  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 6 --seed 2 --workers 2 --starts room --out " +
-                                     (tmp.path() / "d").string());
+  const auto r = testing::RunCommand(
+      bin + " --areas demo --trajectories 6 --seed 2 --workers 2 --starts room --out " +
+      (tmp.path() / "d").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json m = nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
+  const nlohmann::json m =
+      nlohmann::json::parse(testing::ReadFile(tmp.path() / "d" / "manifest.json"));
   EXPECT_EQ(m["collection"]["starts"], "room");
   const std::string script = R"PY(
 import json, sys, numpy as np
@@ -180,12 +192,17 @@ print(json.dumps(out))
   }
   EXPECT_GE(off_node, 5) << "room starts should rarely fall on the room node";
   EXPECT_GE(find_door, 3);
-  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " + (tmp.path() / "n").string());
+  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " +
+                                         (tmp.path() / "n").string());
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
-  EXPECT_EQ(nlohmann::json::parse(testing::ReadFile(tmp.path() / "n" / "manifest.json"))["collection"]["starts"], "node");
-  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --starts door --out " + (tmp.path() / "never").string());
+  EXPECT_EQ(nlohmann::json::parse(
+                testing::ReadFile(tmp.path() / "n" / "manifest.json"))["collection"]["starts"],
+            "node");
+  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --starts door --out " +
+                                       (tmp.path() / "never").string());
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.output.find("--starts: 'node' or 'room', got 'door'"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("--starts: 'node' or 'room', got 'door'"), std::string::npos)
+      << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
 }
 
@@ -208,29 +225,38 @@ print(json.dumps({'expert': m['collection']['expert'], 'frames': frames, 'in_pla
 )PY";
   std::map<std::string, nlohmann::json> got;
   for (const std::string controller : {"pursuit", "segments"}) {
-    const auto r = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 5 --workers 2 --starts room --expert " +
-                                       controller + " --out " + (tmp.path() / controller).string());
+    const auto r = testing::RunCommand(
+        bin + " --areas demo --trajectories 8 --seed 5 --workers 2 --starts room --expert " +
+        controller + " --out " + (tmp.path() / controller).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     got[controller] = RunPython(tmp, script, tmp.path() / controller);
     ASSERT_FALSE(got[controller].is_null());
     EXPECT_EQ(got[controller]["expert"], controller);
   }
-  const double pursuit = got["pursuit"]["in_place"].get<double>() / got["pursuit"]["frames"].get<double>();
-  const double segments = got["segments"]["in_place"].get<double>() / got["segments"]["frames"].get<double>();
+  const double pursuit =
+      got["pursuit"]["in_place"].get<double>() / got["pursuit"]["frames"].get<double>();
+  const double segments =
+      got["segments"]["in_place"].get<double>() / got["segments"]["frames"].get<double>();
   std::printf("in-place label frames: pursuit %.3f, segments %.3f\n", pursuit, segments);
   EXPECT_LT(pursuit, segments);
-  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " + (tmp.path() / "p").string());
+  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 1 --seed 2 --out " +
+                                         (tmp.path() / "p").string());
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
-  EXPECT_EQ(nlohmann::json::parse(testing::ReadFile(tmp.path() / "p" / "manifest.json"))["collection"]["expert"], "pursuit");
-  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --expert teleop --out " + (tmp.path() / "never").string());
+  EXPECT_EQ(nlohmann::json::parse(
+                testing::ReadFile(tmp.path() / "p" / "manifest.json"))["collection"]["expert"],
+            "pursuit");
+  const auto bad =
+      testing::RunCommand(bin + " --areas demo --trajectories 1 --expert teleop --out " +
+                          (tmp.path() / "never").string());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("--expert"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
 }
 
 TEST(Dataset, UnknownAreaAndBadCountsAreRefused) {
-  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-dataset").string() +
-                                     " --areas demo,area_42 --trajectories 2 --out /tmp/never-written");
+  const auto r =
+      testing::RunCommand((testing::BinaryDir() / "gnbench-dataset").string() +
+                          " --areas demo,area_42 --trajectories 2 --out /tmp/never-written");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--areas: unknown area 'area_42'"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists("/tmp/never-written"));
@@ -249,8 +275,9 @@ m = json.load(open(d + '/manifest.json'))
 print(json.dumps({'max_plan_nodes': m['collection'].get('max_plan_nodes'),
                   'nodes': [len({int(n) for n in np.load(d + '/' + t['file'])['node'] if n >= 0}) for t in m['trajectories']]}))
 )PY";
-  const auto r = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --max-plan-nodes 4 --out " +
-                                     (tmp.path() / "s").string());
+  const auto r = testing::RunCommand(
+      bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --max-plan-nodes 4 --out " +
+      (tmp.path() / "s").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json s = RunPython(tmp, script, tmp.path() / "s");
   ASSERT_FALSE(s.is_null());
@@ -260,7 +287,9 @@ print(json.dumps({'max_plan_nodes': m['collection'].get('max_plan_nodes'),
     EXPECT_GE(n.get<int>(), 2);
     EXPECT_LE(n.get<int>(), 4);
   }
-  const auto plain = testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --out " + (tmp.path() / "p").string());
+  const auto plain =
+      testing::RunCommand(bin + " --areas demo --trajectories 8 --seed 4 --workers 2 --out " +
+                          (tmp.path() / "p").string());
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   const nlohmann::json p = RunPython(tmp, script, tmp.path() / "p");
   ASSERT_FALSE(p.is_null());
@@ -268,7 +297,9 @@ print(json.dumps({'max_plan_nodes': m['collection'].get('max_plan_nodes'),
   int longer = 0;
   for (const auto& n : p["nodes"]) longer += n.get<int>() > 4;
   EXPECT_GE(longer, 1) << "without the flag the demo's plans should not all be this short";
-  const auto bad = testing::RunCommand(bin + " --areas demo --trajectories 1 --max-plan-nodes 2 --out " + (tmp.path() / "never").string());
+  const auto bad =
+      testing::RunCommand(bin + " --areas demo --trajectories 1 --max-plan-nodes 2 --out " +
+                          (tmp.path() / "never").string());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.output.find("--max-plan-nodes"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));

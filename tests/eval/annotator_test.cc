@@ -1,4 +1,6 @@
 // The evaluation annotator: hand-placed poses, and edges of node sequences.
+#include "server/eval/annotator.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/eval/annotator.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -32,7 +33,8 @@ TEST_F(DemoEval, AnnotatorPlacesHandPlacedPoses) {
   // Outside every room of the semantic map: no node.
   EXPECT_EQ(a.Annotate({0.3, 0.3, 0.0}), NodeAnnotator::kNone);
   // The dataset rule: office_1 cannot be followed by a far corridor node.
-  EXPECT_EQ(a.AnnotateWithNeighbourRule({7.0, 6.9, 0.0}, N("office_1")), NodeAnnotator::kUnlabelled);
+  EXPECT_EQ(a.AnnotateWithNeighbourRule({7.0, 6.9, 0.0}, N("office_1")),
+            NodeAnnotator::kUnlabelled);
   EXPECT_EQ(Name(a.AnnotateWithNeighbourRule({7.0, 6.9, 0.0}, N("hallway_1-2r"))), "hallway_1-3r");
 }
 
@@ -65,7 +67,8 @@ TEST(Annotator, HandPlacedPosesOnArea3) {
   const Node& office = t.nodes[t.FindNode("office_1")];
   const Node& door = t.nodes[t.FindNode("office_1_door")];
   const Eigen::Vector2d away = office.world - door.world;
-  EXPECT_EQ(a.Annotate({office.world.x(), office.world.y(), std::atan2(away.y(), away.x())}), office.index);
+  EXPECT_EQ(a.Annotate({office.world.x(), office.world.y(), std::atan2(away.y(), away.x())}),
+            office.index);
   EXPECT_GT(checked, 40);
 }
 

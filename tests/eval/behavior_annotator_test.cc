@@ -1,4 +1,6 @@
 // The paper's behaviour-annotation heuristics against the plan and on synthetic turns.
+#include "server/eval/behavior_annotator.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/eval/behavior_annotator.h"
 #include "server/expert/expert_agent.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
@@ -34,11 +35,14 @@ double BehaviorAgreement(const Area& area, const std::vector<EpisodeRecord>& rec
       ++confusion[r.trace[i].true_behavior][labels[i]];
     }
   }
-  std::printf("%s: plan behaviour (rows) vs heuristic label (columns), frames:\n      cf    fd    tl    tr     s\n",
-              area.name.c_str());
+  std::printf(
+      "%s: plan behaviour (rows) vs heuristic label (columns), frames:\n      cf    fd    tl    tr "
+      "    s\n",
+      area.name.c_str());
   for (Behavior b : kAllBehaviors) {
     std::printf("%-3s", BehaviorName(b));
-    for (Behavior c : kAllBehaviors) std::printf(" %5d", confusion[static_cast<int>(b)][static_cast<int>(c)]);
+    for (Behavior c : kAllBehaviors)
+      std::printf(" %5d", confusion[static_cast<int>(b)][static_cast<int>(c)]);
     std::printf("\n");
   }
   *frames = total;
@@ -50,7 +54,8 @@ TEST_F(DemoEval, BehaviourHeuristicsAgreeWithThePlanOnExpertTrajectories) {
   const auto records = RunSuite({&area_, scene_}, tasks, testing::Make<ExpertAgent>(), {});
   int frames = 0;
   const double agreement = BehaviorAgreement(area_, records, &frames);
-  std::printf("demo: behaviour heuristics agree with the plan on %.1f%% of %d labelled frames\n", 100 * agreement, frames);
+  std::printf("demo: behaviour heuristics agree with the plan on %.1f%% of %d labelled frames\n",
+              100 * agreement, frames);
   EXPECT_GT(frames, 1000);
   // The heuristics label a 2 m disc around each room transition by its turn, while the plan
   // switches behaviour at nodes a metre or so from the doors: they disagree in those margins (the
@@ -68,7 +73,8 @@ TEST(BehaviourHeuristics, ExpertTrajectoriesOfArea3) {
   const auto records = RunSuite({&area, scene}, tasks, testing::Make<ExpertAgent>(), {});
   int frames = 0;
   const double agreement = BehaviorAgreement(area, records, &frames);
-  std::printf("area_3: behaviour heuristics agree with the plan on %.1f%% of %d labelled frames\n", 100 * agreement, frames);
+  std::printf("area_3: behaviour heuristics agree with the plan on %.1f%% of %d labelled frames\n",
+              100 * agreement, frames);
   EXPECT_GE(agreement, 0.5);
 }
 

@@ -19,10 +19,14 @@ std::string Slurp(const fs::path& p) { return testing::ReadFile(p); }
 TEST(EvalCli, DemoSuiteWritesEveryReportAndIsDeterministic) {
   testing::TempDir tmp;
   const fs::path one = tmp.path() / "one", two = tmp.path() / "two";
-  auto r = testing::RunCommand(Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 1 --out " + one.string());
+  auto r = testing::RunCommand(
+      Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 1 --out " +
+      one.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("success 100.0%"), std::string::npos) << r.output;
-  r = testing::RunCommand(Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 2 --out " + two.string());
+  r = testing::RunCommand(
+      Tool() + " --area demo --agent expert --tasks authors --seed 4 --workers 2 --out " +
+      two.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"report.json", "report.md", "episodes.csv", "tasks.json"}) {
     ASSERT_TRUE(fs::exists(one / f)) << f;
@@ -36,7 +40,8 @@ TEST(EvalCli, DemoSuiteWritesEveryReportAndIsDeterministic) {
   EXPECT_EQ(j["tasks"].size(), 24u);
   EXPECT_EQ(j["software"]["name"], "gnbench");
   EXPECT_EQ(j["seed"], 4);
-  EXPECT_NE(Slurp(one / "report.md").find("| Area | Model | cf | fd | tr | tl | s | I | II | III | Total SR / PC |"),
+  EXPECT_NE(Slurp(one / "report.md")
+                .find("| Area | Model | cf | fd | tr | tl | s | I | II | III | Total SR / PC |"),
             std::string::npos);
   std::istringstream csv(Slurp(one / "episodes.csv"));
   int lines = 0;
@@ -50,10 +55,11 @@ TEST(EvalCli, DemoSuiteWritesEveryReportAndIsDeterministic) {
 TEST(EvalCli, RandomTasksReplayFromTheirFile) {
   testing::TempDir tmp;
   const fs::path a = tmp.path() / "a", b = tmp.path() / "b";
-  auto r = testing::RunCommand(Tool() + " --area demo --tasks random:5 --seed 3 --no-pictures --out " + a.string());
+  auto r = testing::RunCommand(
+      Tool() + " --area demo --tasks random:5 --seed 3 --no-pictures --out " + a.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = testing::RunCommand(Tool() + " --area demo --tasks " + (a / "tasks.json").string() + " --seed 3 --no-pictures --out " +
-                          b.string());
+  r = testing::RunCommand(Tool() + " --area demo --tasks " + (a / "tasks.json").string() +
+                          " --seed 3 --no-pictures --out " + b.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(Slurp(a / "episodes.csv"), Slurp(b / "episodes.csv"));
   EXPECT_EQ(Slurp(a / "tasks.json"), Slurp(b / "tasks.json"));
@@ -64,10 +70,14 @@ TEST(EvalCli, RandomTasksReplayFromTheirFile) {
 TEST(EvalCli, TracesHoldEveryStepAndRoomStartsMoveTheStart) {
   testing::TempDir tmp;
   const fs::path node = tmp.path() / "node", room = tmp.path() / "room";
-  auto r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --no-pictures --traces --out " + node.string());
+  auto r = testing::RunCommand(
+      Tool() + " --area demo --tasks random:6 --seed 3 --no-pictures --traces --out " +
+      node.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = testing::RunCommand(Tool() + " --area demo --tasks random:6 --seed 3 --random-starts room --no-pictures --traces --out " +
-                          room.string());
+  r = testing::RunCommand(
+      Tool() +
+      " --area demo --tasks random:6 --seed 3 --random-starts room --no-pictures --traces --out " +
+      room.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(Slurp(node / "tasks.json"), Slurp(room / "tasks.json"));
   const auto tasks = nlohmann::json::parse(Slurp(room / "tasks.json"))["tasks"];
@@ -122,8 +132,10 @@ TEST(EvalCli, BadInputIsOneClearLine) {
       {"--area demo --max-steps 0", "max-steps"},
       {"--area demo --workers 0", "workers"},
       {"--area demo --protocol other", "protocol"},
-      {"--area demo --tasks random:3 --random-starts door", "--random-starts: 'node' or 'room', got 'door'"},
-      {"--area demo --tasks authors --random-starts room", "--random-starts: applies to --tasks random:N only"},
+      {"--area demo --tasks random:3 --random-starts door",
+       "--random-starts: 'node' or 'room', got 'door'"},
+      {"--area demo --tasks authors --random-starts room",
+       "--random-starts: applies to --tasks random:N only"},
   };
   for (const Case& c : cases) {
     const auto r = testing::RunCommand(Tool() + " " + c.args + out);
@@ -138,12 +150,14 @@ TEST(EvalCli, AnAreaItHasNotSeenBefore) {
   // The same upstream format under a new name, as an unseen area (area 4) would come.
   testing::TempDir tmp;
   const fs::path src = testing::SharedMapsDir();
-  for (const char* f : {"area_3.png", "area_3.mat", "area_3_graph_v6.json"}) fs::copy_file(src / f, tmp.path() / f);
+  for (const char* f : {"area_3.png", "area_3.mat", "area_3_graph_v6.json"})
+    fs::copy_file(src / f, tmp.path() / f);
   fs::copy_file(src / "area_3.yaml", tmp.path() / "area_9.yaml");
   fs::copy_file(src / "area_3_tasks.json", tmp.path() / "tasks_of_area_9.json");
-  const auto r = testing::RunCommand(Tool() + " --maps " + tmp.path().string() + " --area area_9 --tasks " +
-                                     (tmp.path() / "tasks_of_area_9.json").string() +
-                                     " --workers 2 --no-pictures --out " + (tmp.path() / "out").string());
+  const auto r =
+      testing::RunCommand(Tool() + " --maps " + tmp.path().string() + " --area area_9 --tasks " +
+                          (tmp.path() / "tasks_of_area_9.json").string() +
+                          " --workers 2 --no-pictures --out " + (tmp.path() / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(Slurp(tmp.path() / "out" / "report.json"));
   EXPECT_EQ(j["area"], "area_9");

@@ -8,9 +8,9 @@
 #include <random>
 
 #include "server/area/bundle.h"
+#include "server/area/tasks.h"
 #include "server/eval/report.h"
 #include "server/expert/expert_agent.h"
-#include "server/area/tasks.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -23,7 +23,8 @@ using testing::DemoEval;
 TEST_F(DemoEval, ReachingTheGoalIsSuccess) {
   testing::Runner runner(scene_, area_);
   ConstantAgent north(0.5, 0.0);
-  const EpisodeRecord r = runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, M_PI / 2}), north, 1);
+  const EpisodeRecord r =
+      runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, M_PI / 2}), north, 1);
   EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.reason;
   EXPECT_DOUBLE_EQ(r.plan_completion, 1.0);
   ASSERT_EQ(r.edges.size(), 1u);
@@ -34,8 +35,9 @@ TEST_F(DemoEval, AnOffPlanNodeIsDeviation) {
   testing::Runner runner(scene_, area_);
   ConstantAgent north(0.5, 0.0);
   // Straight north out of office_1, across hallway_1: the plan wanted a right turn.
-  const EpisodeRecord r =
-      runner.Run(Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, M_PI / 2}), north, 1);
+  const EpisodeRecord r = runner.Run(
+      Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, M_PI / 2}),
+      north, 1);
   EXPECT_EQ(r.outcome, Outcome::kDeviation);
   EXPECT_EQ(r.reason.rfind("deviated at node ", 0), 0u) << r.reason;
   EXPECT_NEAR(r.plan_completion, 2.0 / 4.0, 1e-12);
@@ -59,11 +61,13 @@ TEST_F(DemoEval, CollisionStuckAndStepLimitEndEpisodes) {
   o.max_steps = 30;
   testing::Runner short_runner(scene_, area_, o);
   ConstantAgent spin(0.0, 1.0);  // spinning in place passes the door node's heading, not the goal
-  r = short_runner.Run(Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, 0}), spin, 1);
+  r = short_runner.Run(
+      Task({"office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r"}, {3.5, 3.8, 0}), spin, 1);
   EXPECT_EQ(r.outcome, Outcome::kStepLimit);
   EXPECT_EQ(r.steps, 30);
   o.max_steps = -1;
-  EXPECT_THROW(testing::Runner(scene_, area_, o).Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, 0}), spin, 1),
+  EXPECT_THROW(testing::Runner(scene_, area_, o)
+                   .Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, 0}), spin, 1),
                std::invalid_argument);
 }
 
@@ -81,12 +85,18 @@ TEST_F(DemoEval, BadTasksAreReportedAndTheRestRun) {
   EXPECT_EQ(records[1].outcome, Outcome::kInvalid);
   EXPECT_NE(records[1].reason.find("collision with wall"), std::string::npos) << records[1].reason;
   EXPECT_EQ(records[2].outcome, Outcome::kInvalid);
-  EXPECT_NE(records[2].reason.find("unknown node 'office_99'"), std::string::npos) << records[2].reason;
+  EXPECT_NE(records[2].reason.find("unknown node 'office_99'"), std::string::npos)
+      << records[2].reason;
   EXPECT_EQ(records[3].outcome, Outcome::kNoPlan);
   const RunSummary s = Summarize(area_, tasks, records);
   EXPECT_EQ(s.episodes, 1);
   EXPECT_EQ(s.not_run, 3);
-  EXPECT_THROW(RunSuite({&area_, scene_}, tasks, []() -> std::unique_ptr<Agent> { throw std::invalid_argument("unknown agent 'nobody'"); }, opt), std::invalid_argument);
+  EXPECT_THROW(
+      RunSuite(
+          {&area_, scene_}, tasks,
+          []() -> std::unique_ptr<Agent> { throw std::invalid_argument("unknown agent 'nobody'"); },
+          opt),
+      std::invalid_argument);
 }
 
 TEST_F(DemoEval, AnAuthorsTaskOffTheImageIsReportedAndTheRestRun) {
@@ -97,7 +107,9 @@ TEST_F(DemoEval, AnAuthorsTaskOffTheImageIsReportedAndTheRestRun) {
     {"start_room": "office_1", "end_room": "office_2", "start_px": [-9, 70], "end_px": [236, 170], "start_orientation": 1.57}]})";
   const std::vector<NavTask> tasks = AuthorsTasks(area_, path);
   ASSERT_EQ(tasks.size(), 2u);
-  EXPECT_NE(tasks[1].error.find("demo_tasks.json: tasks[1]: pixel (row -9, col 70) lies outside the image"), std::string::npos)
+  EXPECT_NE(tasks[1].error.find(
+                "demo_tasks.json: tasks[1]: pixel (row -9, col 70) lies outside the image"),
+            std::string::npos)
       << tasks[1].error;
   const auto records = RunSuite({&area_, scene_}, tasks, testing::Make<ExpertAgent>(), {});
   EXPECT_EQ(records[0].outcome, Outcome::kSuccess) << records[0].reason;
@@ -106,7 +118,6 @@ TEST_F(DemoEval, AnAuthorsTaskOffTheImageIsReportedAndTheRestRun) {
   // The error survives a round trip through the task list.
   EXPECT_EQ(TasksFromJson(TasksToJson(tasks), "x")[1].error, tasks[1].error);
 }
-
 
 // An agent that fails to act at step `fail_at` (a remote agent's timeout), and one that knows at
 // its reset whether it can keep the plan.
@@ -155,7 +166,8 @@ TEST_F(DemoEval, APlanFeasibilityFindingGoesIntoTheRecord) {
   const NavTask task = Task({"office_1", "office_1_door"}, {3.5, 3.8, 0});
   FeasibilityAgent no(false), yes(true);
   ConstantAgent plain(0, 0);
-  const EpisodeRecord a = runner.Run(task, no, 1), b = runner.Run(task, yes, 1), c = runner.Run(task, plain, 1);
+  const EpisodeRecord a = runner.Run(task, no, 1), b = runner.Run(task, yes, 1),
+                      c = runner.Run(task, plain, 1);
   EXPECT_EQ(a.outcome, Outcome::kNoConsistentPath);
   EXPECT_EQ(a.steps, 0);
   EXPECT_EQ(a.consistent_path, std::optional<bool>(false));
@@ -192,7 +204,8 @@ TEST(Executor, ItsAreaCacheDoesNotChangeTheRecords) {
     }
     EXPECT_EQ(a.outcome, b.outcome) << i;
   }
-  EXPECT_THROW(shared.Run({&demo, nullptr}, tasks[0], *std::make_unique<ExpertAgent>(), 0, o), std::invalid_argument);
+  EXPECT_THROW(shared.Run({&demo, nullptr}, tasks[0], *std::make_unique<ExpertAgent>(), 0, o),
+               std::invalid_argument);
 }
 
 }  // namespace

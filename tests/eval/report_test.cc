@@ -1,4 +1,6 @@
 // Table I metrics and the reports of hand-made episodes.
+#include "server/eval/report.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/eval/report.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -55,8 +56,10 @@ TEST_F(DemoEval, MetricsOfSyntheticEpisodes) {
   EXPECT_EQ(RateCell(s.prediction[static_cast<int>(Behavior::kTurnRight)]), "0.0 (1)");
   EXPECT_EQ(RateCell(s.turns_out_of_rooms), "100.0 (2)");
   const std::string md = MarkdownReport(s, tasks, recs);
-  EXPECT_NE(md.find("| demo | synthetic | 0.0 (1) | 100.0 (2) | 100.0 (2) | - (0) | - (0) | 50.0 / 80.0 | - / - | - / - | 50.0 / 80.0 |"),
-            std::string::npos) << md;
+  EXPECT_NE(md.find("| demo | synthetic | 0.0 (1) | 100.0 (2) | 100.0 (2) | - (0) | - (0) | 50.0 / "
+                    "80.0 | - / - | - / - | 50.0 / 80.0 |"),
+            std::string::npos)
+      << md;
   const auto j = nlohmann::json::parse(JsonReport(s, tasks, recs, 7, "synthetic"));
   EXPECT_DOUBLE_EQ(j["summary"]["success_rate"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(j["summary"]["plan_completion"].get<double>(), 0.8);

@@ -1,4 +1,6 @@
 // Task lists: seeded random tasks, their filters and starts, replay through JSON.
+#include "server/eval/task.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/eval/task.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -30,7 +31,8 @@ TEST_F(DemoEval, RandomTasksAreSeededFilteredAndReplayable) {
     EXPECT_EQ(area_.topo.nodes[r.start_node].kind, NodeKind::kRoom);
     EXPECT_EQ(area_.topo.nodes[r.goal_node].kind, NodeKind::kRoom);
     EXPECT_EQ(PlanPath(area_.topo, r.start_node, r.goal_node)->nodes.size(), t.plan.size());
-    const double d = std::abs(std::remainder(t.start.yaw - area_.topo.edges[r.plan.edges[0]].heading, 2 * M_PI));
+    const double d =
+        std::abs(std::remainder(t.start.yaw - area_.topo.edges[r.plan.edges[0]].heading, 2 * M_PI));
     EXPECT_LE(d, 20 * M_PI / 180 + 1e-9);
   }
   // Replay: the JSON reads back into the same tasks, bit for bit.
@@ -38,15 +40,19 @@ TEST_F(DemoEval, RandomTasksAreSeededFilteredAndReplayable) {
   EXPECT_EQ(TasksToJson(back), TasksToJson(a));
   RandomTaskFilter f;
   f.difficulty = Difficulty::kII;
-  EXPECT_THROW(RandomTasks(area_, 3, 1, f), std::invalid_argument);  // the demo has no 11-node plans
+  EXPECT_THROW(RandomTasks(area_, 3, 1, f),
+               std::invalid_argument);  // the demo has no 11-node plans
   f = {};
   f.min_plan_nodes = 7;
   for (const NavTask& t : RandomTasks(area_, 5, 1, f)) EXPECT_GE(t.plan.size(), 7u);
-  EXPECT_THROW(TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1}}]}", "bad.json"), std::invalid_argument);
+  EXPECT_THROW(TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1}}]}", "bad.json"),
+               std::invalid_argument);
   try {
-    TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1, \"y\": 2, \"yaw\": 0}, \"start_node\": 3}]}", "bad.json");
+    TasksFromJson("{\"tasks\": [{\"start\": {\"x\": 1, \"y\": 2, \"yaw\": 0}, \"start_node\": 3}]}",
+                  "bad.json");
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.json: tasks[0].start_node"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.json: tasks[0].start_node"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -68,7 +74,8 @@ TEST(RandomStarts, InTheRoomAsTheAuthorsPlaceThem) {
       return (door - Eigen::Vector2d(t.start.x, t.start.y)).norm();
     };
     std::vector<double> authors, ours;
-    for (const NavTask& t : AuthorsTasks(area, testing::SharedTasks(name))) authors.push_back(door_distance(t));
+    for (const NavTask& t : AuthorsTasks(area, testing::SharedTasks(name)))
+      authors.push_back(door_distance(t));
     RandomTaskFilter f;
     f.start = StartPlacement::kRoom;
     const std::vector<NavTask> room = RandomTasks(area, 100, 7, f);
@@ -82,7 +89,8 @@ TEST(RandomStarts, InTheRoomAsTheAuthorsPlaceThem) {
       ASSERT_NE(in, nullptr) << "task " << i << " starts outside every room";
       EXPECT_EQ(in->node, r.start_node) << "task " << i;
       EXPECT_GE(area.ClearanceAt(p), 0.30 - 1e-6) << "task " << i;
-      const double d = std::abs(std::remainder(t.start.yaw - area.topo.edges[r.plan.edges[0]].heading, 2 * M_PI));
+      const double d = std::abs(
+          std::remainder(t.start.yaw - area.topo.edges[r.plan.edges[0]].heading, 2 * M_PI));
       EXPECT_LE(d, 20 * M_PI / 180 + 1e-9);
       ours.push_back(door_distance(t));
     }
@@ -91,8 +99,9 @@ TEST(RandomStarts, InTheRoomAsTheAuthorsPlaceThem) {
       EXPECT_EQ(t.start.x, at.x());
       EXPECT_EQ(t.start.y, at.y());
     }
-    std::printf("%s: median start-to-door distance %.2f m (authors' tasks) vs %.2f m (room starts)\n", name,
-                median(authors), median(ours));
+    std::printf(
+        "%s: median start-to-door distance %.2f m (authors' tasks) vs %.2f m (room starts)\n", name,
+        median(authors), median(ours));
     EXPECT_GT(median(ours), median(authors) / 2);
     EXPECT_LT(median(ours), median(authors) * 2);
     EXPECT_EQ(TasksToJson(RandomTasks(area, 100, 7, f)), TasksToJson(room));  // seeded
@@ -102,7 +111,9 @@ TEST(RandomStarts, InTheRoomAsTheAuthorsPlaceThem) {
     StartPlacementFromName("door", "--starts");
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("--starts: 'node' or 'room', got 'door'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--starts: 'node' or 'room', got 'door'"),
+              std::string::npos)
+        << e.what();
   }
 }
 

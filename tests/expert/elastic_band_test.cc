@@ -1,12 +1,13 @@
 // The elastic band: endpoints fixed, resampled at its spacing, smoother than the lattice path, and
 // its anchor weight deciding how far it may move.
+#include "server/expert/elastic_band.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "server/area/bundle.h"
 #include "server/area/planner.h"
-#include "server/expert/elastic_band.h"
 #include "server/expert/lattice_search.h"
 #include "tests/support/test_support.h"
 
@@ -33,7 +34,8 @@ std::vector<Eigen::Vector2d> Resampled(const std::vector<Eigen::Vector2d>& point
 TEST(ElasticBand, SmoothsTheLatticePathOfTheDemoArea) {
   const Area area = LoadArea(testing::DemoYaml());
   const NodeAnnotator annotator(area);
-  const Plan plan = *PlanPath(area.topo, area.topo.FindNode("office_1"), area.topo.FindNode("office_2"));
+  const Plan plan =
+      *PlanPath(area.topo, area.topo.FindNode("office_1"), area.topo.FindNode("office_2"));
   const Eigen::Vector2d s = area.topo.nodes[plan.nodes[0]].world;
   PlanConsistentSearch search(area, annotator);
   const PathSearchResult r = search.Find(plan, {s.x(), s.y(), M_PI / 2});
@@ -56,7 +58,8 @@ TEST(ElasticBand, SmoothsTheLatticePathOfTheDemoArea) {
   stiff.anchor_weight = 10.0;
   const std::vector<Eigen::Vector2d> tight = SmoothPath(area, r.points, stiff);
   double tight_move = 0;
-  for (size_t i = 0; i < tight.size(); ++i) tight_move = std::max(tight_move, (tight[i] - raw[i]).norm());
+  for (size_t i = 0; i < tight.size(); ++i)
+    tight_move = std::max(tight_move, (tight[i] - raw[i]).norm());
   EXPECT_LT(tight_move, max_move);
 }
 

@@ -1,4 +1,6 @@
 // The expert as a whole: the demo suite solved deterministically, area_3's target, pursuit.
+#include "server/expert/expert_agent.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 
 #include "server/area/bundle.h"
 #include "server/eval/report.h"
-#include "server/expert/expert_agent.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -31,7 +32,8 @@ TEST_F(DemoEval, ExpertSolvesTheStandardSuiteDeterministically) {
   EXPECT_EQ(JsonReport(sa, tasks, a, 3, "authors"), JsonReport(sb, tasks, b, 3, "authors"));
   EXPECT_EQ(CsvReport(tasks, a), CsvReport(tasks, b));
   EXPECT_EQ(sa.ceiling.successes, 24);
-  for (const EpisodeRecord& r : a) EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.task_id << ": " << r.reason;
+  for (const EpisodeRecord& r : a)
+    EXPECT_EQ(r.outcome, Outcome::kSuccess) << r.task_id << ": " << r.reason;
 }
 
 TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
@@ -43,8 +45,9 @@ TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
   opt.workers = 2;
   const auto records = RunSuite({&area, scene}, tasks, testing::Make<ExpertAgent>(), opt);
   const RunSummary s = Summarize(area, tasks, records);
-  std::printf("area_3 expert: success %d/%d, ceiling %d/%d, success within ceiling %s\n", s.success.successes,
-              s.episodes, s.ceiling.successes, s.ceiling.attempts, RateCell(s.success_within_ceiling).c_str());
+  std::printf("area_3 expert: success %d/%d, ceiling %d/%d, success within ceiling %s\n",
+              s.success.successes, s.episodes, s.ceiling.successes, s.ceiling.attempts,
+              RateCell(s.success_within_ceiling).c_str());
   for (const EpisodeRecord& r : records) {
     if (r.outcome != Outcome::kSuccess) std::printf("  task %d: %s\n", r.task_id, r.reason.c_str());
   }
@@ -53,8 +56,8 @@ TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
 }
 
 // The pursuit law (the default) against segment tracking on the same paths, the first 40 of
-// area_3's authors' tasks: no fewer successes, and commands that change continuously (the behaviour networks'
-// labels): in-place turns and the step-to-step change of (v, w) at most half of segment
+// area_3's authors' tasks: no fewer successes, and commands that change continuously (the behaviour
+// networks' labels): in-place turns and the step-to-step change of (v, w) at most half of segment
 // tracking's, which stops at every bend of the path. Most episodes are tracked by pursuit.
 TEST(Expert, PursuitKeepsThePlanWithContinuousCommands) {
   GNBENCH_REQUIRE_SHARED_MAPS();
@@ -79,12 +82,16 @@ TEST(Expert, PursuitKeepsThePlanWithContinuousCommands) {
       for (size_t i = 0; i < r.trace.size(); ++i) {
         ++t.steps;
         t.in_place += r.trace[i].v < 0.05 && std::abs(r.trace[i].w) > 0.3;
-        if (i > 0) t.change += std::abs(r.trace[i].v - r.trace[i - 1].v) + std::abs(r.trace[i].w - r.trace[i - 1].w);
+        if (i > 0)
+          t.change +=
+              std::abs(r.trace[i].v - r.trace[i - 1].v) + std::abs(r.trace[i].w - r.trace[i - 1].w);
       }
     }
-    std::printf("area_3 expert, %s: %d/%zu successes, %d pursued, %d steps, in place %.3f, mean change %.3f\n",
-                pursuit ? "pursuit" : "segments", t.successes, tasks.size(), t.pursued, t.steps,
-                static_cast<double>(t.in_place) / t.steps, t.change / t.steps);
+    std::printf(
+        "area_3 expert, %s: %d/%zu successes, %d pursued, %d steps, in place %.3f, mean change "
+        "%.3f\n",
+        pursuit ? "pursuit" : "segments", t.successes, tasks.size(), t.pursued, t.steps,
+        static_cast<double>(t.in_place) / t.steps, t.change / t.steps);
     return t;
   };
   const Tally p = run(true), s = run(false);

@@ -1,5 +1,7 @@
 // The plan-consistent lattice search on the demo area: every state of a found path keeps the
 // annotator on the plan, the path ends on the goal, and a search that cannot keep the plan says so.
+#include "server/expert/lattice_search.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "server/area/bundle.h"
 #include "server/area/planner.h"
 #include "server/area/tasks.h"
-#include "server/expert/lattice_search.h"
 #include "tests/support/test_support.h"
 
 namespace gnbench {
@@ -43,13 +44,16 @@ TEST_F(LatticeSearchTest, EveryStateOfTheFoundPathIsOnThePlan) {
   ASSERT_EQ(r.points.size(), r.turns.size());
   for (size_t i = 0; i < r.points.size(); ++i) {
     const int n = annotator_->Annotate({r.points[i].x(), r.points[i].y(), r.headings[i]});
-    EXPECT_TRUE(n < 0 || on_plan[n]) << "point " << i << " is annotated off the plan: " << area_.topo.nodes[n].name;
-    EXPECT_GE(area_.ClearanceAt(r.points[i]), PathSearchOptions{}.clearance - 0.05) << "point " << i;
+    EXPECT_TRUE(n < 0 || on_plan[n])
+        << "point " << i << " is annotated off the plan: " << area_.topo.nodes[n].name;
+    EXPECT_GE(area_.ClearanceAt(r.points[i]), PathSearchOptions{}.clearance - 0.05)
+        << "point " << i;
     if (i > 0) {  // lattice moves: at most a knight's move of 0.1 m cells apart
       EXPECT_LE((r.points[i] - r.points[i - 1]).norm(), std::hypot(2, 1) * 0.1 + 1e-9) << i;
     }
   }
-  EXPECT_EQ(annotator_->Annotate({r.points.back().x(), r.points.back().y(), r.headings.back()}), plan.nodes.back());
+  EXPECT_EQ(annotator_->Annotate({r.points.back().x(), r.points.back().y(), r.headings.back()}),
+            plan.nodes.back());
   EXPECT_GT(r.expansions, 0);
   // The same search object answers again the same way (its caches do not change the answer).
   const PathSearchResult again = search.Find(plan, At("office_1", M_PI / 2));
@@ -65,7 +69,8 @@ TEST_F(LatticeSearchTest, TheNeighbourRuleAlsoFindsAPath) {
   ASSERT_TRUE(r.found);
   int labelled = plan.nodes.front();
   for (size_t i = 0; i < r.points.size(); ++i) {
-    const int n = annotator_->AnnotateWithNeighbourRule({r.points[i].x(), r.points[i].y(), r.headings[i]}, labelled);
+    const int n = annotator_->AnnotateWithNeighbourRule(
+        {r.points[i].x(), r.points[i].y(), r.headings[i]}, labelled);
     if (n >= 0) {
       EXPECT_NE(std::find(plan.nodes.begin(), plan.nodes.end(), n), plan.nodes.end()) << i;
       labelled = n;
@@ -82,7 +87,8 @@ TEST_F(LatticeSearchTest, NoPathWhenTheSearchCannotKeepThePlan) {
   const PathSearchResult r = limited.Find(plan, At("office_1", M_PI / 2));
   EXPECT_FALSE(r.found);
   EXPECT_TRUE(r.points.empty());
-  // A start with no free lattice point near it (inside the west wall) finds nothing and expands nothing.
+  // A start with no free lattice point near it (inside the west wall) finds nothing and expands
+  // nothing.
   PlanConsistentSearch search(area_, *annotator_);
   const PathSearchResult w = search.Find(plan, {0.05, 7.0, 0.0});
   EXPECT_FALSE(w.found);
@@ -96,7 +102,9 @@ TEST(LatticeSearch, HeadingsAreTheSixteenLatticeDirections) {
   EXPECT_DOUBLE_EQ(PlanConsistentSearch::HeadingOf(2), M_PI / 4);
   EXPECT_NEAR(PlanConsistentSearch::HeadingOf(1), std::atan2(1, 2), 1e-15);
   for (int k = 1; k < PlanConsistentSearch::kHeadings; ++k) {
-    EXPECT_GT(WrapAngle(PlanConsistentSearch::HeadingOf(k) - PlanConsistentSearch::HeadingOf(k - 1)), 0) << k;
+    EXPECT_GT(
+        WrapAngle(PlanConsistentSearch::HeadingOf(k) - PlanConsistentSearch::HeadingOf(k - 1)), 0)
+        << k;
   }
 }
 

@@ -1,12 +1,13 @@
 // The path controllers on hand-made paths, driven on the robot's kinematics (IntegrateFreeSpace):
 // pursuit follows a straight path and a bend without stopping, segment tracking stops at the bend,
 // commands stay within the speed caps, and an in-place turn goes the way the search turned.
+#include "server/expert/path_controller.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "server/area/tasks.h"
-#include "server/expert/path_controller.h"
 #include "server/sim/robot.h"
 
 namespace gnbench {

@@ -4,21 +4,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "server/area/bundle.h"
 #include "server/agents/builtin.h"
 #include "server/agents/relabel_agent.h"
+#include "server/area/bundle.h"
 #include "server/eval/executor.h"
 #include "server/eval/report.h"
 #include "server/expert/expert_agent.h"
 #include "server/nav/graphnav_agent.h"
-#include "server/nn/sequence_net.h"
 #include "server/nav/gtl_agent.h"
 #include "server/nav/particle_filter.h"
 #include "server/nav/subgraph.h"
+#include "server/nn/sequence_net.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -49,7 +49,8 @@ TurnRun RunLongTurn(const BehaviorNets& nets, int steps, int lead = 0) {
     DepthImage d;
     d.Resize(c.width, c.height);
     for (int v = 0; v < c.height; ++v) {
-      for (int u = 0; u < c.width; ++u) d.at(u, v) = 0.4f + 2.5f * (0.5f + 0.5f * std::sin(0.11f * u + 0.07f * v + 0.3f * k));
+      for (int u = 0; u < c.width; ++u)
+        d.at(u, v) = 0.4f + 2.5f * (0.5f + 0.5f * std::sin(0.11f * u + 0.07f * v + 0.3f * k));
     }
     executor.Push(d);
     frames.push_back(executor.frame());
@@ -67,7 +68,8 @@ TurnRun RunLongTurn(const BehaviorNets& nets, int steps, int lead = 0) {
       while (k - start >= c.seq_len) start += c.seq_len / 2;
       BehaviorNet fresh(*member);
       fresh.Reset();
-      for (int j = lead + start - member->config().burn_in; j < lead + start; ++j) fresh.Step(frames[std::max(j, 0)]);
+      for (int j = lead + start - member->config().burn_in; j < lead + start; ++j)
+        fresh.Step(frames[std::max(j, 0)]);
       Eigen::Vector2f want = Eigen::Vector2f::Zero();
       for (int j = start; j <= k; ++j) want = fresh.Step(frames[lead + j]);
       w.push_back(want);
@@ -86,8 +88,10 @@ void ExpectMeanOfWindowedMembers(const TurnRun& r) {
     Eigen::Vector2f want = Eigen::Vector2f::Zero();
     for (const auto& w : r.windowed) want += w[k];
     want /= static_cast<float>(r.windowed.size());
-    EXPECT_NEAR(r.got[k].v, std::clamp(static_cast<double>(want[0]), -0.5, 0.5), 1e-5) << "step " << k;
-    EXPECT_NEAR(r.got[k].w, std::clamp(static_cast<double>(want[1]), -1.5, 1.5), 1e-5) << "step " << k;
+    EXPECT_NEAR(r.got[k].v, std::clamp(static_cast<double>(want[0]), -0.5, 0.5), 1e-5)
+        << "step " << k;
+    EXPECT_NEAR(r.got[k].w, std::clamp(static_cast<double>(want[1]), -1.5, 1.5), 1e-5)
+        << "step " << k;
   }
 }
 
@@ -103,12 +107,14 @@ TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
   ExpectMeanOfWindowedMembers(r);
   // Each member's CNN encodes each frame once: the restarts every 10 steps are primed with the
   // encodings already made (the turn starts the episode, so its burn-in is the first frame's).
-  EXPECT_EQ(r.encodes, steps * static_cast<long>(nets.nets[static_cast<int>(Behavior::kTurnLeft)].size()));
+  EXPECT_EQ(r.encodes,
+            steps * static_cast<long>(nets.nets[static_cast<int>(Behavior::kTurnLeft)].size()));
   int differs = 0;
   for (int k = 20; k < steps; ++k) {
     if (std::abs(r.one_state[k][1] - r.windowed[0][k][1]) > 1e-3) ++differs;
   }
-  EXPECT_GT(differs, 0) << "one state from the turn's start gave the same commands: the test cannot tell the two apart";
+  EXPECT_GT(differs, 0) << "one state from the turn's start gave the same commands: the test "
+                           "cannot tell the two apart";
 }
 
 // A behaviour with a second member (tl.2.gnw: a tl of the same input with other weights) runs
@@ -116,9 +122,11 @@ TEST(BehaviorExecutor, AnLstmBehaviourRunsWithinItsTrainingWindows) {
 TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
   testing::TempDir tmp;
   for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
-    if (e.path().extension() == ".gnw") std::filesystem::copy_file(e.path(), tmp.path() / e.path().filename());
+    if (e.path().extension() == ".gnw")
+      std::filesystem::copy_file(e.path(), tmp.path() / e.path().filename());
   }
-  const int k = static_cast<int>(BehaviorNets::Load(tmp.path().string()).nets[static_cast<int>(Behavior::kTurnLeft)].size());
+  const int k = static_cast<int>(
+      BehaviorNets::Load(tmp.path().string()).nets[static_cast<int>(Behavior::kTurnLeft)].size());
   std::filesystem::copy_file(testing::BinaryDir() / "nn_fixtures" / "compact" / "tl.gnw",
                              tmp.path() / ("tl." + std::to_string(k + 1) + ".gnw"));
   const BehaviorNets nets = BehaviorNets::Load(tmp.path().string());
@@ -131,13 +139,14 @@ TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
   }
   EXPECT_GT(apart, 0) << "the members agree everywhere: the test cannot tell a mean from either";
   // A member past a missing one is refused, naming both, rather than left out.
-  std::filesystem::copy_file(tmp.path() / "tl.gnw", tmp.path() / ("tl." + std::to_string(k + 3) + ".gnw"));
+  std::filesystem::copy_file(tmp.path() / "tl.gnw",
+                             tmp.path() / ("tl." + std::to_string(k + 3) + ".gnw"));
   try {
     BehaviorNets::Load(tmp.path().string());
     FAIL() << "a member past a missing one was accepted";
   } catch (const std::runtime_error& e) {
-    const std::string want = "tl." + std::to_string(k + 3) + ".gnw: ensemble member " + std::to_string(k + 3) +
-                             " without member " + std::to_string(k + 2);
+    const std::string want = "tl." + std::to_string(k + 3) + ".gnw: ensemble member " +
+                             std::to_string(k + 3) + " without member " + std::to_string(k + 2);
     EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
   }
   std::filesystem::remove(tmp.path() / ("tl." + std::to_string(k + 3) + ".gnw"));
@@ -148,14 +157,16 @@ TEST(BehaviorExecutor, AnEnsembleCommandsTheMeanOfItsMembers) {
     BehaviorNets::Load(tmp.path().string());
     FAIL() << "a paper-profile member was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tl." + std::to_string(k + 2) + ".gnw: an ensemble member must take the input of"),
+    EXPECT_NE(std::string(e.what()).find("tl." + std::to_string(k + 2) +
+                                         ".gnw: an ensemble member must take the input of"),
               std::string::npos)
         << e.what();
   }
 }
 
 // A copy of the weight file `src` at `dst` with its header's config.KEY set to `value`.
-void WriteWithConfig(const std::filesystem::path& src, const std::filesystem::path& dst, const std::string& key, int value) {
+void WriteWithConfig(const std::filesystem::path& src, const std::filesystem::path& dst,
+                     const std::string& key, int value) {
   const std::string bytes = testing::ReadFile(src);
   uint32_t n = 0;
   std::memcpy(&n, bytes.data() + 8, 4);  // after "GNBNNW1\n"
@@ -179,9 +190,11 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   testing::TempDir tmp;
   for (const auto& e : std::filesystem::directory_iterator(DefaultModelsDir())) {
     const std::string f = e.path().filename().string();
-    if (e.path().extension() == ".gnw" && f.rfind("tl.", 0) != 0) std::filesystem::copy_file(e.path(), tmp.path() / f);
+    if (e.path().extension() == ".gnw" && f.rfind("tl.", 0) != 0)
+      std::filesystem::copy_file(e.path(), tmp.path() / f);
   }
-  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 0);  // the committed tl has one
+  WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in",
+                  0);  // the committed tl has one
   const BehaviorNets plain = BehaviorNets::Load(tmp.path().string());
   ASSERT_EQ(plain.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().burn_in, 0);
   WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", 3);
@@ -197,7 +210,8 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   EXPECT_EQ(r.encodes, 3 + 33);
   EXPECT_EQ(u.encodes, 33);
   for (int k : {0, 10, 20, 30}) {  // each window's first step
-    EXPECT_GT(std::abs(r.got[k].w - u.got[k].w) + std::abs(r.got[k].v - u.got[k].v), 1e-4) << "step " << k;
+    EXPECT_GT(std::abs(r.got[k].w - u.got[k].w) + std::abs(r.got[k].v - u.got[k].v), 1e-4)
+        << "step " << k;
   }
   // A burn-in longer than cf's stack: the executor keeps the frames it needs (12 before the turn's
   // first window, after 14 steps of cf).
@@ -210,7 +224,8 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
   EXPECT_EQ(l.encodes, 12 + 33);
   const TurnRun p3 = RunLongTurn(primed, 33, 14);
   for (int k : {0, 10, 20, 30}) {  // primed with more frames than the 3-frame burn-in
-    EXPECT_GT(std::abs(l.got[k].w - p3.got[k].w) + std::abs(l.got[k].v - p3.got[k].v), 1e-4) << "step " << k;
+    EXPECT_GT(std::abs(l.got[k].w - p3.got[k].w) + std::abs(l.got[k].v - p3.got[k].v), 1e-4)
+        << "step " << k;
   }
   const int seq_len = primed.nets[static_cast<int>(Behavior::kTurnLeft)][0]->config().seq_len;
   WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", seq_len + 1);
@@ -218,26 +233,33 @@ TEST(BehaviorExecutor, ABurnInPrimesARestartedLstmWithTheFramesBefore) {
     BehaviorNets::Load(tmp.path().string());
     FAIL() << "a burn-in longer than the training window was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tl.gnw: burn_in " + std::to_string(seq_len + 1) + ": only an LSTM behaviour's, and at most " +
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: burn_in " + std::to_string(seq_len + 1) +
+                                         ": only an LSTM behaviour's, and at most " +
                                          std::to_string(seq_len) + " (its seq_len"),
               std::string::npos)
         << e.what();
   }
-  std::filesystem::copy_file(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw",
+                             std::filesystem::copy_options::overwrite_existing);
   WriteWithConfig(DefaultModelsDir() + "/cf.gnw", tmp.path() / "cf.gnw", "burn_in", 2);
   try {
     BehaviorNets::Load(tmp.path().string());
     FAIL() << "a burn-in on cf was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cf.gnw: burn_in 2: only an LSTM behaviour's"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cf.gnw: burn_in 2: only an LSTM behaviour's"),
+              std::string::npos)
+        << e.what();
   }
-  std::filesystem::copy_file(DefaultModelsDir() + "/cf.gnw", tmp.path() / "cf.gnw", std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(DefaultModelsDir() + "/cf.gnw", tmp.path() / "cf.gnw",
+                             std::filesystem::copy_options::overwrite_existing);
   WriteWithConfig(DefaultModelsDir() + "/tl.gnw", tmp.path() / "tl.gnw", "burn_in", -1);
   try {
     BehaviorNets::Load(tmp.path().string());
     FAIL() << "a negative burn-in was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tl.gnw: config: burn_in: -1 (0 or more frames)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: config: burn_in: -1 (0 or more frames)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

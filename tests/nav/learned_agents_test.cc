@@ -1,26 +1,27 @@
-// The learned agents with the committed compact networks on the demo suite. GTL follows the plan's behaviours
-// exactly (ground-truth localisation), keeps the success the committed weights measured on the
-// demo area's standard suite, and a models folder without networks is refused naming the file.
+// The learned agents with the committed compact networks on the demo suite. GTL follows the plan's
+// behaviours exactly (ground-truth localisation), keeps the success the committed weights measured
+// on the demo area's standard suite, and a models folder without networks is refused naming the
+// file.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "server/area/bundle.h"
 #include "server/agents/builtin.h"
 #include "server/agents/relabel_agent.h"
+#include "server/area/bundle.h"
 #include "server/eval/executor.h"
 #include "server/eval/report.h"
 #include "server/expert/expert_agent.h"
 #include "server/nav/graphnav_agent.h"
-#include "server/nn/sequence_net.h"
 #include "server/nav/gtl_agent.h"
 #include "server/nav/particle_filter.h"
 #include "server/nav/subgraph.h"
+#include "server/nn/sequence_net.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -54,7 +55,8 @@ DemoRun RunDemo(const std::string& agent) {
   o.workers = 2;
   o.seed = 0;
   DemoRun r;
-  r.records = RunSuite({&area, CompiledScene::Compile(area)}, tasks, [&] { return Registry().Make(agent); }, o);
+  r.records = RunSuite(
+      {&area, CompiledScene::Compile(area)}, tasks, [&] { return Registry().Make(agent); }, o);
   r.summary = Summarize(area, tasks, r.records);
   r.json = JsonReport(r.summary, tasks, r.records, 0, "authors");
   return r;
@@ -63,8 +65,8 @@ DemoRun RunDemo(const std::string& agent) {
 TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   const RunSummary s = RunDemo("gtl").summary;
   ASSERT_EQ(s.episodes, 24);
-  std::printf("gtl on demo: success %d/%d, plan completion %.3f\n", s.success.successes, s.success.attempts,
-              *s.plan_completion());
+  std::printf("gtl on demo: success %d/%d, plan completion %.3f\n", s.success.successes,
+              s.success.attempts, *s.plan_completion());
   // Ground-truth localisation: the behaviour it runs is the plan's at every step.
   ASSERT_TRUE(s.has_prediction);
   for (int b = 0; b < kNumBehaviors; ++b) {
@@ -72,11 +74,11 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
   // the target (every goal of the suite): models/compact measured 15 of 24 successes and
-  // 70.3% plan completion here (docs/experiments.md, "Learned behaviours"; with tl's epoch 17: 14 and 69.9%;
-  // with one LSTM state from a behaviour's start, not windows: 14 and 69.5%; before tl's extra
-  // data: 15 and 70%;
-  // the weights before the pursuit expert's labels: 9 and 62%, before room starts and mirroring:
-  // 10 and 70%); untrained or mis-wired networks reach none (they drive into the first wall).
+  // 70.3% plan completion here (docs/experiments.md, "Learned behaviours"; with tl's epoch 17: 14
+  // and 69.9%; with one LSTM state from a behaviour's start, not windows: 14 and 69.5%; before tl's
+  // extra data: 15 and 70%; the weights before the pursuit expert's labels: 9 and 62%, before room
+  // starts and mirroring: 10 and 70%); untrained or mis-wired networks reach none (they drive into
+  // the first wall).
   EXPECT_GE(s.success.successes, 8);
   EXPECT_GE(*s.plan_completion(), 0.6);
 }
@@ -90,7 +92,8 @@ void ExpectEveryTableCell(const nlohmann::json& j, const std::string& agent) {
     EXPECT_TRUE(j["behavior_prediction"].contains(b)) << agent << " Table III " << b;
     EXPECT_TRUE(j["behavior_prediction"][b].contains("attempts")) << agent << " Table III " << b;
   }
-  for (const char* d : {"I", "II", "III"}) EXPECT_TRUE(j["per_difficulty"].contains(d)) << agent << " difficulty " << d;
+  for (const char* d : {"I", "II", "III"})
+    EXPECT_TRUE(j["per_difficulty"].contains(d)) << agent << " difficulty " << d;
   EXPECT_TRUE(j["summary"].contains("success_rate")) << agent;
   EXPECT_TRUE(j["summary"].contains("plan_completion")) << agent;
 }
@@ -105,16 +108,17 @@ TEST(LearnedAgents, RunTheDemoSuiteWithEveryTableCellAndDeterministically) {
     const DemoRun a = RunDemo(agent);
     ASSERT_EQ(a.summary.episodes, 24) << agent;
     ASSERT_TRUE(a.summary.has_prediction) << agent;
-    std::printf("%s on demo: success %d/%d, plan completion %.3f, behaviour prediction cf %s fd %s tl %s tr %s s %s\n", agent,
-                a.summary.success.successes, a.summary.success.attempts, *a.summary.plan_completion(),
-                RateCell(a.summary.prediction[0]).c_str(), RateCell(a.summary.prediction[1]).c_str(),
-                RateCell(a.summary.prediction[2]).c_str(), RateCell(a.summary.prediction[3]).c_str(),
-                RateCell(a.summary.prediction[4]).c_str());
+    std::printf(
+        "%s on demo: success %d/%d, plan completion %.3f, behaviour prediction cf %s fd %s tl %s "
+        "tr %s s %s\n",
+        agent, a.summary.success.successes, a.summary.success.attempts,
+        *a.summary.plan_completion(), RateCell(a.summary.prediction[0]).c_str(),
+        RateCell(a.summary.prediction[1]).c_str(), RateCell(a.summary.prediction[2]).c_str(),
+        RateCell(a.summary.prediction[3]).c_str(), RateCell(a.summary.prediction[4]).c_str());
     ExpectEveryTableCell(nlohmann::json::parse(a.json), agent);
     EXPECT_EQ(RunDemo(agent).json, a.json) << agent << ": a second run with the same seed differs";
   }
 }
-
 
 // The committed GLN localises: over the demo suite, graphnav_pf's estimate is the annotator's
 // node on a floor of the steps (an untrained GLN, whose crop soon drifts off the robot, is far
@@ -123,7 +127,8 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   const Area area = LoadArea(testing::DemoYaml());
   const std::vector<NavTask> tasks = AuthorsTasks(area, testing::DemoTasks());
   const std::string models = DefaultModelsDir();
-  GraphNavAgent agent(BehaviorNets::Load(models), LocalizerEnsemble::Load(models), kGraphNavParticles);
+  GraphNavAgent agent(BehaviorNets::Load(models), LocalizerEnsemble::Load(models),
+                      kGraphNavParticles);
   agent.set_record(true);
   EpisodeOptions ro;
   ro.keep_trace = true;
@@ -144,8 +149,8 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
       if (ls.edges.empty()) continue;
       // The GLN's most probable edge against the annotated one: this node to the next different
       // node the annotator gave.
-      const size_t best = static_cast<size_t>(std::max_element(ls.probability.begin(), ls.probability.end()) -
-                                              ls.probability.begin());
+      const size_t best = static_cast<size_t>(
+          std::max_element(ls.probability.begin(), ls.probability.end()) - ls.probability.begin());
       EXPECT_EQ(sr.agent_edge, ls.edges[best]);
       size_t k = i + 1;
       while (k < rec.trace.size() && (rec.trace[k].node < 0 || rec.trace[k].node == sr.node)) ++k;
@@ -165,8 +170,10 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
       EXPECT_EQ(ls.probability.size(), ls.edges.size());
     }
   }
-  std::printf("graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%), GLN edge = annotated edge on %d of %d\n",
-              right, steps, 100.0 * right / steps, edge_right, edge_steps);
+  std::printf(
+      "graphnav_pf on demo: estimate = annotator's node on %d of %d steps (%.1f%%), GLN edge = "
+      "annotated edge on %d of %d\n",
+      right, steps, 100.0 * right / steps, edge_right, edge_steps);
   EXPECT_GE(static_cast<double>(right) / steps, kDemoLocalisationFloor);
   // The report's localisation accuracy is the same count.
   const RunSummary s = Summarize(area, tasks, records);
@@ -181,7 +188,6 @@ TEST(GraphNavPf, TheCommittedGlnLocalisesOnTheDemoSuite) {
   EXPECT_TRUE(nlohmann::json::parse(RunDemo("gtl").json)["localization"].is_null());
 }
 
-
 // A GLN of another profile (paper, 320x240x20) beside the compact behaviour networks, or a
 // behaviour network where a baseline is expected, is refused with both sizes / the kind named.
 TEST(LearnedAgents, MismatchedNetworksAreRefusedNamingWhy) {
@@ -189,17 +195,22 @@ TEST(LearnedAgents, MismatchedNetworksAreRefusedNamingWhy) {
   const auto paper = testing::BinaryDir() / "nn_fixtures" / "gln_paper" / "gln.gnw";
   try {
     const std::shared_ptr<const GraphLocalizer> gln = GraphLocalizer::Load(paper.string());
-    GraphNavAgent agent(nets, std::make_shared<const LocalizerEnsemble>(std::vector{gln}), kGraphNavParticles);
+    GraphNavAgent agent(nets, std::make_shared<const LocalizerEnsemble>(std::vector{gln}),
+                        kGraphNavParticles);
     FAIL() << "a paper-profile GLN was accepted beside compact behaviour networks";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gln: takes 320x240x20 stacks, the behaviour networks 80x60x8"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("gln: takes 320x240x20 stacks, the behaviour networks 80x60x8"),
+        std::string::npos)
         << e.what();
   }
   try {
     SequenceNet::Load(DefaultModelsDir() + "/tl.gnw");
     FAIL() << "a behaviour network loaded as a baseline";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tl.gnw: kind: 'lstm' is not a baseline network"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tl.gnw: kind: 'lstm' is not a baseline network"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -209,7 +220,9 @@ TEST(Gtl, AModelsFolderWithoutNetworksIsRefusedNamingTheFile) {
     BehaviorNets::Load(tmp.path().string());
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(tmp.path().string() + "/cf.gnw: cannot read"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(tmp.path().string() + "/cf.gnw: cannot read"),
+              std::string::npos)
+        << e.what();
   }
 }
 

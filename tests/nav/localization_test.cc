@@ -4,21 +4,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "server/area/bundle.h"
 #include "server/agents/builtin.h"
 #include "server/agents/relabel_agent.h"
+#include "server/area/bundle.h"
 #include "server/eval/executor.h"
 #include "server/eval/report.h"
 #include "server/expert/expert_agent.h"
 #include "server/nav/graphnav_agent.h"
-#include "server/nn/sequence_net.h"
 #include "server/nav/gtl_agent.h"
 #include "server/nav/particle_filter.h"
 #include "server/nav/subgraph.h"
+#include "server/nn/sequence_net.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -46,14 +46,16 @@ std::vector<int> Hops(const TopoMap& t, int centre, bool forward) {
 void CheckCrops(const Area& area, int every) {
   for (size_t c = 0; c < area.topo.nodes.size(); c += every) {
     const Subgraph s = CropSubgraph(area.topo, static_cast<int>(c));
-    const auto fwd = Hops(area.topo, static_cast<int>(c), true), bwd = Hops(area.topo, static_cast<int>(c), false);
+    const auto fwd = Hops(area.topo, static_cast<int>(c), true),
+               bwd = Hops(area.topo, static_cast<int>(c), false);
     std::vector<int> expected;
     for (size_t n = 0; n < area.topo.nodes.size(); ++n) {
       if (fwd[n] <= 3 || bwd[n] <= 2) expected.push_back(static_cast<int>(n));
     }
     EXPECT_EQ(s.nodes, expected) << area.name << " centre " << area.topo.nodes[c].name;
     for (size_t e = 0; e < area.topo.edges.size(); ++e) {
-      const bool both = s.HasNode(area.topo.edges[e].source) && s.HasNode(area.topo.edges[e].target);
+      const bool both =
+          s.HasNode(area.topo.edges[e].source) && s.HasNode(area.topo.edges[e].target);
       EXPECT_EQ(s.HasEdge(static_cast<int>(e)), both);
     }
   }
@@ -99,7 +101,9 @@ TEST(ParticleFilter, AUniformMeasurementSpreadsAsTheMotionModelSays) {
   // Closed form after one step: 0.8 at the start, 0.2 / k on each of its k successors.
   const double k = static_cast<double>(t.out_edges[start].size());
   ASSERT_GE(k, 2);
-  auto tol = [&](double p) { return 5 * std::sqrt(p * (1 - p) / n) * 2; };  // resampling doubles the variance at most
+  auto tol = [&](double p) {
+    return 5 * std::sqrt(p * (1 - p) / n) * 2;
+  };  // resampling doubles the variance at most
   EXPECT_NEAR(h[start], 0.8, tol(0.8));
   std::vector<int> reachable = {start};
   for (int e : t.out_edges[start]) {
@@ -107,7 +111,8 @@ TEST(ParticleFilter, AUniformMeasurementSpreadsAsTheMotionModelSays) {
     reachable.push_back(t.edges[e].target);
   }
   for (int p : pf.particles()) {
-    EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end()) << "a particle moved two edges";
+    EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end())
+        << "a particle moved two edges";
   }
   // Seeded: the same seed, the same particles.
   ParticleFilter again(t, n, 7);
@@ -130,7 +135,8 @@ TEST(ParticleFilter, TheNeighbourMotionModelMovesAlongEdgesBothWays) {
     const int s = t.edges[e].source;
     if (s != start && std::find(want.begin(), want.end(), s) == want.end()) want.push_back(s);
   }
-  ASSERT_GT(want.size(), t.out_edges[start].size());  // the start has a predecessor that is no successor
+  ASSERT_GT(want.size(),
+            t.out_edges[start].size());  // the start has a predecessor that is no successor
   const int n = 200000;
   ParticleFilter pf(t, n, 7, 0.8, ParticleFilter::Motion::kNeighbours);
   EXPECT_EQ(pf.moves(start), want);
@@ -158,7 +164,8 @@ TEST(BehaviorSelector, OffPlanEstimatesKeepTheLastValidBehaviour) {
   BehaviorSelector sel(t, plan->nodes, plan->behaviors);
   int off = -1;
   for (size_t n = 0; n < t.nodes.size() && off < 0; ++n) {
-    if (std::find(plan->nodes.begin(), plan->nodes.end(), static_cast<int>(n)) == plan->nodes.end()) off = static_cast<int>(n);
+    if (std::find(plan->nodes.begin(), plan->nodes.end(), static_cast<int>(n)) == plan->nodes.end())
+      off = static_cast<int>(n);
   }
   EXPECT_EQ(sel.Select(plan->nodes[0]), static_cast<int>(plan->behaviors[0]));
   EXPECT_EQ(sel.Select(off), static_cast<int>(plan->behaviors[0]));  // off the plan: unchanged

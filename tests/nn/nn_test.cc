@@ -3,10 +3,9 @@
 // trained compact weights reproduce PyTorch's output on a fixed input within 1e-4 relative
 // error; bad weight files are refused naming the tensor.
 #include <gtest/gtest.h>
-
-#include <algorithm>
 #include <zlib.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -33,7 +32,8 @@ TEST(BehaviorNet, RandomWeightsOfBothProfilesMatchPyTorch) {
   for (const char* profile : {"compact", "paper"}) {
     const fs::path dir = testing::BinaryDir() / "nn_fixtures" / profile;
     for (const char* n : kNets) {
-      const double rel = Parity(dir / (std::string(n) + ".gnw"), dir / (std::string(n) + ".fixture.gnw"));
+      const double rel =
+          Parity(dir / (std::string(n) + ".gnw"), dir / (std::string(n) + ".fixture.gnw"));
       std::printf("%s %s: relative error %.2e\n", profile, n, rel);
       EXPECT_LE(rel, 1e-4) << profile << " " << n;
     }
@@ -44,7 +44,8 @@ TEST(BehaviorNet, CommittedCompactWeightsMatchPyTorch) {
   const fs::path dir = testing::SourceDir() / "models" / "compact";
   int found = 0;
   for (const char* n : kNets) {
-    // NAME.gnw, then the ensemble's further members NAME.2.gnw, NAME.3.gnw, ... (each with its fixture)
+    // NAME.gnw, then the ensemble's further members NAME.2.gnw, NAME.3.gnw, ... (each with its
+    // fixture)
     for (int k = 1;; ++k) {
       const std::string stem = std::string(n) + (k == 1 ? "" : "." + std::to_string(k));
       const fs::path w = dir / (stem + ".gnw");
@@ -64,23 +65,28 @@ TEST(WeightFile, TruncatedOrCorruptedFilesNameTheTensor) {
   ASSERT_GT(bytes.size(), 1000u);
   testing::TempDir tmp;
   const fs::path cut = tmp.path() / "cut.gnw";
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 100);  // into the last conv's weights
+  std::ofstream(cut, std::ios::binary)
+      << bytes.substr(0, bytes.size() - 100);  // into the last conv's weights
   try {
     WeightFile::Load(cut.string());
     FAIL() << "a truncated file loaded";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(cut.string() + ": tensor 'cnn.head.weight': truncated"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(cut.string() + ": tensor 'cnn.head.weight': truncated"),
+              std::string::npos)
         << e.what();
   }
   std::string flipped = bytes;
-  flipped[bytes.size() - 8 - 100] ^= 0x40;  // inside the last conv's weights (the bias is the last 8 bytes)
+  flipped[bytes.size() - 8 - 100] ^=
+      0x40;  // inside the last conv's weights (the bias is the last 8 bytes)
   const fs::path bad = tmp.path() / "bad.gnw";
   std::ofstream(bad, std::ios::binary) << flipped;
   try {
     WeightFile::Load(bad.string());
     FAIL() << "a corrupted file loaded";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tensor 'cnn.head.weight': checksum mismatch"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tensor 'cnn.head.weight': checksum mismatch"),
+              std::string::npos)
+        << e.what();
   }
   const fs::path junk = tmp.path() / "junk.gnw";
   std::ofstream(junk, std::ios::binary) << "PK\x03\x04 not weights";
@@ -91,7 +97,8 @@ TEST(WeightFile, TruncatedOrCorruptedFilesNameTheTensor) {
     w.Get("cnn.blocks.0.conv.weight", {16, 20, 5, 5});
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("tensor 'cnn.blocks.0.conv.weight': shape [16,8,5,5], expected [16,20,5,5]"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "tensor 'cnn.blocks.0.conv.weight': shape [16,8,5,5], expected [16,20,5,5]"),
               std::string::npos)
         << e.what();
   }
@@ -113,7 +120,9 @@ TEST(BehaviorNet, AnLstmWindowOfOneFrameIsRefusedNamingTheField) {
     BehaviorNet::Load(bad.string());
     FAIL() << "a one-frame LSTM window loaded";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(bad.string() + ": config: seq_len: 1 (0, or at least 2)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad.string() + ": config: seq_len: 1 (0, or at least 2)"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -128,7 +137,9 @@ Mlp::Layer FixedLayer(int in, int out, double scale, bool relu) {
   l.weight.resize(out, in);
   l.bias.resize(out);
   for (int i = 0; i < out; ++i) {
-    for (int j = 0; j < in; ++j) l.weight(i, j) = static_cast<float>(scale * ((i + 1) * 0.1 - 0.07 * j + 0.03 * ((i * j) % 3)));
+    for (int j = 0; j < in; ++j)
+      l.weight(i, j) =
+          static_cast<float>(scale * ((i + 1) * 0.1 - 0.07 * j + 0.03 * ((i * j) % 3)));
     l.bias(i) = static_cast<float>(0.02 * i - 0.01);
   }
   l.relu = relu;
@@ -174,7 +185,8 @@ TEST(GnBlock, AHandBuiltGraphGivesTheIndependentlyComputedOutputs) {
   std::vector<std::vector<double>> e2(4), v2(3);
   for (int k = 0; k < 4; ++k) {
     const int s = t.g.senders[k], r = t.g.receivers[k];
-    std::vector<double> x = {t.g.edges(k, 0), t.g.nodes(r, 0), t.g.nodes(r, 1), t.g.nodes(s, 0), t.g.nodes(s, 1), 0.3};
+    std::vector<double> x = {t.g.edges(k, 0), t.g.nodes(r, 0), t.g.nodes(r, 1),
+                             t.g.nodes(s, 0), t.g.nodes(s, 1), 0.3};
     e2[k] = Apply(t.e[1], Apply(t.e[0], x));
   }
   std::vector<double> esum(2, 0.0), vsum(2, 0.0);
@@ -215,10 +227,12 @@ TEST(GnBlock, PermutingNodesAndEdgesPermutesTheOutputs) {
   }
   const Graph b = block.Forward(p);
   for (int k = 0; k < 4; ++k) {
-    for (int c = 0; c < 2; ++c) EXPECT_NEAR(b.edges(edge_to[k], c), a.edges(k, c), 1e-6) << "edge " << k;
+    for (int c = 0; c < 2; ++c)
+      EXPECT_NEAR(b.edges(edge_to[k], c), a.edges(k, c), 1e-6) << "edge " << k;
   }
   for (int i = 0; i < 3; ++i) {
-    for (int c = 0; c < 2; ++c) EXPECT_NEAR(b.nodes(node_to[i], c), a.nodes(i, c), 1e-6) << "node " << i;
+    for (int c = 0; c < 2; ++c)
+      EXPECT_NEAR(b.nodes(node_to[i], c), a.nodes(i, c), 1e-6) << "node " << i;
   }
   EXPECT_NEAR(b.global(0), a.global(0), 1e-6);
   // A graph whose edge names a missing node is refused.
@@ -233,16 +247,21 @@ namespace gnbench {
 namespace {
 
 // A .gnw written here, in the documented format, with a BatchNorm between two linear layers.
-void WriteGnw(const std::filesystem::path& path, const std::vector<std::pair<std::string, std::vector<float>>>& tensors,
+void WriteGnw(const std::filesystem::path& path,
+              const std::vector<std::pair<std::string, std::vector<float>>>& tensors,
               const std::vector<std::vector<int64_t>>& shapes) {
   nlohmann::json h;
   h["network"] = "mlp";
   h["kind"] = "test";
   std::string data;
   for (size_t i = 0; i < tensors.size(); ++i) {
-    const std::string bytes(reinterpret_cast<const char*>(tensors[i].second.data()), tensors[i].second.size() * 4);
-    h["tensors"].push_back({{"name", tensors[i].first}, {"shape", shapes[i]}, {"offset", data.size()},
-                            {"crc32", crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size())}});
+    const std::string bytes(reinterpret_cast<const char*>(tensors[i].second.data()),
+                            tensors[i].second.size() * 4);
+    h["tensors"].push_back(
+        {{"name", tensors[i].first},
+         {"shape", shapes[i]},
+         {"offset", data.size()},
+         {"crc32", crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size())}});
     data += bytes;
   }
   const std::string header = h.dump();
@@ -257,11 +276,18 @@ TEST(Mlp, LoadFoldsBatchNormBetweenLayers) {
   testing::TempDir tmp;
   const auto path = tmp.path() / "mlp.gnw";
   const std::vector<float> w0 = {1, -2, 0.5f, 3, 0, 1}, b0 = {0.1f, -0.2f, 0.3f};  // 3 x 2
-  const std::vector<float> g = {1.5f, 0.5f, 2}, beta = {0, 0.1f, -0.1f}, mean = {0.2f, -0.1f, 0}, var = {1, 4, 0.25f};
+  const std::vector<float> g = {1.5f, 0.5f, 2}, beta = {0, 0.1f, -0.1f}, mean = {0.2f, -0.1f, 0},
+                           var = {1, 4, 0.25f};
   const std::vector<float> w1 = {1, 1, -1}, b1 = {0.05f};  // 1 x 3
   WriteGnw(path,
-           {{"m.layers.0.weight", w0}, {"m.layers.0.bias", b0}, {"m.norms.0.weight", g}, {"m.norms.0.bias", beta},
-            {"m.norms.0.running_mean", mean}, {"m.norms.0.running_var", var}, {"m.layers.1.weight", w1}, {"m.layers.1.bias", b1}},
+           {{"m.layers.0.weight", w0},
+            {"m.layers.0.bias", b0},
+            {"m.norms.0.weight", g},
+            {"m.norms.0.bias", beta},
+            {"m.norms.0.running_mean", mean},
+            {"m.norms.0.running_var", var},
+            {"m.layers.1.weight", w1},
+            {"m.layers.1.bias", b1}},
            {{3, 2}, {3}, {3}, {3}, {3}, {3}, {1, 3}, {1}});
   const Mlp mlp = Mlp::Load(WeightFile::Load(path.string()), "m", {2, 3, 1});
   RowMatrix x(1, 2);
@@ -275,7 +301,8 @@ TEST(Mlp, LoadFoldsBatchNormBetweenLayers) {
   EXPECT_NEAR(mlp.Forward(x)(0, 0), y, 1e-5);
   EXPECT_EQ(mlp.in(), 2);
   EXPECT_EQ(mlp.out(), 1);
-  EXPECT_THROW(Mlp::Load(WeightFile::Load(path.string()), "m", {2, 4, 1}), std::runtime_error);  // shape named
+  EXPECT_THROW(Mlp::Load(WeightFile::Load(path.string()), "m", {2, 4, 1}),
+               std::runtime_error);  // shape named
 }
 
 }  // namespace
@@ -287,7 +314,8 @@ namespace {
 TEST(GraphLocalizer, RandomWeightsOfBothProfilesMatchPyTorchOnAFixedSubgraph) {
   for (const char* profile : {"gln_compact", "gln_paper"}) {
     const auto dir = testing::BinaryDir() / "nn_fixtures" / profile;
-    const double rel = GlnFixtureParity((dir / "gln.gnw").string(), (dir / "gln.fixture.gnw").string());
+    const double rel =
+        GlnFixtureParity((dir / "gln.gnw").string(), (dir / "gln.fixture.gnw").string());
     std::printf("%s: relative error %.2e over the edge logits\n", profile, rel);
     EXPECT_LE(rel, 1e-4) << profile;
   }
@@ -322,7 +350,8 @@ TEST(LocalizerEnsemble, MeanOfTheMembersSoftmaxesAndItsMembersChecked) {
   stack.height = c.height;
   stack.width = c.width;
   stack.data.resize(c.stack, c.height * c.width);
-  for (Eigen::Index i = 0; i < stack.data.size(); ++i) stack.data.data()[i] = static_cast<float>((i * 7919) % 1000) / 1000.0f;
+  for (Eigen::Index i = 0; i < stack.data.size(); ++i)
+    stack.data.data()[i] = static_cast<float>((i * 7919) % 1000) / 1000.0f;
   // Three nodes (room, hallway, hallway), four edges (fd, tl, tr, cf).
   const LocalizerGraph g{{0, 1, 1}, {1, 2, 3, 0}, {0, 1, 1, 2}, {1, 0, 2, 1}};
   const Eigen::VectorXf p = ensemble->Probabilities(stack, g);
@@ -332,7 +361,8 @@ TEST(LocalizerEnsemble, MeanOfTheMembersSoftmaxesAndItsMembersChecked) {
     return Eigen::VectorXd(e / e.sum());
   };
   const Eigen::VectorXd pa = softmax(a->Logits(stack, g)), pb = softmax(b->Logits(stack, g));
-  EXPECT_GT((pa - pb).cwiseAbs().maxCoeff(), 1e-3) << "the two members should disagree for the mean to be checked";
+  EXPECT_GT((pa - pb).cwiseAbs().maxCoeff(), 1e-3)
+      << "the two members should disagree for the mean to be checked";
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(p[k], (pa[k] + pb[k]) / 2, 1e-6) << "edge " << k;
   EXPECT_NEAR(p.sum(), 1.0f, 1e-5);
   const auto refused = [&](const std::string& what) {
@@ -344,18 +374,21 @@ TEST(LocalizerEnsemble, MeanOfTheMembersSoftmaxesAndItsMembersChecked) {
     }
   };
   fs::copy_file(trained, tmp.path() / "gln.4.gnw");
-  refused((tmp.path() / "gln.4.gnw").string() + ": ensemble member 4 without member 3 (" + (tmp.path() / "gln.3.gnw").string() + ")");
+  refused((tmp.path() / "gln.4.gnw").string() + ": ensemble member 4 without member 3 (" +
+          (tmp.path() / "gln.3.gnw").string() + ")");
   fs::remove(tmp.path() / "gln.4.gnw");
   fs::copy_file(paper, tmp.path() / "gln.3.gnw");
   refused((tmp.path() / "gln.3.gnw").string() + ": an ensemble member must take the input of");
 }
 
 TEST(SequenceNet, RandomAndTrainedBaselinesMatchPyTorch) {
-  const fs::path dirs[] = {testing::BinaryDir() / "nn_fixtures" / "compact", testing::BinaryDir() / "nn_fixtures" / "paper",
+  const fs::path dirs[] = {testing::BinaryDir() / "nn_fixtures" / "compact",
+                           testing::BinaryDir() / "nn_fixtures" / "paper",
                            testing::SourceDir() / "models" / "compact"};
   for (const fs::path& dir : dirs) {
     for (const char* n : {"phasenet", "behavrnn"}) {
-      const double rel = SequenceFixtureParity((dir / (std::string(n) + ".gnw")).string(), (dir / (std::string(n) + ".fixture.gnw")).string());
+      const double rel = SequenceFixtureParity((dir / (std::string(n) + ".gnw")).string(),
+                                               (dir / (std::string(n) + ".fixture.gnw")).string());
       std::printf("%s %s: relative error %.2e\n", dir.string().c_str(), n, rel);
       EXPECT_LE(rel, 1e-4) << dir << " " << n;
     }
@@ -368,7 +401,9 @@ TEST(SequenceNet, RefusesAFileOfAnotherKindNamingIt) {
     SequenceNet::Load(w.string());
     FAIL() << "a behaviour network loaded as a baseline";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("cf.gnw: kind: 'cnn' is not a baseline network"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cf.gnw: kind: 'cnn' is not a baseline network"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -32,7 +32,8 @@ class RemoteAgentTest : public ::testing::Test {
   static std::shared_ptr<grpc::Channel> Channel() {
     return grpc::CreateChannel(server_->address, grpc::InsecureChannelCredentials());
   }
-  static proto::AgentMessage Start(int count, int max_steps, int width = 64, int height = 48, int timeout_ms = 0) {
+  static proto::AgentMessage Start(int count, int max_steps, int width = 64, int height = 48,
+                                   int timeout_ms = 0) {
     proto::AgentMessage m;
     auto* s = m.mutable_start();
     s->mutable_spec()->add_areas("demo");
@@ -77,21 +78,24 @@ TEST_F(RemoteAgentTest, DrivesEpisodesWithTheDepthTheServerRenders) {
       ASSERT_EQ(m.episode().plan_size(), static_cast<int>(t.plan.size()));
       for (size_t i = 0; i < t.plan.size(); ++i) EXPECT_EQ(m.episode().plan(i).node(), t.plan[i]);
       const ResolvedTask rt = ResolveTask(area, t);
-      EXPECT_EQ(static_cast<int>(m.episode().plan(0).behavior()), static_cast<int>(rt.plan.behaviors[0]));
+      EXPECT_EQ(static_cast<int>(m.episode().plan(0).behavior()),
+                static_cast<int>(rt.plan.behaviors[0]));
       ++episodes;
     } else if (m.has_observation()) {
       const auto& o = m.observation();
       ASSERT_EQ(o.depth().width(), 64);
       ASSERT_EQ(o.depth().height(), 48);
       ASSERT_EQ(o.depth().depth_mm().size(), 64u * 48u * 2u);
-      if (o.step() == 0) {  // the robot has not moved: the image is the one rendered at the start pose
+      if (o.step() ==
+          0) {  // the robot has not moved: the image is the one rendered at the start pose
         DepthImage local;
         renderer.Render(tasks.at(o.episode()).start, local);
         const Grid<uint16_t> mm = DepthToMillimetres(local);
         const std::string& b = o.depth().depth_mm();
         int same = 0;
         for (size_t i = 0; i < mm.data.size(); ++i) {
-          same += (static_cast<uint8_t>(b[2 * i]) | (static_cast<uint8_t>(b[2 * i + 1]) << 8)) == mm.data[i];
+          same += (static_cast<uint8_t>(b[2 * i]) | (static_cast<uint8_t>(b[2 * i + 1]) << 8)) ==
+                  mm.data[i];
         }
         EXPECT_EQ(same, static_cast<int>(mm.data.size()));
       }
@@ -248,7 +252,8 @@ TEST_F(RemoteAgentTest, BadStartsAreRefusedNamingTheField) {
     proto::ServerMessage m;
     EXPECT_FALSE(stream->Read(&m));
     const grpc::Status s = stream->Finish();
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.message << ": " << s.error_message();
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << c.message << ": " << s.error_message();
     EXPECT_NE(s.error_message().find(c.message), std::string::npos) << s.error_message();
   }
 }

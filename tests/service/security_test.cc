@@ -13,10 +13,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Gnbench(const std::string& env, const std::string& address, const std::string& args, int* rc,
-                    bool merge = true) {
-  const auto r =
-      testing::RunCommand(env + " " + (testing::BinaryDir() / "gnbench").string() + " --server " + address + " " + args, merge);
+std::string Gnbench(const std::string& env, const std::string& address, const std::string& args,
+                    int* rc, bool merge = true) {
+  const auto r = testing::RunCommand(
+      env + " " + (testing::BinaryDir() / "gnbench").string() + " --server " + address + " " + args,
+      merge);
   *rc = r.exit_code;
   return r.output;
 }
@@ -30,18 +31,22 @@ TEST(Security, TokensGateWorkAndOnlyTheOwnerCancels) {
   testing::TempDir tmp;
   const fs::path tokens = tmp.path() / "tokens";
   std::ofstream(tokens) << "# name token\nalice alice-secret-1\nbob   bob-secret-22\n";
-  testing::RunningServer server = testing::StartServer({"--workers", "1", "--tokens", tokens.string()});
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--tokens", tokens.string()});
   ASSERT_FALSE(server.address.empty());
   int rc = -1;
   // No token, a wrong token: UNAUTHENTICATED.
-  std::string out = Gnbench("env -u GNBENCH_TOKEN", server.address, "submit --area demo --tasks random:200", &rc);
+  std::string out =
+      Gnbench("env -u GNBENCH_TOKEN", server.address, "submit --area demo --tasks random:200", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("UNAUTHENTICATED: authorization: missing"), std::string::npos) << out;
-  out = Gnbench("GNBENCH_TOKEN=alice-secret-2", server.address, "submit --area demo --tasks random:200", &rc);
+  out = Gnbench("GNBENCH_TOKEN=alice-secret-2", server.address,
+                "submit --area demo --tasks random:200", &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("UNAUTHENTICATED: authorization: unknown token"), std::string::npos) << out;
   {  // Not a Bearer header at all.
-    auto stub = proto::Benchmark::NewStub(grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+    auto stub = proto::Benchmark::NewStub(
+        grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
     grpc::ClientContext ctx;
     ctx.AddMetadata("authorization", "Basic YWxpY2U6eA==");
     proto::SubmitRequest q;
@@ -51,15 +56,17 @@ TEST(Security, TokensGateWorkAndOnlyTheOwnerCancels) {
     EXPECT_EQ(s.error_message(), "authorization: expected 'Bearer TOKEN'");
   }
   // Alice's job is alice's.
-  const std::string job =
-      Trim(Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address, "submit --area demo --tasks random:200", &rc, false));
+  const std::string job = Trim(Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address,
+                                       "submit --area demo --tasks random:200", &rc, false));
   ASSERT_EQ(rc, 0) << job;
   out = Gnbench("env -u GNBENCH_TOKEN", server.address, "jobs", &rc);  // reading needs no token
   EXPECT_EQ(rc, 0);
   EXPECT_NE(out.find(job + "   alice"), std::string::npos) << out;
   out = Gnbench("GNBENCH_TOKEN=bob-secret-22", server.address, "cancel " + job, &rc);
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("PERMISSION_DENIED: job: " + job + " belongs to alice, not bob"), std::string::npos) << out;
+  EXPECT_NE(out.find("PERMISSION_DENIED: job: " + job + " belongs to alice, not bob"),
+            std::string::npos)
+      << out;
   out = Gnbench("env -u GNBENCH_TOKEN", server.address, "cancel " + job, &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("UNAUTHENTICATED"), std::string::npos) << out;
@@ -67,7 +74,8 @@ TEST(Security, TokensGateWorkAndOnlyTheOwnerCancels) {
   EXPECT_EQ(rc, 0) << out;
   // Remote runs need a token too.
   {
-    auto stub = proto::RemoteAgent::NewStub(grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+    auto stub = proto::RemoteAgent::NewStub(
+        grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
     grpc::ClientContext ctx;
     auto stream = stub->Run(&ctx);
     proto::AgentMessage m;
@@ -84,27 +92,32 @@ TEST(Security, AMalformedTokenFileStopsTheServerWithTheLine) {
   testing::TempDir tmp;
   const fs::path tokens = tmp.path() / "tokens";
   std::ofstream(tokens) << "alice alice-secret-1\nbob\n";
-  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-server").string() + " --port 0 --tokens " +
-                                     tokens.string());
+  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-server").string() +
+                                     " --port 0 --tokens " + tokens.string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("--tokens " + tokens.string() + ": line 2: expected 'NAME TOKEN'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--tokens " + tokens.string() + ": line 2: expected 'NAME TOKEN'"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(Security, ServesTlsWithTheGivenCertificate) {
   testing::TempDir tmp;
   const fs::path key = tmp.path() / "key.pem", cert = tmp.path() / "cert.pem";
-  const auto made = testing::RunCommand("openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
-                                        "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
-                                        key.string() + " -out " + cert.string());
+  const auto made = testing::RunCommand(
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost "
+      "-addext subjectAltName=DNS:localhost,IP:127.0.0.1 -keyout " +
+      key.string() + " -out " + cert.string());
   ASSERT_EQ(made.exit_code, 0) << made.output;
-  testing::RunningServer server =
-      testing::StartServer({"--workers", "1", "--tls-cert", cert.string(), "--tls-key", key.string()});
+  testing::RunningServer server = testing::StartServer(
+      {"--workers", "1", "--tls-cert", cert.string(), "--tls-key", key.string()});
   ASSERT_FALSE(server.address.empty());
   int rc = -1;
   std::string out = Gnbench("", server.address, "--tls-ca " + cert.string() + " areas", &rc);
   EXPECT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("demo"), std::string::npos) << out;
-  out = Gnbench("", server.address, "--tls-ca " + cert.string() + " run --area demo --tasks random:2 --min-success 1", &rc);
+  out = Gnbench("", server.address,
+                "--tls-ca " + cert.string() + " run --area demo --tasks random:2 --min-success 1",
+                &rc);
   EXPECT_EQ(rc, 0) << out;
   // Plaintext against a TLS port does not get through.
   out = Gnbench("", server.address, "areas", &rc);

@@ -39,7 +39,8 @@ class Server : public ::testing::Test {
     return proto::Areas::NewStub(grpc::CreateChannel(address_, grpc::InsecureChannelCredentials()));
   }
   std::string Client(const std::string& args) {
-    last_ = testing::RunCommand((testing::BinaryDir() / "gnbench").string() + " --server " + address_ + " " + args);
+    last_ = testing::RunCommand((testing::BinaryDir() / "gnbench").string() + " --server " +
+                                address_ + " " + args);
     return last_.output;
   }
   static testing::ChildProcess* server_;
@@ -57,7 +58,8 @@ TEST_F(Server, ListsItsAreas) {
   for (const auto& a : r.areas()) names.push_back(a.name());
   EXPECT_NE(std::find(names.begin(), names.end(), "demo"), names.end());
   if (testing::HaveSharedMaps()) {
-    for (const auto& a : testing::kSharedAreas) EXPECT_NE(std::find(names.begin(), names.end(), a), names.end()) << a;
+    for (const auto& a : testing::kSharedAreas)
+      EXPECT_NE(std::find(names.begin(), names.end(), a), names.end()) << a;
   }
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   const std::string out = Client("areas");
@@ -108,7 +110,8 @@ TEST_F(Server, RenderDepthEqualsTheLocalRenderer) {
   ASSERT_EQ(r.height(), 240);
   ASSERT_EQ(r.depth_mm().size(), 2u * 320 * 240);
   for (size_t i = 0; i < mm.data.size(); ++i) {
-    const uint16_t v = static_cast<uint8_t>(r.depth_mm()[2 * i]) | (static_cast<uint8_t>(r.depth_mm()[2 * i + 1]) << 8);
+    const uint16_t v = static_cast<uint8_t>(r.depth_mm()[2 * i]) |
+                       (static_cast<uint8_t>(r.depth_mm()[2 * i + 1]) << 8);
     ASSERT_EQ(v, mm.data[i]) << i;
   }
   testing::TempDir tmp;
@@ -180,13 +183,15 @@ TEST_F(Server, AnswersHealthChecks) {
 }
 
 TEST(ServerProcess, UnreachableServerIsExitCode3) {
-  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench").string() + " --server 127.0.0.1:1 areas");
+  const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench").string() +
+                                     " --server 127.0.0.1:1 areas");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.output.find("UNAVAILABLE"), std::string::npos) << r.output;
 }
 
 TEST(ServerProcess, BadMapsFolderIsAClearError) {
-  testing::ChildProcess p((testing::BinaryDir() / "gnbench-server").string(), {"--port", "0", "--maps", "/no/such/dir"});
+  testing::ChildProcess p((testing::BinaryDir() / "gnbench-server").string(),
+                          {"--port", "0", "--maps", "/no/such/dir"});
   EXPECT_EQ(p.Wait(), 2);
 }
 

@@ -47,12 +47,12 @@ Area MakeRoom() {
 // Analytic z-depth of pixel (u, v) for a camera at (7.475, 4.475, 0.45) looking along +x.
 double Analytic(const CameraSpec& k, int u, int v) {
   const double a = k.ray_right(u), s = k.ray_up(v), hc = RobotSpec::kCameraHeight;
-  double z = 3.0;                                         // east wall (x = 10.475)
-  if (std::abs(a) * 3.0 > 4.0) z = 4.0 / std::abs(a);     // side walls (y = 0.475, 8.475)
+  double z = 3.0;                                      // east wall (x = 10.475)
+  if (std::abs(a) * 3.0 > 4.0) z = 4.0 / std::abs(a);  // side walls (y = 0.475, 8.475)
   // The block's front face at z = 1.5, lateral extent -0.5 .. +0.5 (y 3.975..4.975 vs 4.475).
   if (std::abs(a) * 1.5 <= 0.5 && hc + s * 1.5 >= 0 && hc + s * 1.5 <= 0.8) z = std::min(z, 1.5);
-  if (s < 0) z = std::min(z, hc / -s);                    // floor
-  if (s > 0) z = std::min(z, (3.0 - hc) / s);             // ceiling
+  if (s < 0) z = std::min(z, hc / -s);         // floor
+  if (s > 0) z = std::min(z, (3.0 - hc) / s);  // ceiling
   return std::min(z, k.clip);
 }
 
@@ -150,7 +150,8 @@ TEST(FastPath, AgreesWithOsmesaOnArea3) {
 
 TEST(Threads, EachThreadsOwnContextRendersTheSameImages) {
   const auto scene = CompiledScene::Compile(LoadArea(testing::DemoYaml()));
-  const std::vector<Pose2> poses = {{3.5, 3.8, 1.57}, {8.0, 7.0, 0.0}, {12.0, 11.0, -1.57}, {20.0, 3.5, 2.0}};
+  const std::vector<Pose2> poses = {
+      {3.5, 3.8, 1.57}, {8.0, 7.0, 0.0}, {12.0, 11.0, -1.57}, {20.0, 3.5, 2.0}};
   std::vector<DepthImage> single(poses.size());
   {
     OsmesaRenderer r(scene);
@@ -203,7 +204,8 @@ TEST(Encodings, SixteenBitPngHoldsMillimetres) {
 
 TEST(BadInput, ResolutionsAndPosesAreRefused) {
   const auto scene = CompiledScene::Compile(LoadArea(testing::DemoYaml()));
-  for (auto [w, h] : {std::pair{0, 240}, std::pair{320, 0}, std::pair{5000, 240}, std::pair{320, 4097}}) {
+  for (auto [w, h] :
+       {std::pair{0, 240}, std::pair{320, 0}, std::pair{5000, 240}, std::pair{320, 4097}}) {
     CameraSpec k;
     k.width = w;
     k.height = h;
@@ -211,7 +213,9 @@ TEST(BadInput, ResolutionsAndPosesAreRefused) {
       RayCastRenderer r(scene, k);
       ADD_FAILURE() << w << "x" << h;
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(w < 1 || w > 4096 ? "width" : "height"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(w < 1 || w > 4096 ? "width" : "height"),
+                std::string::npos)
+          << e.what();
     }
     EXPECT_THROW(OsmesaRenderer(scene, k), std::invalid_argument);
   }
@@ -227,8 +231,8 @@ TEST(BadInput, ResolutionsAndPosesAreRefused) {
   };
   expect({NAN, 3, 0}, "finite");
   expect({-5, 3, 0}, "outside the map");
-  expect({0.92, 7.0, 0}, "inside wall");         // camera in the west wall
-  expect({12.42, 2.8, 0}, "inside furniture");   // camera on the conference table
+  expect({0.92, 7.0, 0}, "inside wall");        // camera in the west wall
+  expect({12.42, 2.8, 0}, "inside furniture");  // camera on the conference table
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 // MuJoCo scenes of the areas and the robot stepping in them: geometry, exact collisions, bad input.
+#include "server/sim/sim.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include "server/area/bundle.h"
 #include "server/area/tasks.h"
 #include "server/sim/robot.h"
-#include "server/sim/sim.h"
 #include "tests/support/test_support.h"
 
 namespace gnbench {
@@ -23,7 +24,8 @@ double DistanceToObstacles(const Area& a, double x, double y, double window = 1.
   for (int r = p.row - n; r <= p.row + n; ++r) {
     for (int c = p.col - n; c <= p.col + n; ++c) {
       if (a.InImage({r, c}) && a.obstacles.at(r, c) == Cell::kFree) continue;
-      if (!a.InImage({r, c})) continue;  // beyond the map: not geometry (the map edge is unknown cells)
+      if (!a.InImage({r, c}))
+        continue;  // beyond the map: not geometry (the map edge is unknown cells)
       const Eigen::Vector2d cc = a.PixelToWorld(r, c);
       const double dx = std::max(0.0, std::abs(x - cc.x()) - res / 2);
       const double dy = std::max(0.0, std::abs(y - cc.y()) - res / 2);
@@ -61,11 +63,14 @@ void CheckSceneCoversObstacles(const Area& area) {
   std::printf("%s: %d obstacle cells in %zu boxes\n", area.name.c_str(), cells, g.boxes.size());
 }
 
-TEST(Scene, DemoCompilesAndCoversExactlyTheObstacleCells) { CheckSceneCoversObstacles(LoadArea(testing::DemoYaml())); }
+TEST(Scene, DemoCompilesAndCoversExactlyTheObstacleCells) {
+  CheckSceneCoversObstacles(LoadArea(testing::DemoYaml()));
+}
 
 TEST(Scene, SharedAreasCompileAndCoverExactlyTheObstacleCells) {
   GNBENCH_REQUIRE_SHARED_MAPS();
-  for (const auto& a : testing::kSharedAreas) CheckSceneCoversObstacles(LoadArea(testing::SharedYaml(a)));
+  for (const auto& a : testing::kSharedAreas)
+    CheckSceneCoversObstacles(LoadArea(testing::SharedYaml(a)));
 }
 
 TEST(Scene, OverheadClutterIsNotAnObstacle) {
@@ -159,7 +164,7 @@ TEST_F(DemoSim, BadPosesAndCommandsAreRefused) {
   expect({NAN, 1, 0}, "finite");
   expect({1, 1, INFINITY}, "finite");
   expect({-30, 7, 0}, "outside the map");
-  expect({1.0, 7.0, 0}, "collision with wall");       // in the west wall
+  expect({1.0, 7.0, 0}, "collision with wall");        // in the west wall
   expect({14.0, 2.8, 0}, "collision with furniture");  // on the conference table
   expect({12.5, 6.2, 0}, "collision with wall");       // overlapping a wall by its radius
   sim.Reset({14.0, 7.0, 0});
@@ -190,7 +195,8 @@ void CheckCollisionTruth(const Area& area, unsigned seed) {
       accepted = false;
     }
     refused += !accepted;
-    ASSERT_EQ(accepted, d > RobotSpec::kRadius) << area.name << " at " << w.x() << "," << w.y() << " d=" << d;
+    ASSERT_EQ(accepted, d > RobotSpec::kRadius)
+        << area.name << " at " << w.x() << "," << w.y() << " d=" << d;
   }
   EXPECT_GT(refused, 100);
   EXPECT_LT(refused, 1400);
@@ -205,7 +211,8 @@ void CheckCollisionTruth(const Area& area, unsigned seed) {
     ++drives;
     double truth = -1;  // distance along the line where the disc first overlaps a cell
     for (double s = 0; s < 6.0; s += 0.0005) {
-      if (DistanceToObstacles(area, w.x() + s * std::cos(a), w.y() + s * std::sin(a), 0.5) < RobotSpec::kRadius) {
+      if (DistanceToObstacles(area, w.x() + s * std::cos(a), w.y() + s * std::sin(a), 0.5) <
+          RobotSpec::kRadius) {
         truth = s;
         break;
       }
@@ -218,8 +225,8 @@ void CheckCollisionTruth(const Area& area, unsigned seed) {
       continue;
     }
     ASSERT_TRUE(res.collided) << area.name << " from " << w.x() << "," << w.y() << " heading " << a;
-    EXPECT_GE(travelled, truth - 0.0005) << area.name;          // not before the disc touches
-    EXPECT_LE(travelled, truth + 0.0105) << area.name;          // and within one substep after
+    EXPECT_GE(travelled, truth - 0.0005) << area.name;  // not before the disc touches
+    EXPECT_LE(travelled, truth + 0.0105) << area.name;  // and within one substep after
   }
 }
 
@@ -257,14 +264,14 @@ TEST_F(DemoSim, SameCommandsGiveSamePoses) {
   }
 }
 
-
 // The robot's kinematics are defined once (server/sim/robot.h): in free space Sim::Step moves the
 // robot exactly as IntegrateFreeSpace integrates the clamped command, which the expert's dry run
 // uses.
 TEST(Robot, SimStepIntegratesTheRobotsKinematics) {
   const Area area = LoadArea(testing::DemoYaml());
   Sim sim(CompiledScene::Compile(area));
-  for (const Command c : {Command{0.5, 0.0}, Command{0.3, 1.2}, Command{-0.2, -0.7}, Command{2.0, 5.0}}) {
+  for (const Command c :
+       {Command{0.5, 0.0}, Command{0.3, 1.2}, Command{-0.2, -0.7}, Command{2.0, 5.0}}) {
     const Pose2 start{6.0, 7.0, 0.3};
     sim.Reset(start);
     Pose2 expected = start;
@@ -280,7 +287,8 @@ TEST(Robot, SimStepIntegratesTheRobotsKinematics) {
   // The caps: a command beyond them moves the robot as the capped command does.
   EXPECT_EQ(ClampLinear(2.0), RobotSpec::kMaxLinear);
   EXPECT_EQ(ClampAngular(-5.0), -RobotSpec::kMaxAngular);
-  const Pose2 a = IntegrateFreeSpace({0, 0, 0}, 2.0, 5.0), b = IntegrateFreeSpace({0, 0, 0}, 0.5, 1.5);
+  const Pose2 a = IntegrateFreeSpace({0, 0, 0}, 2.0, 5.0),
+              b = IntegrateFreeSpace({0, 0, 0}, 0.5, 1.5);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.yaw, b.yaw);
   EXPECT_NEAR(b.yaw, 1.5 * RobotSpec::kControlPeriod, 1e-12);

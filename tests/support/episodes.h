@@ -17,7 +17,8 @@ namespace gnbench::testing {
 // The executor with one area and one set of options, as most tests run it.
 class Runner {
  public:
-  Runner(std::shared_ptr<const CompiledScene> scene, const Area& area, const EpisodeOptions& options = {})
+  Runner(std::shared_ptr<const CompiledScene> scene, const Area& area,
+         const EpisodeOptions& options = {})
       : where_{&area, std::move(scene)}, options_(options) {}
   EpisodeRecord Run(const NavTask& task, Agent& agent, unsigned seed) {
     return executor_.Run(where_, task, agent, seed, options_);

@@ -7,9 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -36,7 +35,9 @@ fs::path SharedMapsDir() {
 
 bool HaveSharedMaps() { return fs::exists(SharedMapsDir() / "area_3.yaml"); }
 
-std::string SharedYaml(const std::string& area) { return (SharedMapsDir() / (area + ".yaml")).string(); }
+std::string SharedYaml(const std::string& area) {
+  return (SharedMapsDir() / (area + ".yaml")).string();
+}
 std::string SharedTasks(const std::string& area) {
   return (SharedMapsDir() / (area + "_tasks.json")).string();
 }
@@ -45,7 +46,8 @@ std::string DemoTasks() { return (SourceDir() / "maps" / "demo" / "demo_tasks.js
 
 TempDir::TempDir() {
   std::random_device rd;
-  path_ = fs::temp_directory_path() / ("gnbench-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+  path_ = fs::temp_directory_path() /
+          ("gnbench-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
   fs::create_directories(path_);
 }
 
@@ -92,7 +94,9 @@ std::string ChildProcess::WaitForLine(const std::string& marker, double seconds)
       if (line.find(marker) != std::string::npos) return line;
       continue;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          end - std::chrono::steady_clock::now())
+                          .count();
     if (left <= 0) return "";
     pollfd p{out_, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left)) <= 0) return "";

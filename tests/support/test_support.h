@@ -77,11 +77,10 @@ RunningServer StartServer(const std::vector<std::string>& args);
 }  // namespace gnbench::testing
 
 // Skips the test, with the reason, when ../shared/graphnav-maps is absent.
-#define GNBENCH_REQUIRE_SHARED_MAPS()                                                        \
-  do {                                                                                      \
-    if (!::gnbench::testing::HaveSharedMaps()) {                                            \
-      GTEST_SKIP() << "shared GraphNav maps not found at "                                  \
-                   << ::gnbench::testing::SharedMapsDir()                                   \
-                   << " (set GNBENCH_MAPS_DIR to the folder holding area_X.yaml)";           \
-    }                                                                                       \
+#define GNBENCH_REQUIRE_SHARED_MAPS()                                                             \
+  do {                                                                                            \
+    if (!::gnbench::testing::HaveSharedMaps()) {                                                  \
+      GTEST_SKIP() << "shared GraphNav maps not found at " << ::gnbench::testing::SharedMapsDir() \
+                   << " (set GNBENCH_MAPS_DIR to the folder holding area_X.yaml)";                \
+    }                                                                                             \
   } while (0)

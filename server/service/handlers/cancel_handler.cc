@@ -2,8 +2,8 @@
 
 namespace gnbench {
 
-grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context, const proto::CancelRequest& request,
-                          proto::CancelResponse* response) {
+grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context,
+                          const proto::CancelRequest& request, proto::CancelResponse* response) {
   std::string caller;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &caller); !s.ok()) return s;
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};

@@ -8,10 +8,12 @@ namespace gnbench {
 grpc::Status HandleGetArea(const AreaRegistry& areas, const proto::GetAreaRequest& request,
                            proto::GetAreaResponse* response) {
   const Area* area = areas.Find(request.name());
-  if (!area) return {grpc::StatusCode::INVALID_ARGUMENT, "name: unknown area '" + request.name() + "'"};
+  if (!area)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "name: unknown area '" + request.name() + "'"};
   const int scale = request.map_scale() == 0 ? 2 : request.map_scale();
   if (scale < 1 || scale > 8) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, "map_scale: must be in 1..8, got " + std::to_string(scale)};
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "map_scale: must be in 1..8, got " + std::to_string(scale)};
   }
   *response->mutable_area() = ToProto(*area);
   if (request.include_map_png()) {

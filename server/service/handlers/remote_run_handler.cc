@@ -14,25 +14,30 @@ grpc::Status Invalid(const std::string& m) { return {grpc::StatusCode::INVALID_A
 
 }  // namespace
 
-grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& context, Stream* stream) {
+grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& context,
+                             Stream* stream) {
   std::string owner;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
   proto::AgentMessage first;
-  if (!stream->Read(&first)) return {grpc::StatusCode::CANCELLED, "the client closed the stream before 'start'"};
+  if (!stream->Read(&first))
+    return {grpc::StatusCode::CANCELLED, "the client closed the stream before 'start'"};
   if (!first.has_start()) return Invalid("start: the first message must be 'start'");
   const proto::RemoteStart& start = first.start();
   CameraSpec camera;
   if (start.width() != 0) camera.width = start.width();
   if (start.height() != 0) camera.height = start.height();
   if (start.width() < 0 || camera.width > ctx.limits.max_image_side) {
-    return Invalid("start.width: must be 1.." + std::to_string(ctx.limits.max_image_side) + ", got " + std::to_string(start.width()));
+    return Invalid("start.width: must be 1.." + std::to_string(ctx.limits.max_image_side) +
+                   ", got " + std::to_string(start.width()));
   }
   if (start.height() < 0 || camera.height > ctx.limits.max_image_side) {
-    return Invalid("start.height: must be 1.." + std::to_string(ctx.limits.max_image_side) + ", got " + std::to_string(start.height()));
+    return Invalid("start.height: must be 1.." + std::to_string(ctx.limits.max_image_side) +
+                   ", got " + std::to_string(start.height()));
   }
   int timeout_ms = start.step_timeout_ms() == 0 ? 5000 : start.step_timeout_ms();
   if (timeout_ms < 1 || timeout_ms > ctx.limits.max_step_timeout_ms) {
-    return Invalid("start.step_timeout_ms: must be 1.." + std::to_string(ctx.limits.max_step_timeout_ms) + ", got " +
+    return Invalid("start.step_timeout_ms: must be 1.." +
+                   std::to_string(ctx.limits.max_step_timeout_ms) + ", got " +
                    std::to_string(start.step_timeout_ms()));
   }
   std::shared_ptr<Job> job;
@@ -52,10 +57,12 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
     proto::ServerMessage started;
     *started.mutable_started() = job->info;
     outbox.Send(started);
-    RemoteAgent agent(start.spec().agent(), mailbox, outbox, std::chrono::milliseconds(timeout_ms), camera.clip);
+    RemoteAgent agent(start.spec().agent(), mailbox, outbox, std::chrono::milliseconds(timeout_ms),
+                      camera.clip);
     EpisodeOptions options = job->expanded.episode;
     options.camera = camera;
-    const std::string ended = RunRemoteEpisodes(ctx.areas, ctx.jobs, job, options, mailbox, outbox, agent);
+    const std::string ended =
+        RunRemoteEpisodes(ctx.areas, ctx.jobs, job, options, mailbox, outbox, agent);
     const auto grace = Clock::now() + std::chrono::milliseconds(timeout_ms);
     if (ended.empty()) {
       proto::ServerMessage fm;

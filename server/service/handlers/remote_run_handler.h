@@ -5,7 +5,8 @@
 namespace gnbench {
 
 // One remote-agent run (see RemoteAgent in proto/gnbench.proto).
-grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& context,
-                             grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream);
+grpc::Status HandleRemoteRun(
+    const ServiceContext& ctx, grpc::ServerContext& context,
+    grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream);
 
 }  // namespace gnbench

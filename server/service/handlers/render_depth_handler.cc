@@ -7,21 +7,27 @@
 
 namespace gnbench {
 
-grpc::Status HandleRenderDepth(const AreaRegistry& areas, int max_image_side, const proto::RenderDepthRequest& request,
+grpc::Status HandleRenderDepth(const AreaRegistry& areas, int max_image_side,
+                               const proto::RenderDepthRequest& request,
                                proto::DepthImage* response) {
   const Area* area = areas.Find(request.area());
-  if (!area) return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area '" + request.area() + "'"};
+  if (!area)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area '" + request.area() + "'"};
   CameraSpec camera;
   if (request.width() != 0) camera.width = request.width();
   if (request.height() != 0) camera.height = request.height();
-  for (const auto& [field, value] : {std::pair<const char*, int>{"width", camera.width}, {"height", camera.height}}) {
+  for (const auto& [field, value] :
+       {std::pair<const char*, int>{"width", camera.width}, {"height", camera.height}}) {
     if (value > max_image_side) {
-      return {grpc::StatusCode::INVALID_ARGUMENT, std::string(field) + ": " + std::to_string(value) +
-                                                      " is over the server's limit of " + std::to_string(max_image_side)};
+      return {grpc::StatusCode::INVALID_ARGUMENT,
+              std::string(field) + ": " + std::to_string(value) +
+                  " is over the server's limit of " + std::to_string(max_image_side)};
     }
   }
   if (const std::string err = camera.Validate(); !err.empty()) {
-    return {grpc::StatusCode::INVALID_ARGUMENT, (camera.width < 1 || camera.width > CameraSpec::kMaxSide ? "width: " : "height: ") + err};
+    return {
+        grpc::StatusCode::INVALID_ARGUMENT,
+        (camera.width < 1 || camera.width > CameraSpec::kMaxSide ? "width: " : "height: ") + err};
   }
   if (!request.has_pose()) return {grpc::StatusCode::INVALID_ARGUMENT, "pose: missing"};
   const Pose2 pose{request.pose().x(), request.pose().y(), request.pose().yaw()};

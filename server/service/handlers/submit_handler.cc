@@ -2,8 +2,8 @@
 
 namespace gnbench {
 
-grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& context, const proto::SubmitRequest& request,
-                          proto::SubmitResponse* response) {
+grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& context,
+                          const proto::SubmitRequest& request, proto::SubmitResponse* response) {
   std::string owner;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
   if (!request.has_spec()) return {grpc::StatusCode::INVALID_ARGUMENT, "spec: missing"};

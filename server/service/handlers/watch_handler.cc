@@ -2,7 +2,8 @@
 
 namespace gnbench {
 
-grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context, const proto::WatchRequest& request,
+grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context,
+                         const proto::WatchRequest& request,
                          grpc::ServerWriter<proto::JobEvent>* writer) {
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
   std::shared_ptr<Job> job;
