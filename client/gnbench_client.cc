@@ -1,11 +1,12 @@
 // gnbench: the thin client of gnbench-server (gRPC stubs and formatting only, no simulation).
 //
 //   gnbench [--server HOST:PORT] [--tls-ca FILE] COMMAND ...
-//     areas | area NAME [--map out.png] | render AREA --pose x,y,yaw -o depth.png
+//     areas | area NAME [--map out.png] | render AREA --pose x,y,yaw -o depth.png [--preview c.png]
 //     submit --area A [--area B] [--agent expert] [--tasks authors|random:N|FILE] [--seed S] ...
 //     watch JOB | report JOB [--format md|json|csv] [-o FILE] | jobs [--owner NAME] | cancel JOB
 //     run ... (submit, watch, report) [--min-success F] [--junit FILE]
-// The token for calls that start or stop work comes from GNBENCH_TOKEN.
+// The token for calls that start or stop work comes from GNBENCH_TOKEN; --server defaults to
+// GNBENCH_SERVER, else 127.0.0.1:50051. --wait S waits up to S seconds for the server to come up.
 // Exit codes (client/README.md): 0 success; 1 `run` below --min-success; 2 bad input or an error
 // the server reported (one line on stderr); 3 the server could not be reached; 4 the watched job
 // ended without finishing (cancelled or failed).
@@ -20,6 +21,7 @@
 
 #include "client/formatting.h"
 #include "proto/gnbench.grpc.pb.h"
+#include "server/area/depth_colour.h"
 #include "server/area/image_io.h"
 
 namespace gp = gnbench::proto;
@@ -170,11 +172,16 @@ std::string Rendering(const gp::JobReport& r, const std::string& format) {
 int main(int argc, char** argv) {
   CLI::App app{"gnbench: client of the gnbench benchmark server"};
   app.require_subcommand(1);
-  std::string server = "127.0.0.1:50051", tls_ca, name, map_out, pose_text, out, job, format = "md",
-              junit, owner;
+  const char* server_env = std::getenv("GNBENCH_SERVER");
+  std::string server = server_env && *server_env ? server_env : "127.0.0.1:50051";
+  std::string tls_ca, name, map_out, pose_text, out, preview, job, format = "md", junit, owner;
   int scale = 2, width = 320, height = 240;
-  double min_success = -1;
-  app.add_option("--server", server, "HOST:PORT of gnbench-server");
+  double min_success = -1, wait_s = 0;
+  app.add_option("--server", server,
+                 "HOST:PORT of gnbench-server (default: $GNBENCH_SERVER, else 127.0.0.1:50051)");
+  app.add_option("--wait", wait_s,
+                 "wait up to this many seconds for the server to come up (default: fail at once)")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--tls-ca", tls_ca, "PEM certificate(s) to trust: connect with TLS");
   auto* areas = app.add_subcommand("areas", "list the hosted areas");
   auto* area = app.add_subcommand("area", "one area: counts, and its map as a PNG");
@@ -184,7 +191,9 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "the robot's depth image at a pose (16-bit PNG, mm)");
   render->add_option("AREA", name)->required();
   render->add_option("--pose", pose_text, "x,y,yaw")->required();
-  render->add_option("-o,--output", out)->required();
+  render->add_option("-o,--output", out, "the depth as a 16-bit grey PNG of millimetres")
+      ->required();
+  render->add_option("--preview", preview, "also an 8-bit colour picture (near warm, far cool)");
   render->add_option("--width", width);
   render->add_option("--height", height);
   SpecFlags submit_flags, run_flags;
@@ -227,6 +236,13 @@ int main(int argc, char** argv) {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(256 << 20);
     c.channel = grpc::CreateCustomChannel(server, creds, args);
+    if (wait_s > 0 && !c.channel->WaitForConnected(
+                          std::chrono::system_clock::now() +
+                          std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)))) {
+      std::fprintf(stderr, "gnbench: UNAVAILABLE: no server at %s after waiting %g s\n",
+                   server.c_str(), wait_s);
+      return 3;
+    }
     auto areas_stub = gp::Areas::NewStub(c.channel);
     if (*areas) {
       grpc::ClientContext ctx;
@@ -286,6 +302,11 @@ int main(int argc, char** argv) {
       }
       gnbench::WritePngGray16(out, mm);
       std::printf("wrote %s (%dx%d)\n", out.c_str(), r.width(), r.height());
+      if (!preview.empty()) {
+        gnbench::WritePngRgb(preview, gnbench::DepthPreviewOfMillimetres(mm, r.clip_m()));
+        std::printf("wrote %s (colour preview, %.1f m and beyond dark blue)\n", preview.c_str(),
+                    r.clip_m());
+      }
     } else if (*submit) {
       std::string id;
       if (const int rc = Submit(c, submit_flags.Spec(), &id)) return rc;

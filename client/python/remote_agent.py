@@ -47,7 +47,8 @@ def policy(depth, clip_m):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--server", default="127.0.0.1:50051")
+    ap.add_argument("--server", default=os.environ.get("GNBENCH_SERVER", "127.0.0.1:50051"),
+                    help="HOST:PORT (default: $GNBENCH_SERVER, else 127.0.0.1:50051)")
     ap.add_argument("--area", action="append", default=None, help="repeatable; default demo")
     ap.add_argument("--tasks", default="random:3", help="authors | random:N")
     ap.add_argument("--seed", type=int, default=0)

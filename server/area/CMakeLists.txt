@@ -1,5 +1,6 @@
-# server/area: map bundles, TopoMap, planner, tasks, drawing; PNG files (shared with the client).
-add_library(gnbench_image image_io.cc)
+# server/area: map bundles, TopoMap, planner, tasks, drawing; PNG files and the depth colour ramp
+# (gnbench_image, shared with the client).
+add_library(gnbench_image image_io.cc depth_colour.cc)
 target_include_directories(gnbench_image PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gnbench_image PRIVATE PNG::PNG)
 

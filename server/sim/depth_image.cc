@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "server/area/depth_colour.h"
+
 namespace gnbench {
 
 std::string DepthToMillimetreBytes(const DepthImage& image) {
@@ -30,19 +32,7 @@ void WriteDepthPng16(const std::string& path, const DepthImage& image) {
 
 RgbImage DepthPreview(const DepthImage& image, double clip) {
   RgbImage out(image.height, image.width);
-  // A short piecewise-linear ramp: red, yellow, green, cyan, blue.
-  static const double stops[5][3] = {
-      {220, 40, 30}, {240, 220, 40}, {60, 200, 80}, {40, 190, 220}, {30, 40, 140}};
-  for (size_t i = 0; i < image.depth.size(); ++i) {
-    const double t = std::clamp(image.depth[i] / clip, 0.0, 1.0) * 4.0;
-    const int k = std::min(3, static_cast<int>(t));
-    const double f = t - k;
-    Rgb c;
-    for (int j = 0; j < 3; ++j)
-      c[j] = static_cast<uint8_t>(stops[k][j] * (1 - f) + stops[k + 1][j] * f);
-    if (image.depth[i] >= clip) c = {15, 15, 60};
-    out.data[i] = c;
-  }
+  for (size_t i = 0; i < image.depth.size(); ++i) out.data[i] = DepthColour(image.depth[i], clip);
   return out;
 }
 

@@ -26,7 +26,8 @@ Grid<uint16_t> DepthToMillimetres(const DepthImage& image);
 // The same millimetres as bytes, uint16 little-endian, row-major (proto DepthImage.depth_mm).
 std::string DepthToMillimetreBytes(const DepthImage& image);
 void WriteDepthPng16(const std::string& path, const DepthImage& image);
-// 8-bit colour preview: near is warm, far is cool, `clip` and beyond dark blue.
+// 8-bit colour preview: near is warm, far is cool, `clip` and beyond dark blue (DepthColour,
+// server/area/depth_colour.h).
 RgbImage DepthPreview(const DepthImage& image, double clip);
 
 }  // namespace gnbench

@@ -9,6 +9,8 @@ add_custom_command(OUTPUT ${py_out}/proto/gnbench_pb2.py ${py_out}/proto/gnbench
   DEPENDS ${PROJECT_SOURCE_DIR}/proto/gnbench.proto)
 add_custom_target(python_stubs ALL DEPENDS ${py_out}/proto/gnbench_pb2.py)
 gnbench_script_test(python_client_test ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.sh)
+# The README tour (tests/docs) regenerates build/python with client/python/generate.sh.
+set_tests_properties(python_client_test PROPERTIES RESOURCE_LOCK python_stubs)
 
 find_program(NODE node REQUIRED)
 add_test(NAME node_client_test COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node/client_test.js)

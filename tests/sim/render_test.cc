@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "server/area/bundle.h"
+#include "server/area/depth_colour.h"
 #include "server/sim/depth_renderer.h"
 #include "server/sim/robot.h"
 #include "server/sim/sim.h"
@@ -200,6 +202,35 @@ TEST(Encodings, SixteenBitPngHoldsMillimetres) {
   const RgbImage preview = DepthPreview(img, 3.5);
   EXPECT_EQ(preview.rows, 2);
   EXPECT_NE(preview.at(0, 0), preview.at(0, 3));  // near and far differ
+}
+
+// The client's preview (from the protocol's millimetres) is the renderers' preview: the same ramp,
+// red when near, dark blue at the clip and beyond, for every depth a millimetre image can carry.
+TEST(Encodings, ColourPreviewOfMillimetresIsTheRenderersPreview) {
+  const double clip = 10.0;
+  EXPECT_EQ(DepthColour(0.0, clip), (Rgb{220, 40, 30}));
+  EXPECT_EQ(DepthColour(clip, clip), (Rgb{15, 15, 60}));
+  EXPECT_EQ(DepthColour(65.535, clip), (Rgb{15, 15, 60}));
+  DepthImage img;
+  img.Resize(1001, 11);
+  Grid<uint16_t> mm(11, 1001);
+  for (size_t i = 0; i < img.depth.size(); ++i) {
+    mm.data[i] = static_cast<uint16_t>(i * 10);  // 0 to 110.1 m in steps of 1 cm
+    img.depth[i] = static_cast<float>(mm.data[i] / 1000.0);
+  }
+  const RgbImage from_mm = DepthPreviewOfMillimetres(mm, clip);
+  const RgbImage from_depth = DepthPreview(img, clip);
+  ASSERT_EQ(from_mm.rows, 11);
+  ASSERT_EQ(from_mm.cols, 1001);
+  int differing = 0;
+  for (size_t i = 0; i < mm.data.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      differing += std::abs(from_mm.data[i][c] - from_depth.data[i][c]) > 1;
+  }
+  EXPECT_EQ(differing, 0);
+  // Along the ramp the colour changes: the picture is not near-black.
+  std::set<Rgb> colours(from_mm.data.begin(), from_mm.data.begin() + 1000);
+  EXPECT_GT(colours.size(), 300u);
 }
 
 TEST(BadInput, ResolutionsAndPosesAreRefused) {
