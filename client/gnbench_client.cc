@@ -74,8 +74,8 @@ struct SpecFlags {
     c->add_option("--random-starts", random_starts,
                   "with random:N, node (the start room's node) or room (anywhere clear in it)");
     c->add_option("--seed", seed, "seed of random tasks and of the episodes");
-    c->add_option("--protocol", protocol, "authors or neighbour")
-        ->check(CLI::IsMember({"authors", "neighbour"}));
+    c->add_option("--protocol", protocol, "authors, neighbour, gnbench or gnbench_neighbour")
+        ->check(CLI::IsMember({"authors", "neighbour", "gnbench", "gnbench_neighbour"}));
     c->add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)");
   }
   gp::JobSpec Spec() const {
@@ -84,7 +84,10 @@ struct SpecFlags {
     s.set_agent(agent);
     s.set_seed(seed);
     s.set_max_steps(max_steps);
-    s.set_protocol(protocol == "neighbour" ? gp::PROTOCOL_NEIGHBOUR : gp::PROTOCOL_AUTHORS);
+    s.set_protocol(protocol == "neighbour"           ? gp::PROTOCOL_NEIGHBOUR
+                   : protocol == "gnbench"           ? gp::PROTOCOL_GNBENCH
+                   : protocol == "gnbench_neighbour" ? gp::PROTOCOL_GNBENCH_NEIGHBOUR
+                                                     : gp::PROTOCOL_AUTHORS);
     if (!random_starts.empty() && tasks.rfind("random:", 0) != 0) {
       throw std::invalid_argument(
           "--random-starts: applies to --tasks random:N only, got --tasks " + tasks);

@@ -70,9 +70,10 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output folder for report.json, report.md, episodes.csv")
       ->required();
   app.add_option("--protocol", protocol,
-                 "authors (the paper's evaluation) or neighbour (adds the dataset annotator's "
-                 "neighbour rule)")
-      ->check(CLI::IsMember({"authors", "neighbour"}));
+                 "authors (the authors' evaluation code, the default), neighbour (authors plus the "
+                 "dataset annotator's neighbour rule), gnbench (exact rooms, the start unjudged, "
+                 "gnbench's stuck rule) or gnbench_neighbour")
+      ->check(CLI::IsMember({"authors", "neighbour", "gnbench", "gnbench_neighbour"}));
   std::string random_starts = "node";
   app.add_option("--random-starts", random_starts,
                  "with random:N, where starts lie: node (the start room's node) or room (anywhere "
@@ -129,7 +130,7 @@ int main(int argc, char** argv) {
     options.workers = workers;
     options.seed = seed;
     options.episode.max_steps = max_steps;
-    if (protocol == "neighbour") options.episode.protocol = EpisodeOptions::Protocol::kNeighbour;
+    options.episode.protocol = ProtocolFromName(protocol);
     const bool tty = isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
     options.progress = [&](int done, int total, const EpisodeRecord& e) {

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--panels", panels, "panels")->check(CLI::Range(1, 12));
   app.add_option("--seed", seed, "suite seed (the episode is seeded as gnbench-eval seeds it)");
   app.add_option("--models", models, "models folder");
+  std::string protocol = "authors";
+  app.add_option("--protocol", protocol, "the episode's protocol (as gnbench-eval's)")
+      ->check(CLI::IsMember({"authors", "neighbour", "gnbench", "gnbench_neighbour"}));
   app.add_option("--out", out, "PNG")->required();
   CLI11_PARSE(app, argc, argv);
   try {
@@ -49,6 +52,7 @@ int main(int argc, char** argv) {
     nav.set_record(true);
     EpisodeOptions ro;
     ro.keep_trace = true;
+    ro.protocol = ProtocolFromName(protocol);
     EpisodeExecutor executor;
     const EpisodeRecord rec = executor.Run({&area, CompiledScene::Compile(area)}, *it, nav,
                                            EpisodeSeed(seed, it->id), ro);

@@ -34,7 +34,8 @@ TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executo
   const Area& area = *where.area;
   const unsigned seed = EpisodeSeed(options.seed, index);
   EpisodeOptions eo;
-  eo.protocol = EpisodeOptions::Protocol::kNeighbour;
+  eo.protocol =
+      EpisodeOptions::Protocol::kGnbenchNeighbour;  // as the committed models were collected
   RandomTaskFilter filter;
   filter.min_plan_nodes = options.min_plan_nodes;
   if (options.max_plan_nodes > 0) filter.max_plan_nodes = options.max_plan_nodes;

@@ -34,6 +34,7 @@ struct EpisodeContext {
   const NodeAnnotator* annotator = nullptr;
   unsigned seed = 0;                // per-episode seed for agents that draw random numbers
   bool neighbour_protocol = false;  // episodes judged with the dataset annotator's neighbour rule
+  bool start_judged = false;        // the protocol judges the start pose (the authors' do)
 };
 
 struct Observation {

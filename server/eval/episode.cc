@@ -38,7 +38,37 @@ Outcome OutcomeFromName(const std::string& name) {
 }
 
 const char* ProtocolName(EpisodeOptions::Protocol p) {
-  return p == EpisodeOptions::Protocol::kNeighbour ? "neighbour" : "authors";
+  switch (p) {
+    case EpisodeOptions::Protocol::kAuthors:
+      return "authors";
+    case EpisodeOptions::Protocol::kNeighbour:
+      return "neighbour";
+    case EpisodeOptions::Protocol::kGnbench:
+      return "gnbench";
+    case EpisodeOptions::Protocol::kGnbenchNeighbour:
+      return "gnbench_neighbour";
+  }
+  return "?";
+}
+
+EpisodeOptions::Protocol ProtocolFromName(const std::string& name) {
+  using P = EpisodeOptions::Protocol;
+  for (P p : {P::kAuthors, P::kNeighbour, P::kGnbench, P::kGnbenchNeighbour}) {
+    if (name == ProtocolName(p)) return p;
+  }
+  throw std::invalid_argument("unknown protocol '" + name.substr(0, 100) +
+                              "' (authors, neighbour, gnbench or gnbench_neighbour)");
+}
+
+ProtocolRules RulesOf(EpisodeOptions::Protocol p) {
+  using P = EpisodeOptions::Protocol;
+  const bool authors = p == P::kAuthors || p == P::kNeighbour;
+  ProtocolRules r;
+  r.name_prefix_rooms = authors;
+  r.judge_start = authors;
+  r.authors_stuck = authors;
+  r.neighbour_rule = p == P::kNeighbour || p == P::kGnbenchNeighbour;
+  return r;
 }
 
 }  // namespace gnbench

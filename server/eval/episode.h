@@ -2,8 +2,8 @@
 // What one navigation episode records, and the options it runs under (the episode itself is run by
 // EpisodeExecutor, server/eval/executor.h). Outcomes as the design notes define them: success when
 // the annotator puts the robot on the goal node; deviation when it puts it on a node off the plan
-// (judged after every step; the start pose itself is not judged); collision; stuck (over the last
-// 50 steps less than 0.5 m driven and less than 20 degrees turned); and the step limit.
+// (each pose judged as the protocol says); collision; stuck (the protocol's rule, over 50 steps);
+// and the step limit.
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,6 +67,10 @@ struct EpisodeRecord {
   double time_render = 0, time_agent = 0, time_physics = 0, time_annotate = 0;
   std::optional<bool> consistent_path;  // a PlanFeasibility agent's finding (the protocol ceiling)
   std::vector<StepRecord> trace;
+  // The pose the episode ended at (after its last command; none when it never started) and its
+  // node (-1: not annotated, as after a collision). traces.csv writes it as an episode's last row.
+  std::optional<Pose2> end_pose;
+  int end_node = -1;
 };
 
 struct EpisodeOptions {
@@ -74,18 +78,43 @@ struct EpisodeOptions {
   // 150 + 4 * (plan length / 0.5 m/s) * 5 Hz steps.
   int base_steps = 150;
   double steps_per_metre = 40.0;
-  int max_steps = 0;                                          // when > 0, overrides the rule above
-  int stuck_window = 50;                                      // steps (10 s)
-  double stuck_distance = 0.5;                                // metres driven within the window
-  double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians turned within the window
+  int max_steps = 0;  // when > 0, overrides the rule above
+  // gnbench's stuck rule (protocols gnbench and gnbench_neighbour): over the last `stuck_window`
+  // steps less than `stuck_distance` driven and less than `stuck_turn` turned, summed step by
+  // step. The authors' rule (authors, neighbour) compares the first and the last of the
+  // `stuck_window` most recent poses instead (see docs/evaluation.md, "Protocols").
+  int stuck_window = 50;                                      // steps (10 s) / poses
+  double stuck_distance = 0.5;                                // metres
+  double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians
   bool keep_trace = true;
   CameraSpec camera;           // the depth camera the agent sees through
   bool always_render = false;  // render every step even for agents that take no depth (benchmarks)
-  // The protocol: the authors' (each step's node from the evaluation annotator) or "neighbour",
-  // which adds the dataset annotator's neighbour rule: a node that is neither the last labelled
-  // node nor one of its neighbours leaves the step unlabelled (no verdict).
-  enum class Protocol { kAuthors, kNeighbour } protocol = Protocol::kAuthors;
+  // The protocol: the rules that judge each pose (docs/evaluation.md, "Protocols").
+  //   authors            the authors' evaluation code: the name-prefix room rule, the start pose
+  //                      judged, the authors' stuck rule (the default; the paper's numbers)
+  //   neighbour          authors plus the dataset annotator's neighbour rule: a node that is
+  //                      neither the last labelled node nor one of its neighbours leaves the pose
+  //                      unlabelled (no verdict)
+  //   gnbench            exact room membership, the start pose not judged, gnbench's stuck rule
+  //   gnbench_neighbour  gnbench plus the neighbour rule (dataset collection)
+  enum class Protocol {
+    kAuthors,
+    kNeighbour,
+    kGnbench,
+    kGnbenchNeighbour
+  } protocol = Protocol::kAuthors;
 };
 const char* ProtocolName(EpisodeOptions::Protocol p);
+// Inverse of ProtocolName; throws std::invalid_argument naming the protocols for an unknown name.
+EpisodeOptions::Protocol ProtocolFromName(const std::string& name);
+
+// What a protocol's rules are.
+struct ProtocolRules {
+  bool name_prefix_rooms = true;  // RoomRule::kNamePrefix, else kExactRoom
+  bool neighbour_rule = false;
+  bool judge_start = true;    // the start pose is judged like every later pose
+  bool authors_stuck = true;  // the authors' stuck rule, else gnbench's
+};
+ProtocolRules RulesOf(EpisodeOptions::Protocol p);
 
 }  // namespace gnbench

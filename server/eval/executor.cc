@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "server/area/tasks.h"
+#include "server/eval/stuck.h"
 
 namespace gnbench {
 
@@ -60,37 +61,17 @@ class PlanJudge {
   int last_valid_ = 0, max_index_ = 0;
 };
 
-// Stuck: over the last `window` steps, less than `distance` driven and less than `turn` turned.
-class StuckWindow {
- public:
-  explicit StuckWindow(const EpisodeOptions& o) : o_(o) {}
-  // Adds a step; true when the robot is stuck.
-  bool Add(double d, double turn) {
-    steps_.emplace_back(d, turn);
-    dist_ += d;
-    turn_ += turn;
-    if (static_cast<int>(steps_.size()) > o_.stuck_window) {
-      dist_ -= steps_.front().first;
-      turn_ -= steps_.front().second;
-      steps_.pop_front();
-    }
-    return static_cast<int>(steps_.size()) == o_.stuck_window && dist_ < o_.stuck_distance &&
-           turn_ < o_.stuck_turn;
-  }
-  double distance() const { return dist_; }
-
- private:
-  const EpisodeOptions& o_;
-  std::deque<std::pair<double, double>> steps_;  // per step: distance, |turn|
-  double dist_ = 0, turn_ = 0;
-};
-
 }  // namespace
 
 struct EpisodeExecutor::AreaState {
-  AreaState(const AreaScene& w) : where(w), annotator(*w.area), sim(w.scene) {}
+  AreaState(const AreaScene& w)
+      : where(w),
+        annotator(*w.area, RoomRule::kExactRoom),
+        prefix_annotator(*w.area, RoomRule::kNamePrefix),
+        sim(w.scene) {}
   AreaScene where;
-  NodeAnnotator annotator;
+  NodeAnnotator annotator;         // gnbench's rooms
+  NodeAnnotator prefix_annotator;  // the authors' rooms
   Sim sim;
   std::unique_ptr<RayCastRenderer> renderer;        // at the options' camera
   std::unique_ptr<RayCastRenderer> agent_renderer;  // at the size the agent asked for
@@ -158,7 +139,9 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
     cam.height = needs.depth_height;
     renderer = &state.RendererFor(cam, state.agent_renderer);
   }
-  const NodeAnnotator& annotator = state.annotator;
+  const ProtocolRules rules = RulesOf(options.protocol);
+  const NodeAnnotator& annotator =
+      rules.name_prefix_rooms ? state.prefix_annotator : state.annotator;
   EpisodeContext ctx;
   ctx.area = &area;
   ctx.plan = &plan;
@@ -166,8 +149,9 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
   ctx.start_node = rt.start_node;
   ctx.annotator = (needs.pose || needs.node) ? &annotator : nullptr;
   ctx.seed = seed;
-  const bool neighbour = options.protocol == EpisodeOptions::Protocol::kNeighbour;
+  const bool neighbour = rules.neighbour_rule;
   ctx.neighbour_protocol = neighbour;
+  ctx.start_judged = rules.judge_start;
   auto since = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
@@ -183,14 +167,19 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
                         : options.base_steps +
                               static_cast<int>(std::ceil(options.steps_per_metre * plan.length_m));
   PlanJudge judge(area, plan, rt.goal_node);
-  StuckWindow stuck(options);
+  SummedStuck stuck(options.stuck_window, options.stuck_distance, options.stuck_turn);
+  AuthorsStuck stuck_poses(options.stuck_window, options.stuck_distance, options.stuck_turn);
   Pose2 pose = task.start;
-  int labelled = rt.start_node;  // neighbour protocol: the robot starts labelled at its start node
+  int labelled = rt.start_node;  // neighbour rule: the robot starts labelled at its start node
+  // The authors' last valid node exists (their room fallback is allowed) once a pose was on the
+  // plan.
+  bool had_valid = false;
   auto annotate = [&](const Pose2& p) {
-    if (!neighbour) return annotator.Annotate(p);
-    const int n = annotator.AnnotateWithNeighbourRule(p, labelled);
-    if (n == NodeAnnotator::kUnlabelled) return static_cast<int>(NodeAnnotator::kNone);
-    if (n >= 0) labelled = n;
+    int n = neighbour ? annotator.AnnotateWithNeighbourRule(p, labelled, had_valid)
+                      : annotator.Annotate(p, had_valid);
+    if (n == NodeAnnotator::kUnlabelled) n = NodeAnnotator::kNone;
+    if (neighbour && n >= 0) labelled = n;
+    if (judge.OnPlan(n)) had_valid = true;
     return n;
   };
   int node = annotate(pose);
@@ -199,12 +188,14 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
     return index + 1 < static_cast<int>(plan.nodes.size()) ? static_cast<int>(plan.behaviors[index])
                                                            : -1;
   };
-  // The start pose is not judged: the robot is told its start node, and the authors' start
-  // headings (the first edge's plus up to 20 degrees, or more where the start node is not the
-  // room's) can face an off-plan node before the first command. From the first step on, every
-  // pose is.
+  // The authors' code judges the start pose like any other (one loop turn later, before any
+  // command has moved the robot): a start annotated off the plan is a deviation at once. gnbench's
+  // protocols do not judge it: the robot is told its start node, and the authors' start headings
+  // (the first edge's plus up to 20 degrees, or more where the start node is not the room's) can
+  // face an off-plan node before the first command. From the first step on, every pose is judged.
   bool running = true;
-  if (judge.OnPlan(node)) running = judge.Judge(node, rec);
+  if (rules.judge_start || judge.OnPlan(node)) running = judge.Judge(node, rec);
+  if (rules.authors_stuck) stuck_poses.Add(pose);
   if (running && rec.consistent_path == false) {  // the agent knows it cannot keep the plan
     rec.outcome = Outcome::kNoConsistentPath;
     rec.reason = "no path keeps the annotator on the plan (" + agent.name() + ")";
@@ -268,18 +259,27 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
       ++step;
       break;
     }
-    if (stuck.Add(d, turn)) {
+    if (rules.authors_stuck ? stuck_poses.Add(pose) : stuck.Add(d, turn)) {
       rec.outcome = Outcome::kStuck;
-      rec.reason = "stuck: moved " + std::to_string(stuck.distance()).substr(0, 4) +
-                   " m in the last " + std::to_string(options.stuck_window) + " steps";
+      rec.reason = rules.authors_stuck
+                       ? "stuck: " + std::to_string(stuck_poses.distance()).substr(0, 4) +
+                             " m from its pose of " + std::to_string(options.stuck_window - 1) +
+                             " steps before"
+                       : "stuck: moved " + std::to_string(stuck.driven()).substr(0, 4) +
+                             " m in the last " + std::to_string(options.stuck_window) + " steps";
       ++step;
       break;
     }
   }
   rec.steps = step;
+  rec.end_pose = pose;
+  rec.end_node = rec.outcome == Outcome::kCollision ? NodeAnnotator::kNone : node;
   rec.last_valid_index = judge.last_valid();
   rec.max_index = judge.max_index();
-  rec.plan_completion = static_cast<double>(judge.last_valid() + 1) / plan.nodes.size();
+  // The authors' plan completion is 0 when no pose was ever on the plan (no last valid node).
+  rec.plan_completion = rules.judge_start && !had_valid
+                            ? 0.0
+                            : static_cast<double>(judge.last_valid() + 1) / plan.nodes.size();
   // Per-edge outcomes: edges before the farthest plan node reached succeeded; the edge leaving it
   // was attempted and failed (unless the episode succeeded).
   for (int i = 0; i < static_cast<int>(rec.edges.size()); ++i) {

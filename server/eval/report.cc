@@ -229,12 +229,20 @@ std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episode
     return b >= 0 && b < kNumBehaviors ? std::string(BehaviorName(static_cast<Behavior>(b)))
                                        : std::string("-");
   };
+  // Poses to the last bit (%.17g), so that a replay judges exactly the poses the judge saw.
   for (const EpisodeRecord& e : episodes) {
     for (const StepRecord& r : e.trace) {
-      o << e.task_id << "," << r.step << "," << Fmt("%.4f", r.pose.x) << ","
-        << Fmt("%.4f", r.pose.y) << "," << Fmt("%.4f", r.pose.yaw) << "," << Fmt("%.4f", r.v) << ","
-        << Fmt("%.4f", r.w) << "," << node(r.node) << "," << r.plan_index << ","
+      o << e.task_id << "," << r.step << "," << Fmt("%.17g", r.pose.x) << ","
+        << Fmt("%.17g", r.pose.y) << "," << Fmt("%.17g", r.pose.yaw) << "," << Fmt("%.4f", r.v)
+        << "," << Fmt("%.4f", r.w) << "," << node(r.node) << "," << r.plan_index << ","
         << behavior(r.agent_behavior) << "," << behavior(r.true_behavior) << "\n";
+    }
+    // The pose the episode ended at (no command; its node, or '-' when it was not annotated: a
+    // collision, or no episode run).
+    if (e.end_pose) {
+      o << e.task_id << "," << e.steps << "," << Fmt("%.17g", e.end_pose->x) << ","
+        << Fmt("%.17g", e.end_pose->y) << "," << Fmt("%.17g", e.end_pose->yaw) << ",-,-,"
+        << node(e.end_node) << "," << e.last_valid_index << ",-,-\n";
     }
   }
   return o.str();

@@ -11,23 +11,35 @@ ExpertAgent::ExpertAgent(const ExpertOptions& options)
 
 void ExpertAgent::Reset(const EpisodeContext& ctx) {
   if (!ctx.annotator) throw std::logic_error("expert: needs the annotator");
-  if (area_ != ctx.area || !search_) {
+  // The search caches the annotation of every lattice state: a new area or another protocol's
+  // annotator (its room rule) makes a new one.
+  if (area_ != ctx.area || annotator_ != ctx.annotator || !search_) {
     area_ = ctx.area;
+    annotator_ = ctx.annotator;
     search_ = std::make_unique<PlanConsistentSearch>(*ctx.area, *ctx.annotator, options_.search);
   }
   search_->set_neighbour_rule(ctx.neighbour_protocol);
   neighbour_ = ctx.neighbour_protocol;
   const PathSearchResult r = search_->Find(*ctx.plan, ctx.start_pose);
-  found_ = r.found;
-  smoothed_ = false;
-  controller_.SetPath({}, {}, 0.0);
-  controller_.set_target(0);
-  controller_.set_law(ControlLaw::kSegments);
-  if (!r.found) return;
   std::vector<int> plan_index(ctx.area->topo.nodes.size(), -1);
   for (size_t i = 0; i < ctx.plan->nodes.size(); ++i) {
     plan_index[ctx.plan->nodes[i]] = static_cast<int>(i);
   }
+  // Where the protocol judges the start pose (before any pose was on the plan, so without the
+  // room fallback), a start annotated off the plan leaves no plan-consistent path at all.
+  bool start_ok = true;
+  if (ctx.start_judged) {
+    const int n =
+        neighbour_ ? ctx.annotator->AnnotateWithNeighbourRule(ctx.start_pose, ctx.start_node, false)
+                   : ctx.annotator->Annotate(ctx.start_pose, false);
+    start_ok = n < 0 || plan_index[n] >= 0;
+  }
+  found_ = r.found && start_ok;
+  smoothed_ = false;
+  controller_.SetPath({}, {}, 0.0);
+  controller_.set_target(0);
+  controller_.set_law(ControlLaw::kSegments);
+  if (!*found_) return;
   // Prefer the smoothed band tracked by pursuit, whose commands change continuously with the
   // state (what the behaviour networks learn from), then the band by segment tracking, when a dry
   // run of the controller along it keeps the plan; else the lattice path as it is. On the band

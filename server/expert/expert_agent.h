@@ -52,6 +52,7 @@ class ExpertAgent : public Agent, public PlanFeasibility {
   bool DryRun(const EpisodeContext& ctx, const std::vector<int>& plan_index);
   ExpertOptions options_;
   const Area* area_ = nullptr;
+  const NodeAnnotator* annotator_ = nullptr;
   std::unique_ptr<PlanConsistentSearch> search_;
   std::optional<bool> found_;
   bool smoothed_ = false;

@@ -90,9 +90,19 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
   if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
   if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
   out->episode.max_steps = spec.max_steps();
-  out->episode.protocol = spec.protocol() == proto::PROTOCOL_NEIGHBOUR
-                              ? EpisodeOptions::Protocol::kNeighbour
-                              : EpisodeOptions::Protocol::kAuthors;
+  switch (spec.protocol()) {
+    case proto::PROTOCOL_NEIGHBOUR:
+      out->episode.protocol = EpisodeOptions::Protocol::kNeighbour;
+      break;
+    case proto::PROTOCOL_GNBENCH:
+      out->episode.protocol = EpisodeOptions::Protocol::kGnbench;
+      break;
+    case proto::PROTOCOL_GNBENCH_NEIGHBOUR:
+      out->episode.protocol = EpisodeOptions::Protocol::kGnbenchNeighbour;
+      break;
+    default:
+      out->episode.protocol = EpisodeOptions::Protocol::kAuthors;
+  }
   const proto::TaskSpec& ts = spec.tasks();
   if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET)
     return Invalid("tasks: empty (authors, random or list)");

@@ -8,7 +8,8 @@ the sources). One change is made: the tour's port, 50051, becomes a free port, a
 tour starts is stopped by its pid at the end, also when a block fails. Then the outputs the README
 promises are checked: the expert's report, the stored job as JSON, the map, the depth as 16-bit
 millimetres and as a colour preview, gnbench-eval's pictures, the Python agent's run, the gate's
-two exits and its JUnit file. The results table is checked against results/table1.json.
+two exits and its JUnit file. The results table is checked against results/table1.json and
+results/gnbench/table1.json.
 
 When this build is the project's build/ (as in CI), the ```sh block's scripts/demo runs too
 (scripts/test is what is running) and its depth picture must be a colour preview.
@@ -141,9 +142,12 @@ junit = open(os.path.join(tour, "junit.xml")).read() if os.path.exists(
     os.path.join(tour, "junit.xml")) else ""
 check(junit.count("<testcase") == 24, "the gate's JUnit file: one test case per episode")
 
-# The results table against results/table1.json.
-table1 = json.load(open(os.path.join(SRC, "results", "table1.json")))
-rate = {(r["area"], r["agent"]): r["summary"]["success_rate"] for r in table1}
+# The results table against results/table1.json (the authors' protocol) and, in brackets,
+# results/gnbench/table1.json (gnbench's).
+def rates(path):
+    return {(r["area"], r["agent"]): r["summary"]["success_rate"] for r in json.load(open(path))}
+rate = rates(os.path.join(SRC, "results", "table1.json"))
+rate_gnbench = rates(os.path.join(SRC, "results", "gnbench", "table1.json"))
 lines = [l for l in readme.split("## Results", 1)[1].splitlines() if l.startswith("| area")]
 header = [c.strip() for c in lines[0].strip("|").split("|")] if lines else []
 rows = [l for l in readme.split("## Results", 1)[1].splitlines() if re.match(r"\| area_\w+ \|", l)]
@@ -152,7 +156,7 @@ for row in rows:
     cells = [c.strip() for c in row.strip("|").split("|")]
     for agent, cell in zip(header[1:], cells[1:]):
         if (cells[0], agent) in rate:
-            want = f"{100 * rate[(cells[0], agent)]:.1f}"
+            want = f"{100 * rate[(cells[0], agent)]:.1f} ({100 * rate_gnbench[(cells[0], agent)]:.1f})"
             check(cell == want, f"results table {cells[0]} {agent}: {cell} (table1.json {want})")
 
 if os.path.realpath(BIN) == os.path.realpath(os.path.join(SRC, "build")):

@@ -112,8 +112,16 @@ TEST(EvalCli, TracesHoldEveryStepAndRoomStartsMoveTheStart) {
       EXPECT_NEAR(std::stod(f[3]), tasks[task]["start"]["y"].get<double>(), 1e-4) << line;
       EXPECT_EQ(f[9], "-") << "the expert runs no behaviour network";
     }
+    if (step == steps[task]) {  // the pose the episode ended at: no command
+      EXPECT_EQ(f[5], "-") << line;
+      EXPECT_EQ(f[6], "-") << line;
+    } else {
+      EXPECT_NE(f[5], "-") << line;
+    }
     rows[task]++;
   }
+  // Every step's pose, and the pose each episode ended at.
+  for (auto& [task, n] : steps) ++n;
   EXPECT_EQ(rows, steps);
 }
 

@@ -56,6 +56,13 @@ TEST_F(DemoEval, CollisionStuckAndStepLimitEndEpisodes) {
   ConstantAgent still(0.0, 0.0);
   r = runner.Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, 0}), still, 1);
   EXPECT_EQ(r.outcome, Outcome::kStuck);
+  // The authors' rule holds 50 poses, the start and 49 steps; gnbench's sums 50 steps.
+  EXPECT_EQ(r.steps, 49);
+  EpisodeOptions gnbench;
+  gnbench.protocol = EpisodeOptions::Protocol::kGnbench;
+  r = testing::Runner(scene_, area_, gnbench)
+          .Run(Task({"office_1", "office_1_door"}, {3.5, 3.8, 0}), still, 1);
+  EXPECT_EQ(r.outcome, Outcome::kStuck);
   EXPECT_EQ(r.steps, 50);
   EpisodeOptions o;
   o.max_steps = 30;

@@ -136,6 +136,23 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
                         "report.json"));
   EXPECT_NE(room_json.find("\"task_spec\": \"random:4,starts=room\""), std::string::npos)
       << room_json.substr(0, 400);
+  // Another protocol travels in the job spec: gnbench's rules, the same report as gnbench-eval's.
+  for (const std::string protocol : {"gnbench", "neighbour"}) {
+    const fs::path got = tmp.path() / (protocol + ".json");
+    Gnbench(server.address,
+            "run --area demo --agent gtl --tasks random:4 --seed 4 --protocol " + protocol +
+                " --format json -o " + got.string(),
+            &rc);
+    EXPECT_EQ(rc, 0);
+    const std::string report = testing::ReadFile(got);
+    EXPECT_EQ(report, testing::ReadFile(EvalReport(tmp.path() / ("eval_" + protocol),
+                                                   "--area demo --agent gtl --tasks random:4 "
+                                                   "--seed 4 --protocol " +
+                                                       protocol) /
+                                        "report.json"));
+    EXPECT_NE(report.find("\"protocol\": \"" + protocol + "\""), std::string::npos)
+        << report.substr(0, 400);
+  }
   const std::string xml = testing::ReadFile(junit);
   EXPECT_NE(xml.find("<testsuite name=\"demo\" tests=\"6\" failures=\"0\">"), std::string::npos)
       << xml;
