@@ -24,6 +24,8 @@ const char* OutcomeName(Outcome o) {
       return "invalid task";
     case Outcome::kAgentFailure:
       return "agent failure";
+    case Outcome::kInvalidAction:
+      return "invalid action";
   }
   return "?";
 }
@@ -31,7 +33,7 @@ const char* OutcomeName(Outcome o) {
 Outcome OutcomeFromName(const std::string& name) {
   for (Outcome o : {Outcome::kSuccess, Outcome::kDeviation, Outcome::kCollision, Outcome::kStuck,
                     Outcome::kStepLimit, Outcome::kNoConsistentPath, Outcome::kNoPlan,
-                    Outcome::kInvalid, Outcome::kAgentFailure}) {
+                    Outcome::kInvalid, Outcome::kAgentFailure, Outcome::kInvalidAction}) {
     if (name == OutcomeName(o)) return o;
   }
   throw std::invalid_argument("unknown outcome '" + name + "'");

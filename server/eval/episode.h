@@ -23,7 +23,10 @@ enum class Outcome {
   kNoConsistentPath,
   kNoPlan,
   kInvalid,
-  kAgentFailure
+  kAgentFailure,
+  // The agent answered with a command that is no command (NaN or infinite v or w): its failure,
+  // an attempt like any other (it cannot take an episode out of the success rate's denominator).
+  kInvalidAction
 };
 // Inverse of OutcomeName; throws std::invalid_argument for an unknown name.
 Outcome OutcomeFromName(const std::string& name);

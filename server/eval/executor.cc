@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <mutex>
 #include <stdexcept>
@@ -229,8 +230,10 @@ EpisodeRecord EpisodeExecutor::Run(const AreaScene& where, const NavTask& task, 
     }
     rec.time_agent += since(t_phase);
     if (!std::isfinite(a.v) || !std::isfinite(a.w)) {
-      rec.outcome = Outcome::kInvalid;
-      rec.reason = "agent returned a non-finite command";
+      char what[96];
+      std::snprintf(what, sizeof(what), "invalid action: v = %g, w = %g (not finite)", a.v, a.w);
+      rec.outcome = Outcome::kInvalidAction;
+      rec.reason = what;
       break;
     }
     if (options.keep_trace) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -145,6 +146,24 @@ class FailingAgent : public Agent {
   int fail_at_;
 };
 
+// Drives a little, then answers step `bad_at` with a command that is no number.
+class NanAgent : public Agent {
+ public:
+  explicit NanAgent(int bad_at) : bad_at_(bad_at) {}
+  std::string name() const override { return "nan"; }
+  AgentNeeds needs() const override { return {}; }
+  void Reset(const EpisodeContext&) override {}
+  Action Act(const Observation& o) override {
+    Action a;
+    a.v = 0.1;
+    if (o.step == bad_at_) a.w = std::numeric_limits<double>::quiet_NaN();
+    return a;
+  }
+
+ private:
+  int bad_at_;
+};
+
 class FeasibilityAgent : public Agent, public PlanFeasibility {
  public:
   explicit FeasibilityAgent(bool feasible) : feasible_(feasible) {}
@@ -157,6 +176,27 @@ class FeasibilityAgent : public Agent, public PlanFeasibility {
  private:
   bool feasible_;
 };
+
+// A NaN or infinite command is the agent's failure and an attempt: it cannot take the episode
+// out of the success rate (it once made the episode "invalid task", counted as not run).
+TEST_F(DemoEval, AnInvalidActionFailsTheEpisodeAndCountsAsAnAttempt) {
+  testing::Runner runner(scene_, area_);
+  NanAgent agent(3);
+  const NavTask task = Task({"office_1", "office_1_door"}, {3.5, 3.8, M_PI / 2});
+  const EpisodeRecord r = runner.Run(task, agent, 1);
+  EXPECT_EQ(r.outcome, Outcome::kInvalidAction);
+  EXPECT_EQ(r.reason, "invalid action: v = 0.1, w = nan (not finite)");
+  EXPECT_EQ(r.steps, 3);
+  ConstantAgent north(0.5, 0.0);
+  const EpisodeRecord ok = runner.Run(task, north, 1);
+  ASSERT_EQ(ok.outcome, Outcome::kSuccess);
+  const RunSummary s = Summarize(area_, {task, task}, {r, ok});
+  EXPECT_EQ(s.not_run, 0);
+  EXPECT_EQ(s.episodes, 2);
+  EXPECT_EQ(s.success.attempts, 2);
+  EXPECT_EQ(s.success.successes, 1);
+  EXPECT_EQ(OutcomeFromName("invalid action"), Outcome::kInvalidAction);
+}
 
 TEST_F(DemoEval, AnAgentThatCannotActFailsItsEpisode) {
   testing::Runner runner(scene_, area_);
