@@ -123,8 +123,7 @@ int NodeAnnotator::Annotate(const Pose2& pose, bool room_fallback) const {
   }
   for (int n : nodes_in_room_[room->id]) consider(n);
   if (rule_ == RoomRule::kExactRoom) {
-    if (best == kNone && room->node >= 0) best = room->node;
-    return best;
+    return best == kNone ? fallback_node_[room->id] : best;  // the room's node, or none
   }
   // The authors' fallback also replaces a node whose name is no room's; the prefix rule keeps only
   // nodes named after the room, so that happens only when no node qualified.
