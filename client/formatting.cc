@@ -82,14 +82,14 @@ std::string StateName(proto::JobState s) {
 std::string JobsTable(const proto::ListJobsResponse& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", "job", "owner",
+  std::snprintf(line, sizeof line, "%-17s %-10s %-10s %-14s %-20s %9s %8s\n", "job", "owner",
                 "state", "agent", "areas", "episodes", "success");
   o << line;
   for (const auto& j : r.jobs()) {
     std::string areas;
     for (const auto& a : j.spec().areas()) areas += (areas.empty() ? "" : ",") + a;
     const std::string done = std::to_string(j.done()) + "/" + std::to_string(j.total());
-    std::snprintf(line, sizeof line, "%-12s %-10s %-10s %-14s %-20s %9s %8s\n", j.id().c_str(),
+    std::snprintf(line, sizeof line, "%-17s %-10s %-10s %-14s %-20s %9s %8s\n", j.id().c_str(),
                   j.owner().c_str(), StateName(j.state()).c_str(),
                   (j.spec().agent() + (j.remote() ? "*" : "")).c_str(), areas.c_str(), done.c_str(),
                   j.done() ? Pct(static_cast<double>(j.successes()) / j.done()).c_str() : "-");
@@ -110,7 +110,6 @@ std::string JUnitXml(const proto::JobReport& r) {
     int tests = 0, failures = 0;
     for (const auto& e : j.at("episodes")) {
       const std::string outcome = e.at("outcome");
-      if (outcome == "no plan" || outcome == "invalid task") continue;  // not run, not counted
       ++tests;
       cases << "    <testcase classname=\"gnbench." << Xml(a.agent()) << "." << Xml(a.area())
             << "\" name=\"task_" << e.at("task_id").get<int>() << "\" time=\""

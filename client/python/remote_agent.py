@@ -104,6 +104,8 @@ def main():
                 successes += r.outcome == "success"
                 print(f"  result: {r.outcome} ({r.reason}) after {r.steps} steps, {r.path_length:.2f} m, "
                       f"plan completion {100 * r.plan_completion:.1f}%", flush=True)
+            elif kind == "error":  # the server is about to cut the stream, and says why
+                print(f"remote_agent: the server ends the run: {m.error}", file=sys.stderr, flush=True)
             elif kind == "finished":
                 print(f"job {m.finished.id} {pb.JobState.Name(m.finished.state)}: success {successes}/{episodes}", flush=True)
                 outgoing.put(None)  # close our side: the server ends the stream with OK

@@ -66,9 +66,6 @@ std::vector<AuthorTask> LoadAuthorTasks(const std::string& path) {
   return out;
 }
 
-namespace {
-
-// Candidate nodes for a task end: see ConvertAuthorTask.
 std::vector<int> EndCandidates(const Area& area, const std::string& room, const Pixel& px) {
   const TopoMap& topo = area.topo;
   const int own = topo.FindNode(room);
@@ -92,8 +89,6 @@ std::vector<int> EndCandidates(const Area& area, const std::string& room, const 
   if (twin >= 0) return {best, twin};
   return {best};
 }
-
-}  // namespace
 
 ConvertedTask ConvertAuthorTask(const Area& area, const AuthorTask& task) {
   ConvertedTask out;

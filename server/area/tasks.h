@@ -35,6 +35,11 @@ struct ConvertedTask {
 // twin giving the shorter plan; then the fewest-edge plan.
 ConvertedTask ConvertAuthorTask(const Area& area, const AuthorTask& task);
 
+// The nodes a task end in `room` at pixel `px` may be, by that conversion: the room's own node,
+// else the node nearest `px` (a door node replaced by its room node, a corridor node with its
+// twin). Empty when the area has no nodes.
+std::vector<int> EndCandidates(const Area& area, const std::string& room, const Pixel& px);
+
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double a);
 

@@ -18,6 +18,7 @@
 #include "server/eval/executor.h"
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
+#include "server/eval/task_check.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
           "--random-starts: applies to --tasks random:N only, got --tasks " + tasks_spec);
     }
     std::vector<NavTask> tasks;
+    std::shared_ptr<const CompiledScene> scene;
     if (tasks_spec == "authors") {
       const fs::path t = fs::path(yaml).parent_path() / (area_name + "_tasks.json");
       if (!fs::exists(t)) throw std::invalid_argument("--tasks authors: no " + t.string());
@@ -112,6 +114,11 @@ int main(int argc, char** argv) {
       if (difficulty == "I") filter.difficulty = Difficulty::kI;
       if (difficulty == "II") filter.difficulty = Difficulty::kII;
       if (difficulty == "III") filter.difficulty = Difficulty::kIII;
+      // Only tasks that can run, drawn as the server draws a job's (a room node in a wall is
+      // never a start).
+      scene = CompiledScene::Compile(area);
+      Sim check(scene);
+      filter.runnable = [&](const NavTask& t) { return TaskProblem(area, check, t).empty(); };
       tasks = RandomTasks(area, n, seed, filter);
       tasks_spec = RandomTaskSpec(n, filter.start);
     } else {
@@ -125,7 +132,7 @@ int main(int argc, char** argv) {
     if (tasks.empty()) throw std::invalid_argument("--tasks: the task list is empty");
     const MakeAgentFn make_agent = [&] { return registry.Make(agent); };
     make_agent();  // an unknown agent or unreadable weights fail before the scene is compiled
-    const auto scene = CompiledScene::Compile(area);
+    if (!scene) scene = CompiledScene::Compile(area);
     SuiteOptions options;
     options.workers = workers;
     options.seed = seed;

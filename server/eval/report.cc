@@ -64,6 +64,8 @@ RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks,
     if (e.outcome == Outcome::kNoPlan || e.outcome == Outcome::kInvalid) {
       ++s.not_run;
       ++failures[OutcomeName(e.outcome)];
+      s.success.attempts++;
+      s.per_difficulty[static_cast<int>(e.difficulty)].success.attempts++;
       continue;
     }
     ++s.episodes;
@@ -143,7 +145,7 @@ std::string MarkdownReport(const RunSummary& s, const std::vector<NavTask>& task
   std::ostringstream o;
   o << "# " << s.agent << " on " << s.area << "\n\n";
   o << "Tasks: " << s.tasks << ", episodes run: " << s.episodes
-    << ", not run (no plan or invalid): " << s.not_run << ".\n\n";
+    << ", not run (no plan or invalid, each a failure): " << s.not_run << ".\n\n";
   o << "| Area | Model | cf | fd | tr | tl | s | I | II | III | Total SR / PC |\n";
   o << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   o << "| " << s.area << " | " << s.agent;

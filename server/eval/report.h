@@ -30,11 +30,14 @@ struct RunSummary {
   std::string area, agent;
   int tasks = 0;     // in the task list
   int episodes = 0;  // run (tasks with a valid plan)
-  int not_run = 0;   // no plan or invalid
+  int not_run = 0;   // no plan or invalid: failures of the task list, never left out of a score
+  // One denominator, the job's every episode: a task that could not run is a failed attempt with
+  // no plan completed (the server refuses such tasks when a job is submitted).
   Rate success;
   double completion_sum = 0;
   std::optional<double> plan_completion() const {
-    return episodes ? std::optional<double>(completion_sum / episodes) : std::nullopt;
+    return success.attempts ? std::optional<double>(completion_sum / success.attempts)
+                            : std::nullopt;
   }
   Rate ceiling;                 // tasks with a plan-consistent path (expert's finding) / episodes
   Rate success_within_ceiling;  // successes among tasks that have a plan-consistent path

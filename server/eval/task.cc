@@ -194,9 +194,11 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed,
     }
     const double yaw =
         WrapAngle(topo.edges[plan->edges[0]].heading + yaw_noise * std::numbers::pi / 180.0);
-    out.push_back(
+    NavTask task =
         FromPlan(area, static_cast<int>(out.size()), {start.x(), start.y(), yaw}, s, g, plan,
-                 "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size())));
+                 "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size()));
+    if (filter.runnable && !filter.runnable(task)) continue;
+    out.push_back(std::move(task));
   }
   return out;
 }

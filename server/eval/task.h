@@ -1,5 +1,6 @@
 #pragma once
 // Navigation tasks: the authors' suites, seeded random tasks, and task lists as data (JSON).
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ struct RandomTaskFilter {
   int max_plan_nodes = 1000;
   StartPlacement start = StartPlacement::kNode;
   double start_clearance = 0.30;  // metres, kRoom only
+  // When set, a drawn task it refuses is drawn again (the server passes TaskCheck's test, so a
+  // room node inside a wall is never a start). Unset, the draws are those of before it existed.
+  std::function<bool(const NavTask&)> runnable;
 };
 // Seeded random tasks as the authors drew them: start and goal among room nodes outside
 // invalid_rooms, the shortest plan, the start pose in the start room (see StartPlacement) facing

@@ -74,4 +74,13 @@ grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
   return {grpc::StatusCode::UNAUTHENTICATED, "authorization: unknown token"};
 }
 
+std::string TokenTable::QuotaKey(const grpc::ServerContext& context,
+                                 const std::string& owner) const {
+  if (enabled_) return owner;
+  std::string peer = context.peer();  // "ipv4:127.0.0.1:54321", "ipv6:[::1]:54321"
+  if (const size_t colon = peer.rfind(':'); colon != std::string::npos && colon > 5)
+    peer.resize(colon);
+  return "peer " + peer;
+}
+
 }  // namespace gnbench

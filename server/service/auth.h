@@ -16,6 +16,9 @@ class TokenTable {
   bool enabled() const { return enabled_; }
   // The caller's name from "authorization: Bearer TOKEN", or UNAUTHENTICATED naming what is wrong.
   grpc::Status Authenticate(const grpc::ServerContext& context, std::string* owner) const;
+  // Whom a caller's quotas count against: its token's name, or without tokens (everyone is
+  // "anonymous") its peer's address without the port ("peer ipv4:127.0.0.1").
+  std::string QuotaKey(const grpc::ServerContext& context, const std::string& owner) const;
 
  private:
   bool enabled_ = false;

@@ -21,9 +21,10 @@ grpc::Status BenchmarkService::Watch(grpc::ServerContext* context,
   return HandleWatch(ctx_, *context, *request, writer);
 }
 
-grpc::Status BenchmarkService::GetReport(grpc::ServerContext*, const proto::ReportRequest* request,
+grpc::Status BenchmarkService::GetReport(grpc::ServerContext* context,
+                                         const proto::ReportRequest* request,
                                          proto::JobReport* response) {
-  return HandleReport(ctx_, *request, response);
+  return HandleReport(ctx_, *context, *request, response);
 }
 
 grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context,
@@ -32,9 +33,10 @@ grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context,
   return HandleCancel(ctx_, *context, *request, response);
 }
 
-grpc::Status BenchmarkService::ListJobs(grpc::ServerContext*, const proto::ListJobsRequest* request,
+grpc::Status BenchmarkService::ListJobs(grpc::ServerContext* context,
+                                        const proto::ListJobsRequest* request,
                                         proto::ListJobsResponse* response) {
-  return HandleListJobs(ctx_, *request, response);
+  return HandleListJobs(ctx_, *context, *request, response);
 }
 
 grpc::Status RemoteAgentService::Run(

@@ -1,11 +1,13 @@
 #include "server/service/job_manager.h"
 
+#include <algorithm>
 #include <ctime>
 #include <map>
 
 #include "server/eval/executor.h"
 #include "server/service/episode_codec.h"
 #include "server/service/job_report.h"
+#include "server/service/quote.h"
 
 namespace gnbench {
 namespace {
@@ -43,6 +45,7 @@ JobManager::JobManager(const AreaRegistry& areas, const AgentRegistry& agents, J
                        const ServerLimits& limits, int workers, Log log)
     : areas_(areas), agents_(agents), store_(store), limits_(limits), log_(std::move(log)) {
   for (int i = 0; i < workers; ++i) workers_.emplace_back([this, i] { WorkerLoop(i); });
+  storage_watcher_ = std::thread([this] { StorageWatcher(); });
 }
 
 JobManager::~JobManager() {
@@ -52,22 +55,113 @@ JobManager::~JobManager() {
   }
   work_cv_.notify_all();
   event_cv_.notify_all();
+  storage_cv_.notify_all();
   for (auto& t : workers_) t.join();
+  storage_watcher_.join();
+}
+
+void JobManager::StorageFaultLocked(const StoreError& e) {
+  const bool fresh = storage_fault_.empty();
+  storage_fault_ = e.what();
+  storage_lost_ = storage_lost_ || e.kind == StoreError::kLost;
+  if (fresh || e.kind == StoreError::kLost) {
+    log_("storage: " + storage_fault_ +
+         (storage_lost_ ? "; work stopped" : "; work paused until writes succeed again"));
+  }
+  for (const auto& j : jobs_) {
+    if (Active(j->info.state()) && !j->info.remote())
+      j->info.set_error("paused: " + storage_fault_);
+  }
+  event_cv_.notify_all();
+  storage_cv_.notify_all();
+}
+
+grpc::Status JobManager::StorageStatusLocked() const {
+  if (storage_fault_.empty()) return grpc::Status::OK;
+  if (storage_lost_) return {grpc::StatusCode::UNAVAILABLE, storage_fault_};
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          storage_fault_ + " (nothing stored is lost; work resumes when writes succeed again)"};
+}
+
+grpc::Status JobManager::StorageStatus() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return StorageStatusLocked();
+}
+
+void JobManager::SaveStateLocked(const std::shared_ptr<Job>& job) {
+  try {
+    store_.SetState(job->info);
+  } catch (const StoreError& e) {
+    if (std::find(unsaved_states_.begin(), unsaved_states_.end(), job) == unsaved_states_.end())
+      unsaved_states_.push_back(job);
+    StorageFaultLocked(e);
+  }
+}
+
+void JobManager::StorageWatcher() {
+  std::unique_lock<std::mutex> lock(mu_);
+  for (;;) {
+    storage_cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_; });
+    if (stopping_) return;
+    if (storage_fault_.empty() || storage_lost_) continue;
+    lock.unlock();
+    bool ok = true;
+    try {
+      store_.Probe();
+    } catch (const StoreError& e) {
+      ok = false;
+      lock.lock();
+      if (e.kind == StoreError::kLost) StorageFaultLocked(e);
+      continue;
+    }
+    lock.lock();
+    if (!ok) continue;
+    std::vector<std::shared_ptr<Job>> unsaved;
+    unsaved.swap(unsaved_states_);
+    try {
+      for (size_t i = 0; i < unsaved.size(); ++i) {
+        store_.SetState(unsaved[i]->info);
+        unsaved[i] = nullptr;
+      }
+    } catch (const StoreError& e) {
+      for (auto& j : unsaved)
+        if (j) unsaved_states_.push_back(j);
+      StorageFaultLocked(e);
+      continue;
+    }
+    log_("storage: writes succeed again; work resumes");
+    storage_fault_.clear();
+    for (const auto& j : jobs_) {
+      if (Active(j->info.state()) && j->info.error().rfind("paused: ", 0) == 0)
+        j->info.clear_error();
+    }
+    work_cv_.notify_all();
+    event_cv_.notify_all();
+  }
+}
+
+void JobManager::BeginShutdown() {
+  std::lock_guard<std::mutex> lock(mu_);
+  shutting_down_ = true;
 }
 
 void JobManager::Resume() {
   for (StoredJob& stored : store_.LoadAll()) {
     auto job = std::make_shared<Job>();
     job->info = stored.info;
+    job->quota_key = job->info.owner();
     if (!Active(job->info.state())) {
       std::lock_guard<std::mutex> lock(mu_);
       jobs_.push_back(job);
       continue;
     }
     if (job->info.remote()) {
+      const size_t kept = stored.episodes.size();
       job->info.set_state(proto::JOB_FAILED);
-      job->info.set_error("the server stopped during this remote run");
-      store_.SetState(job->info.id(), job->info.state(), job->info.error());
+      job->info.set_error("the server stopped during this remote run: " + std::to_string(kept) +
+                          " of " + std::to_string(job->info.total()) + " episodes stored");
+      job->info.set_done(static_cast<int>(kept));
+      store_.SetState(job->info);
       log_("job " + job->info.id() + " failed: " + job->info.error());
       std::lock_guard<std::mutex> lock(mu_);
       jobs_.push_back(job);
@@ -83,7 +177,7 @@ void JobManager::Resume() {
       job->info.set_state(proto::JOB_FAILED);
       job->info.set_error("cannot resume: " +
                           (s.ok() ? std::string("the areas' tasks changed") : s.error_message()));
-      store_.SetState(job->info.id(), job->info.state(), job->info.error());
+      store_.SetState(job->info);
       log_("job " + job->info.id() + " failed: " + job->info.error());
       std::lock_guard<std::mutex> lock(mu_);
       jobs_.push_back(job);
@@ -116,8 +210,8 @@ void JobManager::Resume() {
   work_cv_.notify_all();
 }
 
-grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& spec, bool remote,
-                               std::shared_ptr<Job>* out) {
+grpc::Status JobManager::Admit(const std::string& owner, const std::string& quota_key,
+                               const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out) {
   auto job = std::make_shared<Job>();
   try {
     if (grpc::Status s =
@@ -129,21 +223,28 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
     return {grpc::StatusCode::FAILED_PRECONDITION, std::string("tasks: ") + e.what()};
   }
   std::lock_guard<std::mutex> lock(mu_);
+  if (grpc::Status s = StorageStatusLocked(); !s.ok()) return s;
   int active = 0;
-  for (const auto& j : jobs_) active += j->info.owner() == owner && Active(j->info.state());
+  for (const auto& j : jobs_) active += j->quota_key == quota_key && Active(j->info.state());
   if (active >= limits_.max_active_jobs_per_owner) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-            "jobs: " + owner + " already has " + std::to_string(active) +
+            "jobs: " + quota_key + " already has " + std::to_string(active) +
                 " queued or running jobs, the limit is " +
                 std::to_string(limits_.max_active_jobs_per_owner)};
   }
   job->info.set_owner(owner);
+  job->quota_key = quota_key;
   *job->info.mutable_spec() = spec;
   job->info.set_state(remote ? proto::JOB_RUNNING : proto::JOB_QUEUED);
   job->info.set_total(job->expanded.total);
   job->info.set_remote(remote);
   job->info.set_created_unix(static_cast<int64_t>(std::time(nullptr)));
-  job->info.set_id(store_.CreateJob(job->info));
+  try {
+    job->info.set_id(store_.CreateJob(job->info));
+  } catch (const StoreError& e) {
+    StorageFaultLocked(e);
+    return StorageStatusLocked();
+  }
   job->results.resize(job->expanded.total);
   if (remote) {
     job->started = std::chrono::steady_clock::now();
@@ -163,18 +264,45 @@ grpc::Status JobManager::Admit(const std::string& owner, const proto::JobSpec& s
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::Submit(const std::string& owner, const proto::JobSpec& spec,
-                                proto::JobInfo* out) {
+grpc::Status JobManager::Submit(const std::string& owner, const std::string& quota_key,
+                                const proto::JobSpec& spec, proto::JobInfo* out) {
   std::shared_ptr<Job> job;
-  if (grpc::Status s = Admit(owner, spec, false, &job); !s.ok()) return s;
+  if (grpc::Status s = Admit(owner, quota_key, spec, false, &job); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *out = job->info;
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::CreateRemote(const std::string& owner, const proto::JobSpec& spec,
-                                      std::shared_ptr<Job>* out) {
-  return Admit(owner, spec, true, out);
+grpc::Status JobManager::CreateRemote(const std::string& owner, const std::string& quota_key,
+                                      const proto::JobSpec& spec, std::shared_ptr<Job>* out) {
+  return Admit(owner, quota_key, spec, true, out);
+}
+
+grpc::Status JobManager::AcquireRemoteSlot(const std::string& quota_key) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (remote_open_ >= limits_.max_remote_runs) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "remote runs: " + std::to_string(remote_open_) +
+                " starting or running, the server's limit is " +
+                std::to_string(limits_.max_remote_runs) + " (--max-remote-runs)"};
+  }
+  int& mine = remote_by_key_[quota_key];
+  if (mine >= limits_.max_remote_runs_per_owner) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+            "remote runs: " + quota_key + " has " + std::to_string(mine) +
+                " starting or running, the limit is " +
+                std::to_string(limits_.max_remote_runs_per_owner) +
+                " (--max-remote-runs-per-owner)"};
+  }
+  ++mine;
+  ++remote_open_;
+  return grpc::Status::OK;
+}
+
+void JobManager::ReleaseRemoteSlot(const std::string& quota_key) {
+  std::lock_guard<std::mutex> lock(mu_);
+  --remote_open_;
+  if (--remote_by_key_[quota_key] <= 0) remote_by_key_.erase(quota_key);
 }
 
 void JobManager::WorkerLoop(int) {
@@ -185,7 +313,7 @@ void JobManager::WorkerLoop(int) {
     int index = -1;
     {
       std::unique_lock<std::mutex> lock(mu_);
-      work_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      work_cv_.wait(lock, [&] { return stopping_ || (!queue_.empty() && storage_fault_.empty()); });
       if (stopping_) return;
       // Round robin over the queued jobs: one episode of each in turn.
       next_job_ %= queue_.size();
@@ -206,6 +334,7 @@ void JobManager::WorkerLoop(int) {
     }
     proto::EpisodeResult result;
     std::string error;
+    std::optional<StoreError> fault;
     try {
       int t = 0;
       const AreaTasks& at = job->AreaOf(index, &t);
@@ -223,12 +352,20 @@ void JobManager::WorkerLoop(int) {
         cancelled = !Active(job->info.state());
       }
       if (!cancelled) store_.SaveEpisode(job->info.id(), result);
+    } catch (const StoreError& e) {
+      fault.emplace(e);
     } catch (const std::exception& e) {
       error = "episode " + std::to_string(index) + ": " + e.what();
     }
     std::lock_guard<std::mutex> lock(mu_);
     job->in_flight--;
     if (!Active(job->info.state())) continue;
+    if (fault) {  // not stored: the episode waits, first in line, for the store to take it
+      job->pending.push_front(index);
+      if (std::find(queue_.begin(), queue_.end(), job) == queue_.end()) queue_.push_back(job);
+      StorageFaultLocked(*fault);
+      continue;
+    }
     if (!error.empty()) {
       End(job, proto::JOB_FAILED, error);
       continue;
@@ -261,7 +398,7 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
   job->info.set_error(error);
   job->pending.clear();
   std::erase(queue_, job);
-  store_.SetState(job->info.id(), state, error);
+  SaveStateLocked(job);
   if (state == proto::JOB_DONE) {
     log_("job " + job->info.id() + " done: success " +
          Percent(job->info.successes(), job->info.total()) + " (" +
@@ -273,18 +410,39 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
   event_cv_.notify_all();
 }
 
-void JobManager::FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index,
-                                     const EpisodeRecord& record) {
+grpc::Status JobManager::FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index,
+                                             const EpisodeRecord& record) {
   proto::EpisodeResult result = EncodeEpisode(record, index);
-  store_.SaveEpisode(job->info.id(), result);
+  try {
+    store_.SaveEpisode(job->info.id(), result);
+  } catch (const StoreError& e) {
+    std::lock_guard<std::mutex> lock(mu_);
+    StorageFaultLocked(e);
+    const grpc::Status s = StorageStatusLocked();
+    if (Active(job->info.state())) {
+      End(job, proto::JOB_FAILED,
+          "episode " + std::to_string(index) + " could not be stored: " + s.error_message() + "; " +
+              std::to_string(job->info.done()) + " of " + std::to_string(job->info.total()) +
+              " episodes stored");
+    }
+    return s;
+  }
   std::lock_guard<std::mutex> lock(mu_);
   if (Active(job->info.state())) Finish(job, index, std::move(result));
+  return grpc::Status::OK;
 }
 
 void JobManager::EndRemote(const std::shared_ptr<Job>& job, proto::JobState state,
                            const std::string& error) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (Active(job->info.state())) End(job, state, error);
+  if (!Active(job->info.state())) return;
+  if (shutting_down_) {
+    End(job, proto::JOB_FAILED,
+        "the server stopped (SIGTERM) during this remote run: " + std::to_string(job->info.done()) +
+            " of " + std::to_string(job->info.total()) + " episodes stored");
+    return;
+  }
+  End(job, state, error);
 }
 
 bool JobManager::IsCancelled(const std::shared_ptr<Job>& job) {
@@ -300,7 +458,7 @@ grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out) 
       return grpc::Status::OK;
     }
   }
-  return {grpc::StatusCode::NOT_FOUND, "job: unknown job '" + id + "'"};
+  return {grpc::StatusCode::NOT_FOUND, "job: unknown job " + Quote(id)};
 }
 
 grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, const std::string& id,
@@ -359,13 +517,26 @@ grpc::Status JobManager::Report(const std::string& id,
   }
   if (!s.ok())
     return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + ": " + s.error_message()};
-  const std::vector<proto::EpisodeResult> episodes = store_.LoadEpisodes(id);
+  std::vector<proto::EpisodeResult> episodes;
+  try {
+    episodes = store_.LoadEpisodes(id);
+  } catch (const StoreError& e) {
+    return {e.kind == StoreError::kCorrupt ? grpc::StatusCode::DATA_LOSS
+                                           : grpc::StatusCode::UNAVAILABLE,
+            e.what()};
+  }
   if (static_cast<int>(episodes.size()) != expanded.total) {
     return {grpc::StatusCode::DATA_LOSS, "job: " + id + ": " + std::to_string(episodes.size()) +
                                              " of " + std::to_string(expanded.total) +
                                              " episodes stored"};
   }
-  auto report = std::make_shared<const proto::JobReport>(BuildJobReport(info, expanded, episodes));
+  std::shared_ptr<const proto::JobReport> report;
+  try {
+    report = std::make_shared<const proto::JobReport>(BuildJobReport(info, expanded, episodes));
+  } catch (const std::exception& e) {  // a record that parses but does not decode
+    return {grpc::StatusCode::DATA_LOSS, "job " + id + ": a stored episode cannot be decoded (" +
+                                             e.what() + ") in --db " + store_.path()};
+  }
   std::lock_guard<std::mutex> lock(mu_);
   job->report = report;
   *out = report;

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -33,6 +34,7 @@ struct Job {
       finished;                      // finished episodes without their traces, in finishing order
   std::vector<int> successes_after;  // successes counted after each of them
   std::optional<std::chrono::steady_clock::time_point> started;
+  std::string quota_key;  // whom it counts against (its owner for jobs resumed from the store)
   std::shared_ptr<const proto::JobReport> report;
   // The task of episode `index`.
   const AreaTasks& AreaOf(int index, int* task_index) const;
@@ -49,15 +51,28 @@ class JobManager {
   // their stored episodes, unfinished remote runs marked failed (their client is gone).
   void Resume();
 
-  grpc::Status Submit(const std::string& owner, const proto::JobSpec& spec, proto::JobInfo* out);
+  // `quota_key`: whom the job counts against (TokenTable::QuotaKey).
+  grpc::Status Submit(const std::string& owner, const std::string& quota_key,
+                      const proto::JobSpec& spec, proto::JobInfo* out);
   // A remote run: stored and listed like any job, but its episodes are run by the caller.
-  grpc::Status CreateRemote(const std::string& owner, const proto::JobSpec& spec,
-                            std::shared_ptr<Job>* out);
+  grpc::Status CreateRemote(const std::string& owner, const std::string& quota_key,
+                            const proto::JobSpec& spec, std::shared_ptr<Job>* out);
+  // A remote run's slot, held from its stream's opening to its end: RESOURCE_EXHAUSTED over
+  // --max-remote-runs or --max-remote-runs-per-owner.
+  grpc::Status AcquireRemoteSlot(const std::string& quota_key);
+  void ReleaseRemoteSlot(const std::string& quota_key);
   // Stores a remote run's finished episode and tells watchers.
-  void FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index, const EpisodeRecord& record);
+  // Not OK when it could not be stored (the run then fails with StorageStatus's reason).
+  grpc::Status FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index,
+                                   const EpisodeRecord& record);
   // Ends a remote run (done, cancelled or failed).
   void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
   bool IsCancelled(const std::shared_ptr<Job>& job);
+  // Called when the server begins to stop (SIGTERM): remote runs cut by it are recorded as such.
+  void BeginShutdown();
+  // OK, or why no work can be stored now (RESOURCE_EXHAUSTED for a full disk, retried each
+  // second; UNAVAILABLE for a database deleted or replaced under the server).
+  grpc::Status StorageStatus();
 
   // `caller` must own the job when `check_owner`.
   grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id,
@@ -75,13 +90,19 @@ class JobManager {
   proto::JobEvent Snapshot(const std::shared_ptr<Job>& job);
 
  private:
-  grpc::Status Admit(const std::string& owner, const proto::JobSpec& spec, bool remote,
-                     std::shared_ptr<Job>* out);
+  grpc::Status Admit(const std::string& owner, const std::string& quota_key,
+                     const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out);
   void WorkerLoop(int worker);
   // With mu_ held: records a finished episode, ends the job when it was the last.
   void Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result);
   void End(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
   proto::JobEvent EventLocked(const Job& job) const;
+  // With mu_ held: a store write failed. The queue pauses (each active job says why) until the
+  // watcher's probe write succeeds; a lost database stops work for good.
+  void StorageFaultLocked(const StoreError& e);
+  grpc::Status StorageStatusLocked() const;
+  void StorageWatcher();
+  void SaveStateLocked(const std::shared_ptr<Job>& job);
 
   const AreaRegistry& areas_;
   const AgentRegistry& agents_;
@@ -94,7 +115,15 @@ class JobManager {
   std::vector<std::shared_ptr<Job>> queue_;  // server jobs with episodes to start, oldest first
   size_t next_job_ = 0;                      // round-robin position in queue_
   bool stopping_ = false;
+  bool shutting_down_ = false;
+  int remote_open_ = 0;                       // remote-run streams holding a slot
+  std::map<std::string, int> remote_by_key_;  // of them, by quota key
+  std::string storage_fault_;                 // empty while writes succeed
+  bool storage_lost_ = false;
+  std::vector<std::shared_ptr<Job>> unsaved_states_;  // job states to store when space returns
+  std::condition_variable storage_cv_;
   std::vector<std::thread> workers_;
+  std::thread storage_watcher_;
 };
 
 }  // namespace gnbench

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <set>
 
+#include "server/eval/task_check.h"
+#include "server/service/quote.h"
+
 namespace gnbench {
 namespace {
 
@@ -17,10 +20,12 @@ bool ValidLabel(const std::string& s) {
   return true;
 }
 
-grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vector<NavTask>* out) {
+grpc::Status ListTasks(const proto::TaskList& list, const Area& area, Sim& sim,
+                       std::vector<NavTask>* out) {
   if (list.tasks().empty()) return Invalid("tasks.list.tasks: empty");
   if (!list.area().empty() && list.area() != area.name) {
-    return Invalid("tasks.list.area: '" + list.area() + "' is not the job's area " + area.name);
+    return Invalid("tasks.list.area: " + Quote(list.area()) + " is not the job's area " +
+                   area.name);
   }
   std::set<int> ids;
   for (int i = 0; i < list.tasks_size(); ++i) {
@@ -30,7 +35,7 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
       return Invalid(field + ".id: " + std::to_string(t.id()) + " given twice");
     if (t.id() < 0) return Invalid(field + ".id: negative");
     if (!t.area().empty() && t.area() != area.name) {
-      return Invalid(field + ".area: '" + t.area() + "' is not the job's area " + area.name);
+      return Invalid(field + ".area: " + Quote(t.area()) + " is not the job's area " + area.name);
     }
     if (!t.has_start()) return Invalid(field + ".start: missing");
     const double xs[] = {t.start().x(), t.start().y(), t.start().yaw()};
@@ -42,16 +47,18 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
     NavTask nt;
     nt.id = t.id();
     nt.area = area.name;
-    nt.start = {t.start().x(), t.start().y(), t.start().yaw()};
+    nt.start = {t.start().x(), t.start().y(), NormalisedYaw(t.start().yaw())};
     nt.start_node = t.start_node();
     nt.goal_node = t.goal_node();
     nt.plan.assign(t.plan().begin(), t.plan().end());
     nt.source = t.source().empty() ? "list" : t.source();
     if (area.topo.FindNode(nt.start_node) < 0) {
-      return Invalid(field + ".start_node: unknown node '" + nt.start_node + "' in " + area.name);
+      return Invalid(field + ".start_node: unknown node " + Quote(nt.start_node) + " in " +
+                     area.name);
     }
     if (area.topo.FindNode(nt.goal_node) < 0) {
-      return Invalid(field + ".goal_node: unknown node '" + nt.goal_node + "' in " + area.name);
+      return Invalid(field + ".goal_node: unknown node " + Quote(nt.goal_node) + " in " +
+                     area.name);
     }
     if (nt.plan.empty()) {
       const auto plan =
@@ -61,6 +68,8 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, std::vecto
     }
     const ResolvedTask r = ResolveTask(area, nt);
     if (!r.error.empty()) return Invalid(field + ": " + r.error);
+    if (const std::string p = TaskProblem(area, sim, nt); !p.empty())
+      return Invalid(field + "." + p);
     out->push_back(std::move(nt));
   }
   return grpc::Status::OK;
@@ -76,6 +85,9 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
                                                       " areas, the limit is " +
                                                       std::to_string(limits.max_areas_per_job)};
   }
+  if (spec.agent().size() > 100) {
+    return Invalid("agent: " + Quote(spec.agent()) + " is not an agent name (over 100 characters)");
+  }
   if (agents) {
     try {
       agents->Make(spec.agent());
@@ -83,8 +95,8 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
       return Invalid(std::string("agent: ") + e.what());
     }
   } else if (!ValidLabel(spec.agent())) {
-    return Invalid("agent: '" + spec.agent() +
-                   "' is not a name (1-64 letters, digits, '_', '-', '.')");
+    return Invalid("agent: " + Quote(spec.agent()) +
+                   " is not a name (1-64 letters, digits, '_', '-', '.')");
   }
   if (spec.max_steps() < 0) return Invalid("max_steps: negative");
   if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
@@ -123,10 +135,10 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     }
     if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" &&
         r.difficulty() != "III") {
-      return Invalid("tasks.random.difficulty: '" + r.difficulty() + "' is not I, II or III");
+      return Invalid("tasks.random.difficulty: " + Quote(r.difficulty()) + " is not I, II or III");
     }
     if (!r.starts().empty() && r.starts() != "node" && r.starts() != "room") {
-      return Invalid("tasks.random.starts: '" + r.starts() + "' is not node or room");
+      return Invalid("tasks.random.starts: " + Quote(r.starts()) + " is not node or room");
     }
   }
   std::set<std::string> seen;
@@ -134,16 +146,25 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     const std::string& name = spec.areas(i);
     const std::string field = "areas[" + std::to_string(i) + "]";
     const Area* area = registry.Find(name);
-    if (!area) return Invalid(field + ": unknown area '" + name + "'");
+    if (!area) return Invalid(field + ": unknown area " + Quote(name));
     if (!seen.insert(name).second) return Invalid(field + ": area '" + name + "' named twice");
     AreaTasks at;
     at.area = area;
+    // Every task is checked as the executor will run it: refused here, not left out of a score.
+    Sim sim(registry.Scene(name));
     switch (ts.kind_case()) {
       case proto::TaskSpec::kAuthors: {
         const std::string file = registry.AuthorsTasksFile(name);
         if (file.empty())
           return Invalid("tasks.authors: area '" + name + "' has no authors' task file");
         at.tasks = AuthorsTasks(*area, file);
+        for (const NavTask& t : at.tasks) {
+          if (const std::string p = TaskProblem(*area, sim, t); !p.empty()) {
+            return {grpc::StatusCode::FAILED_PRECONDITION,
+                    "tasks.authors: " + name + " task " + std::to_string(t.id) + " (" + t.source +
+                        ") cannot run, a defect of the area's task file: " + p};
+          }
+        }
         out->task_spec = "authors";
         break;
       }
@@ -155,6 +176,7 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
         if (d == "III") filter.difficulty = Difficulty::kIII;
         if (!ts.random().starts().empty())
           filter.start = StartPlacementFromName(ts.random().starts(), "tasks.random.starts");
+        filter.runnable = [&](const NavTask& t) { return TaskProblem(*area, sim, t).empty(); };
         try {
           at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
         } catch (const std::invalid_argument& e) {
@@ -164,7 +186,7 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
         break;
       }
       case proto::TaskSpec::kList: {
-        if (grpc::Status s = ListTasks(ts.list(), *area, &at.tasks); !s.ok()) return s;
+        if (grpc::Status s = ListTasks(ts.list(), *area, sim, &at.tasks); !s.ok()) return s;
         out->task_spec = "list";
         break;
       }

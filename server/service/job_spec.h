@@ -21,6 +21,12 @@ struct ServerLimits {
   int max_message_bytes = 4 << 20;    // largest request the server accepts
   int max_areas_per_job = 16;
   int max_step_timeout_ms = 60000;
+  // Remote runs simulate on threads of their own, outside --workers: each holds one gRPC thread
+  // (the stream) and two of its own (reading actions, writing observations) from its first byte,
+  // so these caps bound them from the start, before a 'start' arrives.
+  int max_remote_runs = 16;             // open RemoteAgent.Run streams, starting or running
+  int max_remote_runs_per_owner = 4;    // of one owner (token name, or peer address without tokens)
+  int remote_start_timeout_ms = 10000;  // from the stream's opening to its 'start' message
 };
 
 struct AreaTasks {

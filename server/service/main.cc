@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -23,9 +24,11 @@
 
 namespace {
 std::unique_ptr<grpc::Server> g_server;
+gnbench::JobManager* g_jobs = nullptr;
 void Stop(int) {
   // Shutdown from a signal handler is not safe in general; a detached thread does the work.
   std::thread([] {
+    if (g_jobs) g_jobs->BeginShutdown();  // remote runs it cuts are recorded as cut by it
     if (g_server) g_server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   }).detach();
 }
@@ -81,7 +84,23 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   app.add_option("--max-message-bytes", limits.max_message_bytes, "largest request accepted")
       ->check(CLI::Range(1024, 1 << 30));
+  app.add_option("--max-remote-runs", limits.max_remote_runs,
+                 "RemoteAgent.Run streams open at once, starting or running (each holds three "
+                 "threads outside --workers); over it RESOURCE_EXHAUSTED")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--max-remote-runs-per-owner", limits.max_remote_runs_per_owner,
+                 "of them, per owner (token name; peer address without --tokens)")
+      ->check(CLI::Range(1, 10000));
+  bool private_reads = false;
+  app.add_flag("--private-reads", private_reads,
+               "reading calls (jobs, watch, report) need a token and see only the caller's jobs");
+  double start_timeout_s = limits.remote_start_timeout_ms / 1000.0;
+  app.add_option("--remote-start-timeout-s", start_timeout_s,
+                 "seconds a remote run's stream may wait for its 'start' message")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 3600.0));
   CLI11_PARSE(app, argc, argv);
+  limits.remote_start_timeout_ms = static_cast<int>(std::lround(start_timeout_s * 1000));
   const gnbench::AgentRegistry agents = gnbench::BuiltinAgents(models);
   try {
     if (tls_cert.empty() != tls_key.empty())
@@ -90,10 +109,13 @@ int main(int argc, char** argv) {
     const gnbench::AreaRegistry areas(maps);
     const gnbench::TokenTable tokens =
         tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
+    if (private_reads && !tokens.enabled())
+      throw std::invalid_argument("--private-reads needs --tokens (reads are by token name)");
     gnbench::JobStore store(db);
     gnbench::JobManager jobs(areas, agents, store, limits, workers, Log);
     jobs.Resume();
-    const gnbench::ServiceContext context{areas, jobs, tokens, limits};
+    g_jobs = &jobs;
+    const gnbench::ServiceContext context{areas, jobs, tokens, limits, private_reads};
     gnbench::AreasService areas_service(areas, limits.max_image_side);
     gnbench::BenchmarkService benchmark_service(context);
     gnbench::RemoteAgentService remote_service(context);
@@ -110,6 +132,11 @@ int main(int argc, char** argv) {
     int bound = 0;
     builder.AddListeningPort(host + ":" + std::to_string(port), credentials, &bound);
     builder.SetMaxReceiveMessageSize(limits.max_message_bytes);
+    // The server's own thread budget: one per remote run, 64 for every other call (unary calls
+    // and Watch streams); past it gRPC answers RESOURCE_EXHAUSTED rather than start a thread.
+    grpc::ResourceQuota quota("gnbench-server");
+    quota.SetMaxThreads(limits.max_remote_runs + 64);
+    builder.SetResourceQuota(quota);
     builder.RegisterService(&areas_service);
     builder.RegisterService(&benchmark_service);
     builder.RegisterService(&remote_service);
@@ -126,6 +153,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     g_server->Wait();
     g_server.reset();
+    g_jobs = nullptr;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-server: %s\n", e.what());
     return 2;

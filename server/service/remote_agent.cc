@@ -7,6 +7,13 @@
 namespace gnbench {
 
 Action RemoteAgent::Act(const Observation& obs) {
+  // One observation in flight: step N+1 goes out only once step N's has been written to the
+  // stream, so a client that sends its actions ahead and never reads holds one image in the
+  // server, not all of them; a reader too slow for the step deadline fails its own episode.
+  if (!outbox_.Drain(std::chrono::steady_clock::now() + timeout_)) {
+    throw AgentFailure(outbox_.broken() ? "client disconnected"
+                                        : "agent timeout: the client did not read its observation");
+  }
   proto::ServerMessage m;
   auto* o = m.mutable_observation();
   o->set_episode(episode_);
@@ -61,7 +68,7 @@ std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
           executor.Run(where, task, agent, EpisodeSeed(job->info.spec().seed(), task.id), options);
       if (rec.outcome == Outcome::kAgentFailure && rec.reason == "client disconnected")
         return rec.reason;
-      jobs.FinishRemoteEpisode(job, index, rec);
+      if (!jobs.FinishRemoteEpisode(job, index, rec).ok()) return "storage";
       proto::ServerMessage rm;
       *rm.mutable_result() = WithoutTrace(EncodeEpisode(rec, index));
       outbox.Send(rm);

@@ -87,6 +87,10 @@ class Outbox {
     queue_.push_back(std::move(m));
     cv_.notify_all();
   }
+  bool broken() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return broken_;
+  }
   // Waits until everything queued was written (true) or the deadline passed.
   bool Drain(std::chrono::steady_clock::time_point deadline) {
     std::unique_lock<std::mutex> lock(mu_);
@@ -149,7 +153,7 @@ class RemoteAgent final : public Agent {
 // Runs a remote run's episodes in order through the executor: before each, the episode message
 // (its task and plan); after it, the stored result. Stops when the job is cancelled or the client
 // goes. Returns "" when every episode ran, else why the run ended ("cancelled", "client
-// disconnected").
+// disconnected", "storage": an episode could not be stored and the run has failed).
 std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
                               const std::shared_ptr<Job>& job, const EpisodeOptions& options,
                               Mailbox& mailbox, Outbox& outbox, RemoteAgent& agent);

@@ -15,7 +15,7 @@ address=$(sed -n 's/^listening on \([^ ]*\).*/\1/p' "$tmp/server.out")
   --tasks random:2 --seed 1 --max-steps 60 --name py-example | tee "$tmp/agent.out"
 [[ $(grep -c "^  result: " "$tmp/agent.out") == 2 ]] || { echo "expected two episode results"; exit 1; }
 grep -q "JOB_DONE: success" "$tmp/agent.out" || { echo "the run did not finish"; exit 1; }
-job=$(sed -n 's/^job \(job-[0-9]*\): 2 episodes$/\1/p' "$tmp/agent.out")
+job=$(sed -n 's/^job \(job-[0-9a-f-]*\): 2 episodes$/\1/p' "$tmp/agent.out")
 "$bin/gnbench" --server "$address" report "$job" --format json >"$tmp/report.json"
 grep -q '"agent": "py-example"' "$tmp/report.json" || { echo "report lacks the agent"; head -5 "$tmp/report.json"; exit 1; }
 grep -q '"episodes": 2' "$tmp/report.json" || { echo "report lacks the episodes"; exit 1; }

@@ -99,6 +99,10 @@ TEST_F(DemoEval, BadTasksAreReportedAndTheRestRun) {
   const RunSummary s = Summarize(area_, tasks, records);
   EXPECT_EQ(s.episodes, 1);
   EXPECT_EQ(s.not_run, 3);
+  // One denominator: the three that could not run are failed attempts, none left out.
+  EXPECT_EQ(s.success.attempts, 4);
+  EXPECT_EQ(s.success.successes, 1);
+  EXPECT_NEAR(*s.plan_completion(), records[0].plan_completion / 4, 1e-12);
   EXPECT_THROW(
       RunSuite(
           {&area_, scene_}, tasks,

@@ -21,7 +21,8 @@ using testing::DemoEval;
 
 TEST_F(DemoEval, MetricsOfSyntheticEpisodes) {
   // Three hand-made records: a success (I), a deviation after two of four edges (I), and a task
-  // without a plan. Hand-computed Table I cells follow.
+  // without a plan, which counts as a failed attempt (one denominator: every task). Hand-computed
+  // Table I cells follow: SR 1/3, PC (1 + 0.6 + 0) / 3.
   std::vector<NavTask> tasks(3);
   std::vector<EpisodeRecord> recs(3);
   const TopoMap& t = area_.topo;
@@ -48,21 +49,22 @@ TEST_F(DemoEval, MetricsOfSyntheticEpisodes) {
   EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kCorridorFollow)]), "0.0 (1)");
   EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kTurnLeft)]), "- (0)");
   EXPECT_EQ(RateCell(s.per_behavior[static_cast<int>(Behavior::kStraight)]), "- (0)");
-  EXPECT_NEAR(*s.success.value(), 0.5, 1e-12);
-  EXPECT_NEAR(*s.plan_completion(), 0.8, 1e-12);
-  EXPECT_NEAR(*s.per_difficulty[0].completion(), 0.8, 1e-12);
+  EXPECT_EQ(s.not_run, 1);
+  EXPECT_NEAR(*s.success.value(), 1.0 / 3, 1e-12);
+  EXPECT_NEAR(*s.plan_completion(), 1.6 / 3, 1e-12);
+  EXPECT_NEAR(*s.per_difficulty[0].completion(), 1.6 / 3, 1e-12);
   EXPECT_FALSE(s.per_difficulty[1].success.value().has_value());
   EXPECT_EQ(RateCell(s.prediction[static_cast<int>(Behavior::kFindDoor)]), "100.0 (1)");
   EXPECT_EQ(RateCell(s.prediction[static_cast<int>(Behavior::kTurnRight)]), "0.0 (1)");
   EXPECT_EQ(RateCell(s.turns_out_of_rooms), "100.0 (2)");
   const std::string md = MarkdownReport(s, tasks, recs);
-  EXPECT_NE(md.find("| demo | synthetic | 0.0 (1) | 100.0 (2) | 100.0 (2) | - (0) | - (0) | 50.0 / "
-                    "80.0 | - / - | - / - | 50.0 / 80.0 |"),
+  EXPECT_NE(md.find("| demo | synthetic | 0.0 (1) | 100.0 (2) | 100.0 (2) | - (0) | - (0) | 33.3 / "
+                    "53.3 | - / - | - / - | 33.3 / 53.3 |"),
             std::string::npos)
       << md;
   const auto j = nlohmann::json::parse(JsonReport(s, tasks, recs, 7, "synthetic"));
-  EXPECT_DOUBLE_EQ(j["summary"]["success_rate"].get<double>(), 0.5);
-  EXPECT_DOUBLE_EQ(j["summary"]["plan_completion"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j["summary"]["success_rate"].get<double>(), 1.0 / 3);
+  EXPECT_DOUBLE_EQ(j["summary"]["plan_completion"].get<double>(), 1.6 / 3);
   EXPECT_TRUE(j["summary"]["protocol_ceiling"].is_null());
   EXPECT_EQ(j["summary"]["episodes"], 2);
   EXPECT_TRUE(j["per_behavior"]["tl"]["rate"].is_null());

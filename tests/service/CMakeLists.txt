@@ -7,3 +7,8 @@ gnbench_test(remote_agent_test SOURCES remote_agent_test.cc LIBS gnbench_eval gn
 add_dependencies(remote_agent_test gnbench-server)
 gnbench_test(security_test SOURCES security_test.cc LIBS gnbench_proto gRPC::grpc++)
 add_dependencies(security_test gnbench-server gnbench)
+gnbench_test(job_spec_test SOURCES job_spec_test.cc LIBS gnbench_service)
+gnbench_test(storage_test SOURCES storage_test.cc LIBS gnbench_proto gRPC::grpc++ SQLite::SQLite3)
+add_dependencies(storage_test gnbench-server)
+gnbench_test(limits_test SOURCES limits_test.cc LIBS gnbench_proto gRPC::grpc++)
+add_dependencies(limits_test gnbench-server)

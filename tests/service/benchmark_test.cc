@@ -12,6 +12,7 @@
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/service/episode_codec.h"
+#include "tests/support/jobs_client.h"
 #include "tests/support/test_support.h"
 
 namespace gnbench {
@@ -43,29 +44,9 @@ std::string Trim(std::string s) {
   return s;
 }
 
-std::unique_ptr<proto::Benchmark::Stub> Stub(const std::string& address) {
-  return proto::Benchmark::NewStub(
-      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
-}
-
-proto::JobSpec RandomSpec(const std::string& area, int count, unsigned seed) {
-  proto::JobSpec s;
-  s.add_areas(area);
-  s.set_agent("expert");
-  s.set_seed(seed);
-  s.mutable_tasks()->mutable_random()->set_count(count);
-  return s;
-}
-
-grpc::Status Submit(const std::string& address, const proto::JobSpec& spec, proto::JobInfo* job) {
-  grpc::ClientContext ctx;
-  proto::SubmitRequest q;
-  *q.mutable_spec() = spec;
-  proto::SubmitResponse r;
-  const grpc::Status s = Stub(address)->Submit(&ctx, q, &r);
-  *job = r.job();
-  return s;
-}
+using testing::RandomSpec;
+using testing::Stub;
+using testing::Submit;
 
 TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
   std::vector<std::string> args = {"--workers", "2"};
@@ -78,7 +59,9 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
   const std::string id =
       Trim(Gnbench(server.address, "submit --area demo --tasks authors --seed 0", &rc, false));
   ASSERT_EQ(rc, 0) << id;
-  EXPECT_EQ(id, "job-000001");
+  // The first job of a database: row 1 and the database's random tag (ids are never reused).
+  ASSERT_EQ(id.size(), 17u) << id;
+  EXPECT_EQ(id.rfind("job-000001-", 0), 0u) << id;
   const std::string watched = Gnbench(server.address, "watch " + id, &rc);
   EXPECT_EQ(rc, 0) << watched;
   EXPECT_NE(watched.find("episode 24/24"), std::string::npos)
@@ -105,8 +88,8 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
             testing::ReadFile(eval / "report.md"));
   const std::string jobs = Gnbench(server.address, "jobs", &rc);
   EXPECT_EQ(rc, 0);
-  EXPECT_NE(jobs.find("job-000001   anonymous  done       expert         demo                     "
-                      "24/24   100.0%"),
+  EXPECT_NE(jobs.find(id + " anonymous  done       expert         demo                     "
+                           "24/24   100.0%"),
             std::string::npos)
       << jobs;
 
@@ -271,22 +254,7 @@ TEST(Benchmark, JobsShareTheWorkersFairly) {
   EXPECT_LE(worst_gap, 2) << "one job ran ahead of the other";
 }
 
-int CountEpisodes(const fs::path& db, const std::string& job) {
-  sqlite3* h = nullptr;
-  EXPECT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(h, "SELECT COUNT(*), COUNT(DISTINCT idx) FROM episodes WHERE job = ?", -1, &st,
-                     nullptr);
-  sqlite3_bind_text(st, 1, job.c_str(), -1, SQLITE_TRANSIENT);
-  int n = -1;
-  if (sqlite3_step(st) == SQLITE_ROW) {
-    n = sqlite3_column_int(st, 0);
-    EXPECT_EQ(n, sqlite3_column_int(st, 1)) << "an episode stored twice";
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(h);
-  return n;
-}
+using testing::CountEpisodes;
 
 TEST(Benchmark, KilledMidJobTheRestartedServerFinishesWithAByteIdenticalReport) {
   testing::TempDir tmp;
@@ -473,13 +441,13 @@ TEST(Benchmark, BadRequestsGetTheirStatusAndAMessageNamingTheField) {
     const grpc::Status s = Stub(server.address)->GetReport(&ctx, q, &r);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << s.error_message();
   }
-  // Concurrent jobs per owner.
+  // Concurrent jobs per owner: without tokens, per peer address.
   ASSERT_TRUE(Submit(server.address, RandomSpec("demo", 50, 2), &second).ok());
   const grpc::Status over = Submit(server.address, RandomSpec("demo", 5, 3), &third);
   EXPECT_EQ(over.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_NE(
-      over.error_message().find("anonymous already has 2 queued or running jobs, the limit is 2"),
-      std::string::npos)
+  EXPECT_NE(over.error_message().find(
+                "jobs: peer ipv4:127.0.0.1 already has 2 queued or running jobs, the limit is 2"),
+            std::string::npos)
       << over.error_message();
   // Image resolution over the limit, and a client flag the client itself refuses.
   int rc = -1;

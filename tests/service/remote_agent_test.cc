@@ -4,6 +4,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <future>
 #include <thread>
 
@@ -220,6 +221,44 @@ TEST_F(RemoteAgentTest, AClientThatDisconnectsEndsItsRunWithoutHarmingOtherJobs)
   EXPECT_EQ(remote.done(), 0);
   EXPECT_EQ(expert.state(), proto::JOB_DONE);
   EXPECT_EQ(expert.done(), 6);
+}
+
+long RssKb(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// A client that sends every action ahead and never reads once made the server queue every
+// observation (1024x1024 images: RSS 72 to 688 MB after 300 steps). With one observation in
+// flight the server holds at most one image for it, and the run fails its own episodes.
+TEST_F(RemoteAgentTest, AClientThatNeverReadsHoldsOneObservationNotAll) {
+  const long before = RssKb(server_->process->pid());
+  auto stub = proto::RemoteAgent::NewStub(Channel());
+  grpc::ClientContext ctx;
+  auto stream = stub->Run(&ctx);
+  ASSERT_TRUE(stream->Write(Start(2, 1000, 1024, 1024, 1500)));
+  for (int step = 0; step < 1000; ++step) {
+    proto::AgentMessage a;
+    a.mutable_action()->set_episode(0);
+    a.mutable_action()->set_step(step);
+    a.mutable_action()->set_w(0.3);
+    ASSERT_TRUE(stream->Write(a));
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  const long during = RssKb(server_->process->pid());
+  ctx.TryCancel();
+  ASSERT_GT(before, 0);
+  EXPECT_LT(during - before, 100 * 1024)
+      << "RSS " << before << " kB before, " << during << " kB with the client not reading";
+  // The server goes on answering.
+  grpc::ClientContext lctx;
+  proto::ListJobsRequest lq;
+  proto::ListJobsResponse lr;
+  EXPECT_TRUE(proto::Benchmark::NewStub(Channel())->ListJobs(&lctx, lq, &lr).ok());
 }
 
 TEST_F(RemoteAgentTest, BadStartsAreRefusedNamingTheField) {

@@ -61,7 +61,7 @@ TEST(Security, TokensGateWorkAndOnlyTheOwnerCancels) {
   ASSERT_EQ(rc, 0) << job;
   out = Gnbench("env -u GNBENCH_TOKEN", server.address, "jobs", &rc);  // reading needs no token
   EXPECT_EQ(rc, 0);
-  EXPECT_NE(out.find(job + "   alice"), std::string::npos) << out;
+  EXPECT_NE(out.find(job + " alice"), std::string::npos) << out;
   out = Gnbench("GNBENCH_TOKEN=bob-secret-22", server.address, "cancel " + job, &rc);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(out.find("PERMISSION_DENIED: job: " + job + " belongs to alice, not bob"),
@@ -122,6 +122,54 @@ TEST(Security, ServesTlsWithTheGivenCertificate) {
   // Plaintext against a TLS port does not get through.
   out = Gnbench("", server.address, "areas", &rc);
   EXPECT_EQ(rc, 3) << out;
+}
+
+// Reads are open by default (above: "reading needs no token"); with --private-reads they need a
+// token and show only the caller's own jobs: no other owner's names, reports or traces.
+TEST(Security, PrivateReadsShowOnlyTheCallersJobs) {
+  testing::TempDir tmp;
+  const fs::path tokens = tmp.path() / "tokens";
+  std::ofstream(tokens) << "alice alice-secret-1\nbob bob-secret-22\n";
+  {
+    const auto r = testing::RunCommand((testing::BinaryDir() / "gnbench-server").string() +
+                                       " --port 0 --private-reads");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("--private-reads needs --tokens"), std::string::npos) << r.output;
+  }
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--tokens", tokens.string(), "--private-reads"});
+  ASSERT_FALSE(server.address.empty());
+  int rc = -1;
+  const std::string job = Trim(Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address,
+                                       "submit --area demo --tasks random:2", &rc, false));
+  ASSERT_EQ(rc, 0) << job;
+  std::string out = Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address, "watch " + job, &rc);
+  EXPECT_EQ(rc, 0) << out;
+  out = Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address, "jobs", &rc);
+  EXPECT_NE(out.find(job + " alice"), std::string::npos) << out;
+  EXPECT_EQ(Gnbench("GNBENCH_TOKEN=alice-secret-1", server.address, "report " + job, &rc)
+                .find("PERMISSION_DENIED"),
+            std::string::npos);
+  EXPECT_EQ(rc, 0);
+  // Bob sees none of it.
+  out = Gnbench("GNBENCH_TOKEN=bob-secret-22", server.address, "jobs", &rc);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_EQ(out.find("alice"), std::string::npos) << out;
+  for (const std::string& cmd : {"report " + job, "watch " + job}) {
+    out = Gnbench("GNBENCH_TOKEN=bob-secret-22", server.address, cmd, &rc);
+    EXPECT_EQ(rc, 2) << cmd;
+    EXPECT_NE(out.find("PERMISSION_DENIED: job: " + job + " is not bob's"), std::string::npos)
+        << cmd << ": " << out;
+  }
+  out = Gnbench("GNBENCH_TOKEN=bob-secret-22", server.address, "jobs --owner alice", &rc);
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("PERMISSION_DENIED: owner: bob may list only their own jobs"),
+            std::string::npos)
+      << out;
+  // And without a token, nothing.
+  out = Gnbench("env -u GNBENCH_TOKEN", server.address, "jobs", &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("UNAUTHENTICATED: authorization: missing"), std::string::npos) << out;
 }
 
 }  // namespace

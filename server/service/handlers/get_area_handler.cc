@@ -2,6 +2,7 @@
 
 #include "server/area/area_proto.h"
 #include "server/area/draw.h"
+#include "server/service/quote.h"
 
 namespace gnbench {
 
@@ -9,7 +10,7 @@ grpc::Status HandleGetArea(const AreaRegistry& areas, const proto::GetAreaReques
                            proto::GetAreaResponse* response) {
   const Area* area = areas.Find(request.name());
   if (!area)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "name: unknown area '" + request.name() + "'"};
+    return {grpc::StatusCode::INVALID_ARGUMENT, "name: unknown area " + Quote(request.name())};
   const int scale = request.map_scale() == 0 ? 2 : request.map_scale();
   if (scale < 1 || scale > 8) {
     return {grpc::StatusCode::INVALID_ARGUMENT,

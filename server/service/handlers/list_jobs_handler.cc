@@ -2,9 +2,20 @@
 
 namespace gnbench {
 
-grpc::Status HandleListJobs(const ServiceContext& ctx, const proto::ListJobsRequest& request,
+grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext& context,
+                            const proto::ListJobsRequest& request,
                             proto::ListJobsResponse* response) {
-  for (proto::JobInfo& j : ctx.jobs.List(request.owner())) *response->add_jobs() = std::move(j);
+  std::string reader;
+  if (grpc::Status s = AuthorizeRead(ctx, context, nullptr, &reader); !s.ok()) return s;
+  std::string owner = request.owner();
+  if (!reader.empty()) {
+    if (!owner.empty() && owner != reader) {
+      return {grpc::StatusCode::PERMISSION_DENIED,
+              "owner: " + reader + " may list only their own jobs (reads are private here)"};
+    }
+    owner = reader;
+  }
+  for (proto::JobInfo& j : ctx.jobs.List(owner)) *response->add_jobs() = std::move(j);
   return grpc::Status::OK;
 }
 

@@ -4,7 +4,8 @@
 
 namespace gnbench {
 
-grpc::Status HandleListJobs(const ServiceContext& ctx, const proto::ListJobsRequest& request,
+grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext& context,
+                            const proto::ListJobsRequest& request,
                             proto::ListJobsResponse* response);
 
 }  // namespace gnbench

@@ -1,5 +1,6 @@
 #include "server/service/handlers/remote_run_handler.h"
 
+#include <future>
 #include <thread>
 
 #include "server/service/remote_agent.h"
@@ -18,9 +19,37 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
                              Stream* stream) {
   std::string owner;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
+  const std::string quota_key = ctx.tokens.QuotaKey(context, owner);
+  if (grpc::Status s = ctx.jobs.AcquireRemoteSlot(quota_key); !s.ok()) return s;
+  struct Slot {
+    JobManager& jobs;
+    const std::string& key;
+    ~Slot() { jobs.ReleaseRemoteSlot(key); }
+  } slot{ctx.jobs, quota_key};
+  // The first message within the start deadline: a stream that never sends one is cut.
   proto::AgentMessage first;
-  if (!stream->Read(&first))
-    return {grpc::StatusCode::CANCELLED, "the client closed the stream before 'start'"};
+  {
+    std::promise<bool> read;
+    std::future<bool> got = read.get_future();
+    std::thread first_read([&] { read.set_value(stream->Read(&first)); });
+    const auto deadline = std::chrono::milliseconds(ctx.limits.remote_start_timeout_ms);
+    const bool timed_out = got.wait_for(deadline) == std::future_status::timeout;
+    if (timed_out) {
+      // A blocked Read ends only with the call, so the reason goes first as a message of its own
+      // (a write beside one pending read is allowed), then the stream is cut.
+      const std::string why = "start: no 'start' message within " +
+                              std::to_string(deadline.count()) + " ms of the stream's opening";
+      proto::ServerMessage m;
+      m.set_error(why);
+      stream->Write(m);
+      context.TryCancel();  // the pending Read returns
+      first_read.join();
+      return {grpc::StatusCode::DEADLINE_EXCEEDED, why};
+    }
+    first_read.join();
+    if (!got.get())
+      return {grpc::StatusCode::CANCELLED, "the client closed the stream before 'start'"};
+  }
   if (!first.has_start()) return Invalid("start: the first message must be 'start'");
   const proto::RemoteStart& start = first.start();
   CameraSpec camera;
@@ -41,7 +70,8 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
                    std::to_string(start.step_timeout_ms()));
   }
   std::shared_ptr<Job> job;
-  if (grpc::Status s = ctx.jobs.CreateRemote(owner, start.spec(), &job); !s.ok()) return s;
+  if (grpc::Status s = ctx.jobs.CreateRemote(owner, quota_key, start.spec(), &job); !s.ok())
+    return s;
 
   Mailbox mailbox;
   std::thread reader([&] {
@@ -68,6 +98,11 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
       proto::ServerMessage fm;
       *fm.mutable_finished() = ctx.jobs.Snapshot(job).job();
       outbox.Send(fm);
+      if (!outbox.Drain(grace)) context.TryCancel();
+    } else if (ended == "storage") {  // the run has failed, saying what was stored
+      const grpc::Status s = ctx.jobs.StorageStatus();
+      status = {s.ok() ? grpc::StatusCode::UNAVAILABLE : s.error_code(),
+                "job " + job->info.id() + ": " + ctx.jobs.Snapshot(job).job().error()};
       if (!outbox.Drain(grace)) context.TryCancel();
     } else {
       if (ended != "cancelled") ctx.jobs.EndRemote(job, proto::JOB_CANCELLED, ended);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "server/service/quote.h"
 #include "server/sim/depth_renderer.h"
 #include "server/sim/sim.h"
 
@@ -12,7 +13,7 @@ grpc::Status HandleRenderDepth(const AreaRegistry& areas, int max_image_side,
                                proto::DepthImage* response) {
   const Area* area = areas.Find(request.area());
   if (!area)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area '" + request.area() + "'"};
+    return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area " + Quote(request.area())};
   CameraSpec camera;
   if (request.width() != 0) camera.width = request.width();
   if (request.height() != 0) camera.height = request.height();

@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleReport(const ServiceContext& ctx, const proto::ReportRequest& request,
-                          proto::JobReport* response);
+grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& context,
+                          const proto::ReportRequest& request, proto::JobReport* response);
 
 }  // namespace gnbench

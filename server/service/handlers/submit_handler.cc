@@ -7,7 +7,8 @@ grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& 
   std::string owner;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
   if (!request.has_spec()) return {grpc::StatusCode::INVALID_ARGUMENT, "spec: missing"};
-  return ctx.jobs.Submit(owner, request.spec(), response->mutable_job());
+  return ctx.jobs.Submit(owner, ctx.tokens.QuotaKey(context, owner), request.spec(),
+                         response->mutable_job());
 }
 
 }  // namespace gnbench

@@ -9,6 +9,8 @@ grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context
   std::shared_ptr<Job> job;
   if (grpc::Status s = ctx.jobs.Find(request.job(), &job); !s.ok()) return s;
   proto::JobEvent first = ctx.jobs.Snapshot(job);
+  std::string reader;
+  if (grpc::Status s = AuthorizeRead(ctx, context, &first.job(), &reader); !s.ok()) return s;
   // The first event tells the job as it stands; then every episode this server has seen finish
   // (the earlier ones at once, each with the counts after it), then the last event.
   size_t cursor = 0;

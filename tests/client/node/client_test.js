@@ -55,7 +55,7 @@ async function main() {
       spec: { areas: ['demo'], agent: 'expert', seed: 2, tasks: { random: { count: 3 } } },
     });
     const id = submitted.job.id;
-    assert.match(id, /^job-\d{6}$/);
+    assert.match(id, /^job-\d{6}-[0-9a-f]{6}$/);
     const episodes = await new Promise((resolve, reject) => {
       const seen = [];
       const stream = bench.Watch({ job: id });

@@ -1,0 +1,153 @@
+// Bounded resources per client, on a real gnbench-server: remote-run streams are capped (for the
+// server and per owner) from their first byte and cut when no 'start' comes in time, and without
+// tokens the job quota is per peer address, not one "anonymous" quota for everyone.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "proto/gnbench.grpc.pb.h"
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+
+namespace fs = std::filesystem;
+using Stream = grpc::ClientReaderWriter<proto::AgentMessage, proto::ServerMessage>;
+
+int Threads(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  }
+  return -1;
+}
+
+// A RemoteAgent.Run stream that sends nothing: its context and stream.
+struct IdleRun {
+  IdleRun(const std::string& address, const std::string& token = "") {
+    stub = proto::RemoteAgent::NewStub(
+        grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+    stream = stub->Run(&ctx);
+  }
+  // Reads to the end; the status the server ended the stream with, and in `error` the reason
+  // it gave before cutting it.
+  grpc::Status End(std::string* error = nullptr) {
+    proto::ServerMessage m;
+    while (stream->Read(&m)) {
+      if (m.has_error() && error) *error = m.error();
+    }
+    return stream->Finish();
+  }
+  std::unique_ptr<proto::RemoteAgent::Stub> stub;
+  grpc::ClientContext ctx;
+  std::unique_ptr<Stream> stream;
+};
+
+proto::AgentMessage Start(int count) {
+  proto::AgentMessage m;
+  auto* s = m.mutable_start();
+  s->mutable_spec()->add_areas("demo");
+  s->mutable_spec()->set_agent("limits-test");
+  s->mutable_spec()->set_max_steps(2);
+  s->mutable_spec()->mutable_tasks()->mutable_random()->set_count(count);
+  s->set_width(16);
+  s->set_height(12);
+  return m;
+}
+
+TEST(Limits, RemoteRunsAreCappedFromTheirFirstByteAndCutWithoutAStart) {
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--max-remote-runs", "3", "--remote-start-timeout-s",
+                            "1.5", "--max-remote-runs-per-owner", "3"});
+  ASSERT_FALSE(server.address.empty());
+  const int threads_before = Threads(server.process->pid());
+  std::vector<std::unique_ptr<IdleRun>> idle;
+  for (int i = 0; i < 3; ++i) idle.push_back(std::make_unique<IdleRun>(server.address));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the three hold their slots
+  // 50 more streams that never start: each refused at once, none holds a thread.
+  for (int i = 0; i < 50; ++i) {
+    IdleRun extra(server.address);
+    const grpc::Status s = extra.End();
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+    if (i == 0) {
+      EXPECT_EQ(s.error_message(),
+                "remote runs: 3 starting or running, the server's limit is 3 (--max-remote-runs)");
+    }
+  }
+  const int threads_during = Threads(server.process->pid());
+  EXPECT_LT(threads_during - threads_before, 20)
+      << threads_before << " threads before, " << threads_during << " with 53 streams opened";
+  // The three that never sent 'start' are cut at the deadline.
+  for (auto& run : idle) {
+    std::string why;
+    const grpc::Status s = run->End(&why);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::CANCELLED) << s.error_message();
+    EXPECT_EQ(why, "start: no 'start' message within 1500 ms of the stream's opening");
+  }
+  // Their slots are free again: a real run goes through.
+  IdleRun run(server.address);
+  ASSERT_TRUE(run.stream->Write(Start(1)));
+  proto::ServerMessage m;
+  ASSERT_TRUE(run.stream->Read(&m));
+  EXPECT_TRUE(m.has_started());
+  run.ctx.TryCancel();
+}
+
+TEST(Limits, RemoteRunsAreCappedPerOwner) {
+  testing::TempDir tmp;
+  const fs::path tokens = tmp.path() / "tokens";
+  std::ofstream(tokens) << "alice alice-secret-1\nbob bob-secret-22\n";
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--tokens", tokens.string(),
+                            "--max-remote-runs-per-owner", "2", "--remote-start-timeout-s", "2"});
+  ASSERT_FALSE(server.address.empty());
+  IdleRun a1(server.address, "alice-secret-1"), a2(server.address, "alice-secret-1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  IdleRun a3(server.address, "alice-secret-1");
+  const grpc::Status s = a3.End();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_EQ(s.error_message(),
+            "remote runs: alice has 2 starting or running, the limit is 2 "
+            "(--max-remote-runs-per-owner)");
+  IdleRun b(server.address, "bob-secret-22");
+  ASSERT_TRUE(b.stream->Write(Start(1)));
+  proto::ServerMessage m;
+  ASSERT_TRUE(b.stream->Read(&m));
+  EXPECT_TRUE(m.has_started()) << "bob is not held back by alice's runs";
+  b.ctx.TryCancel();
+}
+
+grpc::Status SubmitLong(const std::string& address) {
+  auto stub =
+      proto::Benchmark::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  proto::SubmitRequest q;
+  q.mutable_spec()->add_areas("demo");
+  q.mutable_spec()->set_agent("expert");
+  q.mutable_spec()->mutable_tasks()->mutable_random()->set_count(500);
+  proto::SubmitResponse r;
+  return stub->Submit(&ctx, q, &r);
+}
+
+// Two peers of one machine: over IPv4 and over IPv6 loopback.
+TEST(Limits, WithoutTokensTheJobQuotaIsPerPeerAddress) {
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--host", "[::]", "--max-jobs-per-owner", "1"});
+  ASSERT_FALSE(server.address.empty());
+  const std::string port = server.address.substr(server.address.rfind(':') + 1);
+  const std::string v4 = "127.0.0.1:" + port, v6 = "[::1]:" + port;
+  ASSERT_TRUE(SubmitLong(v4).ok());
+  const grpc::Status again = SubmitLong(v4);
+  EXPECT_EQ(again.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << again.error_message();
+  EXPECT_EQ(again.error_message().rfind("jobs: peer ipv", 0), 0u) << again.error_message();
+  const grpc::Status other = SubmitLong(v6);
+  EXPECT_TRUE(other.ok()) << "one peer filled the quota of another: " << other.error_message();
+}
+
+}  // namespace
+}  // namespace gnbench
