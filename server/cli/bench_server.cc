@@ -8,6 +8,9 @@
 //     same episodes with an in-process agent that gives the same commands.
 //
 //   bench_server [--area demo] [--maps DIR] [--tasks N] [--workers K] [--json]
+//   bench_server --soak N [--warmup W]: the server's memory over N cycles of submit / watch /
+//     cancel / remote run, and after a restart on the database they leave
+#include <fcntl.h>
 #include <grpcpp/grpcpp.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -19,8 +22,10 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/bundle.h"
@@ -49,13 +54,19 @@ struct Child {
   }
 };
 
-void StartServer(const fs::path& exe, const std::vector<std::string>& args, Child* c) {
+// `quiet`: the server's log (stderr) goes to /dev/null.
+void StartServer(const fs::path& exe, const std::vector<std::string>& args, Child* c,
+                 bool quiet = false) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe");
   c->pid = fork();
   if (c->pid == 0) {
     dup2(fds[1], 1);
     close(fds[0]);
+    if (quiet) {
+      const int null = open("/dev/null", O_WRONLY);
+      if (null >= 0) dup2(null, 2);
+    }
     std::vector<char*> argv = {const_cast<char*>(exe.c_str())};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -105,6 +116,136 @@ int RunJob(const std::shared_ptr<grpc::Channel>& ch, const proto::JobSpec& spec)
   return done;
 }
 
+// A remote run that turns in place: `count` episodes of `steps` steps; returns the steps done.
+int RemoteRun(const std::shared_ptr<grpc::Channel>& channel, const std::string& area, int count,
+              int steps, const CameraSpec& camera) {
+  auto remote = proto::RemoteAgent::NewStub(channel);
+  grpc::ClientContext c;
+  auto stream = remote->Run(&c);
+  proto::AgentMessage start;
+  start.mutable_start()->mutable_spec()->add_areas(area);
+  start.mutable_start()->mutable_spec()->set_agent("bench");
+  start.mutable_start()->mutable_spec()->set_seed(1);
+  start.mutable_start()->mutable_spec()->set_max_steps(steps);
+  start.mutable_start()->mutable_spec()->mutable_tasks()->mutable_random()->set_count(count);
+  start.mutable_start()->set_width(camera.width);
+  start.mutable_start()->set_height(camera.height);
+  stream->Write(start);
+  proto::ServerMessage m;
+  int done = 0;
+  while (stream->Read(&m)) {
+    if (m.has_observation()) {
+      proto::AgentMessage a;
+      a.mutable_action()->set_episode(m.observation().episode());
+      a.mutable_action()->set_step(m.observation().step());
+      a.mutable_action()->set_w(0.3);
+      stream->Write(a);
+      ++done;
+    } else if (m.has_finished()) {
+      stream->WritesDone();
+    }
+  }
+  if (const grpc::Status s = stream->Finish(); !s.ok())
+    throw std::runtime_error("remote run: " + s.error_message());
+  return done;
+}
+
+long RssKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// --soak N: N cycles of submit-and-cancel (a 10,000-task job), submit-and-watch (one episode) and a
+// remote run (one episode of 3 steps), against a server with a database; the server's RSS at the
+// start (after `warmup` cycles), its peak and the end, and a server restarted on that database
+// against a fresh one.
+int Soak(const fs::path& server_exe, const std::string& area, int cycles, int warmup, bool json) {
+  const fs::path dir = fs::temp_directory_path() / ("bench_soak_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string db = (dir / "jobs.db").string();
+  long fresh = 0, start = 0, peak = 0, end = 0, restarted = 0;
+  auto t = Clock::now();
+  {
+    Child clean;
+    StartServer(server_exe, {"--port", "0", "--workers", "1"}, &clean, true);
+    fresh = RssKb(clean.pid);
+  }
+  {
+    Child server;
+    StartServer(server_exe, {"--port", "0", "--workers", "1", "--db", db}, &server, true);
+    auto channel = grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials());
+    auto stub = proto::Benchmark::NewStub(channel);
+    CameraSpec small;
+    small.width = 32;
+    small.height = 24;
+    for (int i = 0; i < warmup + cycles; ++i) {
+      if (i == warmup) {
+        start = RssKb(server.pid);
+        t = Clock::now();
+      }
+      grpc::ClientContext c1, c2;
+      proto::SubmitRequest q;
+      *q.mutable_spec() = Spec(area, 10000, static_cast<unsigned>(i));
+      proto::SubmitResponse r;
+      if (const auto s = stub->Submit(&c1, q, &r); !s.ok())
+        throw std::runtime_error("submit: " + s.error_message());
+      proto::CancelRequest cq;
+      cq.set_job(r.job().id());
+      proto::CancelResponse cr;
+      if (const auto s = stub->Cancel(&c2, cq, &cr); !s.ok())
+        throw std::runtime_error("cancel: " + s.error_message());
+      proto::JobSpec one = Spec(area, 1, static_cast<unsigned>(i));
+      one.set_max_steps(20);
+      RunJob(channel, one);
+      RemoteRun(channel, area, 1, 3, small);
+      if (i >= warmup) peak = std::max(peak, RssKb(server.pid));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the heap's trim tick
+    end = RssKb(server.pid);
+  }
+  const double seconds = Since(t);
+  {
+    Child again;
+    StartServer(server_exe, {"--port", "0", "--workers", "1", "--db", db}, &again, true);
+    restarted = RssKb(again.pid);
+  }
+  fs::remove_all(dir);
+  auto mb = [](long kb) { return kb / 1024.0; };
+  if (json) {
+    nlohmann::ordered_json j = {{"cycles", cycles},
+                                {"warmup", warmup},
+                                {"seconds", seconds},
+                                {"rss_fresh_mb", mb(fresh)},
+                                {"rss_start_mb", mb(start)},
+                                {"rss_peak_mb", mb(peak)},
+                                {"rss_end_mb", mb(end)},
+                                {"rss_restarted_mb", mb(restarted)},
+                                {"end_minus_start_mb", mb(end - start)}};
+    std::printf("%s\n", j.dump(1).c_str());
+  } else {
+    std::printf(
+        "bench_server --soak on %s: %d cycles (after %d of warm-up) of submit+cancel (10,000 "
+        "tasks), submit+watch (1 episode), remote run (1 episode), %.0f s\n",
+        area.c_str(), cycles, warmup, seconds);
+    std::printf("%-44s %10s\n", "server RSS", "MB");
+    std::printf("%-44s %10.1f\n", "fresh server (baseline)", mb(fresh));
+    std::printf("%-44s %10.1f\n", "soak start (after warm-up)", mb(start));
+    std::printf("%-44s %10.1f\n", "soak peak", mb(peak));
+    std::printf("%-44s %10.1f\n", "soak end", mb(end));
+    std::printf("%-44s %10.1f\n", "end - start", mb(end - start));
+    std::printf(
+        "%-44s %10.1f\n",
+        ("restarted on the " + std::to_string(3 * (warmup + cycles)) + " jobs' database").c_str(),
+        mb(restarted));
+    std::printf("%-44s %10.3f\n", "restarted / fresh", static_cast<double>(restarted) / fresh);
+  }
+  return 0;
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -139,8 +280,17 @@ int main(int argc, char** argv) {
   app.add_option("--renders", renders, "RenderDepth round trips")->check(CLI::Range(1, 100000));
   app.add_option("--steps", steps, "remote-agent steps per episode")->check(CLI::Range(1, 10000));
   app.add_flag("--json", json, "JSON instead of a table");
+  int soak = 0, warmup = 100;
+  app.add_option("--soak", soak,
+                 "instead: N submit/watch/cancel/remote-run cycles, the server's RSS over them")
+      ->check(CLI::Range(0, 1000000));
+  app.add_option("--warmup", warmup, "--soak: cycles before the start figure")
+      ->check(CLI::Range(0, 1000000));
   CLI11_PARSE(app, argc, argv);
   try {
+    if (soak > 0)
+      return Soak(fs::path(argv[0]).parent_path() / "gnbench-server", area_name, soak, warmup,
+                  json);
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     const Area area = LoadArea(FindAreaYaml(maps, area_name, "--area"));
     const auto scene = CompiledScene::Compile(area);
@@ -243,33 +393,9 @@ int main(int argc, char** argv) {
     for (const NavTask& task : few)
       local_steps += executor.Run({&area, scene}, task, turn, 0, ro).steps;
     const double local_sps = local_steps / Since(t);
-    auto remote = proto::RemoteAgent::NewStub(channel);
-    grpc::ClientContext c;
-    auto stream = remote->Run(&c);
-    proto::AgentMessage start;
-    start.mutable_start()->mutable_spec()->add_areas(area_name);
-    start.mutable_start()->mutable_spec()->set_agent("bench");
-    start.mutable_start()->mutable_spec()->set_seed(1);
-    start.mutable_start()->mutable_spec()->set_max_steps(steps);
-    start.mutable_start()->mutable_spec()->mutable_tasks()->mutable_random()->set_count(
-        static_cast<int>(few.size()));
     t = Clock::now();
-    stream->Write(start);
-    proto::ServerMessage m;
-    int remote_steps = 0;
-    while (stream->Read(&m)) {
-      if (m.has_observation()) {
-        proto::AgentMessage a;
-        a.mutable_action()->set_episode(m.observation().episode());
-        a.mutable_action()->set_step(m.observation().step());
-        a.mutable_action()->set_w(0.3);
-        stream->Write(a);
-        ++remote_steps;
-      } else if (m.has_finished()) {
-        stream->WritesDone();
-      }
-    }
-    stream->Finish();
+    const int remote_steps =
+        RemoteRun(channel, area_name, static_cast<int>(few.size()), steps, CameraSpec{});
     row("agent steps, depth 320x240", "steps/s", local_sps, remote_steps / Since(t));
 
     if (json) {

@@ -1,5 +1,7 @@
 #include "server/service/job_manager.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <ctime>
 #include <map>
@@ -88,13 +90,15 @@ grpc::Status JobManager::StorageStatus() {
   return StorageStatusLocked();
 }
 
-void JobManager::SaveStateLocked(const std::shared_ptr<Job>& job) {
+bool JobManager::SaveStateLocked(const std::shared_ptr<Job>& job) {
   try {
     store_.SetState(job->info);
+    return true;
   } catch (const StoreError& e) {
     if (std::find(unsaved_states_.begin(), unsaved_states_.end(), job) == unsaved_states_.end())
       unsaved_states_.push_back(job);
     StorageFaultLocked(e);
+    return false;
   }
 }
 
@@ -103,6 +107,10 @@ void JobManager::StorageWatcher() {
   for (;;) {
     storage_cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_; });
     if (stopping_) return;
+    if (trim_memory_) {  // a job has ended: give the heap its freed pages back
+      trim_memory_ = false;
+      malloc_trim(0);
+    }
     if (storage_fault_.empty() || storage_lost_) continue;
     lock.unlock();
     bool ok = true;
@@ -121,6 +129,7 @@ void JobManager::StorageWatcher() {
     try {
       for (size_t i = 0; i < unsaved.size(); ++i) {
         store_.SetState(unsaved[i]->info);
+        if (!Active(unsaved[i]->info.state())) std::erase(jobs_, unsaved[i]);
         unsaved[i] = nullptr;
       }
     } catch (const StoreError& e) {
@@ -146,15 +155,10 @@ void JobManager::BeginShutdown() {
 }
 
 void JobManager::Resume() {
-  for (StoredJob& stored : store_.LoadAll()) {
+  for (StoredJob& stored : store_.LoadActive()) {
     auto job = std::make_shared<Job>();
     job->info = stored.info;
     job->quota_key = job->info.owner();
-    if (!Active(job->info.state())) {
-      std::lock_guard<std::mutex> lock(mu_);
-      jobs_.push_back(job);
-      continue;
-    }
     if (job->info.remote()) {
       const size_t kept = stored.episodes.size();
       job->info.set_state(proto::JOB_FAILED);
@@ -163,8 +167,6 @@ void JobManager::Resume() {
       job->info.set_done(static_cast<int>(kept));
       store_.SetState(job->info);
       log_("job " + job->info.id() + " failed: " + job->info.error());
-      std::lock_guard<std::mutex> lock(mu_);
-      jobs_.push_back(job);
       continue;
     }
     grpc::Status s;
@@ -179,8 +181,6 @@ void JobManager::Resume() {
                           (s.ok() ? std::string("the areas' tasks changed") : s.error_message()));
       store_.SetState(job->info);
       log_("job " + job->info.id() + " failed: " + job->info.error());
-      std::lock_guard<std::mutex> lock(mu_);
-      jobs_.push_back(job);
       continue;
     }
     job->results.resize(job->expanded.total);
@@ -392,13 +392,19 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
     job->info.set_state(state);
     job->report = std::make_shared<const proto::JobReport>(
         BuildJobReport(job->info, job->expanded, episodes));
-    job->results.clear();
+    CacheReportLocked(job->info.id(), job->report);
   }
+  job->results.clear();
+  job->results.shrink_to_fit();
   job->info.set_state(state);
   job->info.set_error(error);
   job->pending.clear();
   std::erase(queue_, job);
-  SaveStateLocked(job);
+  // Out of memory once its end is stored (else when the watcher has stored it): whoever still
+  // holds the job (a watcher, a worker finishing an episode of a cancelled job, a remote run)
+  // keeps it alive until it lets go; later calls read the store.
+  if (SaveStateLocked(job)) std::erase(jobs_, job);
+  trim_memory_ = true;
   if (state == proto::JOB_DONE) {
     log_("job " + job->info.id() + " done: success " +
          Percent(job->info.successes(), job->info.total()) + " (" +
@@ -450,15 +456,44 @@ bool JobManager::IsCancelled(const std::shared_ptr<Job>& job) {
   return !Active(job->info.state());
 }
 
-grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out) {
-  std::lock_guard<std::mutex> lock(mu_);
-  for (const auto& j : jobs_) {
-    if (j->info.id() == id) {
-      *out = j;
-      return grpc::Status::OK;
+void JobManager::CacheReportLocked(const std::string& id,
+                                   std::shared_ptr<const proto::JobReport> r) {
+  std::erase_if(reports_, [&](const auto& e) { return e.first == id; });
+  reports_.emplace_front(id, std::move(r));
+  if (reports_.size() > kCachedReports) reports_.pop_back();
+}
+
+grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out, bool episodes) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const auto& j : jobs_) {
+      if (j->info.id() == id) {
+        *out = j;
+        return grpc::Status::OK;
+      }
     }
   }
-  return {grpc::StatusCode::NOT_FOUND, "job: unknown job " + Quote(id)};
+  // An ended job: from the store, for as long as the caller holds it.
+  try {
+    std::optional<proto::JobInfo> info = store_.LoadJob(id);
+    if (!info) return {grpc::StatusCode::NOT_FOUND, "job: unknown job " + Quote(id)};
+    auto job = std::make_shared<Job>();
+    job->info = std::move(*info);
+    if (episodes) {
+      int successes = 0;
+      for (proto::EpisodeResult& r : store_.LoadEpisodes(id)) {
+        successes += r.outcome() == "success";
+        job->finished.push_back(WithoutTrace(r));
+        job->successes_after.push_back(successes);
+      }
+    }
+    *out = job;
+    return grpc::Status::OK;
+  } catch (const StoreError& e) {
+    return {e.kind == StoreError::kCorrupt ? grpc::StatusCode::DATA_LOSS
+                                           : grpc::StatusCode::UNAVAILABLE,
+            e.what()};
+  }
 }
 
 grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, const std::string& id,
@@ -480,10 +515,25 @@ grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, con
 }
 
 std::vector<proto::JobInfo> JobManager::List(const std::string& owner) {
-  std::lock_guard<std::mutex> lock(mu_);
+  // The store's records, newest first, with the live counts of the jobs in memory.
   std::vector<proto::JobInfo> out;
-  for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) {
-    if (owner.empty() || (*it)->info.owner() == owner) out.push_back((*it)->info);
+  try {
+    out = store_.ListJobs(owner);
+  } catch (const StoreError&) {
+    out.clear();  // an unreadable store: at least the jobs in memory
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  std::map<std::string, const proto::JobInfo*> live;
+  for (const auto& j : jobs_) live[j->info.id()] = &j->info;
+  for (proto::JobInfo& info : out) {
+    if (auto it = live.find(info.id()); it != live.end()) {
+      info = *it->second;
+      live.erase(it);
+    }
+  }
+  for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) {  // not in the store's list
+    if (live.count((*it)->info.id()) && (owner.empty() || (*it)->info.owner() == owner))
+      out.insert(out.begin(), (*it)->info);
   }
   return out;
 }
@@ -498,6 +548,12 @@ grpc::Status JobManager::Report(const std::string& id,
     if (job->report) {
       *out = job->report;
       return grpc::Status::OK;
+    }
+    for (const auto& [rid, r] : reports_) {
+      if (rid == id) {
+        *out = r;
+        return grpc::Status::OK;
+      }
     }
     info = job->info;
   }
@@ -538,7 +594,7 @@ grpc::Status JobManager::Report(const std::string& id,
                                              e.what() + ") in --db " + store_.path()};
   }
   std::lock_guard<std::mutex> lock(mu_);
-  job->report = report;
+  CacheReportLocked(id, report);
   *out = report;
   return grpc::Status::OK;
 }

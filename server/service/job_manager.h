@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,8 +48,9 @@ class JobManager {
              const ServerLimits& limits, int workers, Log log);
   ~JobManager();  // stops the workers (in-flight episodes finish first)
 
-  // Loads the store: finished jobs as they are, unfinished server jobs back into the queue with
-  // their stored episodes, unfinished remote runs marked failed (their client is gone).
+  // Loads the store's unfinished jobs: server jobs back into the queue with their stored
+  // episodes, remote runs marked failed (their client is gone). Ended jobs stay in the store
+  // and are read from it when asked for: memory does not grow with the history.
   void Resume();
 
   // `quota_key`: whom the job counts against (TokenTable::QuotaKey).
@@ -81,8 +83,8 @@ class JobManager {
   grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out);
 
   // Watching: the job as it stands, then an event per finished episode (from the first), then the
-  // end.
-  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out);
+  // end. An ended job comes from the store (with its episodes, by index, when `episodes`).
+  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out, bool episodes = false);
   // Waits up to `timeout` for episodes after `cursor` or the end of the job. Fills `events`
   // (with the job's counts) and returns true when the job has ended and every event was given.
   bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,
@@ -102,7 +104,8 @@ class JobManager {
   void StorageFaultLocked(const StoreError& e);
   grpc::Status StorageStatusLocked() const;
   void StorageWatcher();
-  void SaveStateLocked(const std::shared_ptr<Job>& job);
+  // Stores the job's state; false when the store refused it (kept for the watcher to retry).
+  bool SaveStateLocked(const std::shared_ptr<Job>& job);
 
   const AreaRegistry& areas_;
   const AgentRegistry& agents_;
@@ -111,11 +114,16 @@ class JobManager {
   Log log_;
   std::mutex mu_;
   std::condition_variable work_cv_, event_cv_;
-  std::vector<std::shared_ptr<Job>> jobs_;   // every job, oldest first
+  std::vector<std::shared_ptr<Job>> jobs_;  // the queued and running jobs, oldest first
+  // The reports last built, most recent first (at most kCachedReports).
+  static constexpr size_t kCachedReports = 8;
+  std::list<std::pair<std::string, std::shared_ptr<const proto::JobReport>>> reports_;
+  void CacheReportLocked(const std::string& id, std::shared_ptr<const proto::JobReport> r);
   std::vector<std::shared_ptr<Job>> queue_;  // server jobs with episodes to start, oldest first
   size_t next_job_ = 0;                      // round-robin position in queue_
   bool stopping_ = false;
   bool shutting_down_ = false;
+  bool trim_memory_ = false;                  // a job ended since the storage watcher's last tick
   int remote_open_ = 0;                       // remote-run streams holding a slot
   std::map<std::string, int> remote_by_key_;  // of them, by quota key
   std::string storage_fault_;                 // empty while writes succeed

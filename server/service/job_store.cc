@@ -222,7 +222,41 @@ bool JobStore::SaveEpisode(const std::string& id, const proto::EpisodeResult& ep
   return sqlite3_changes(db_) == 1;
 }
 
-std::vector<StoredJob> JobStore::LoadAll() {
+std::optional<proto::JobInfo> JobStore::LoadJob(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statement st;
+  if (sqlite3_prepare_v2(db_, "SELECT info FROM jobs WHERE id = ?", -1, &st.s, nullptr) !=
+      SQLITE_OK)
+    Fail("read job");
+  sqlite3_bind_text(st.s, 1, id.c_str(), -1, SQLITE_TRANSIENT);
+  if (sqlite3_step(st.s) != SQLITE_ROW) return std::nullopt;
+  proto::JobInfo info;
+  if (!info.ParseFromArray(sqlite3_column_blob(st.s, 0), sqlite3_column_bytes(st.s, 0)))
+    throw StoreError(StoreError::kCorrupt, "--db " + path_ + ": job " + id + ": unreadable record");
+  return info;
+}
+
+std::vector<proto::JobInfo> JobStore::ListJobs(const std::string& owner) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<proto::JobInfo> out;
+  Statement st;
+  if (sqlite3_prepare_v2(db_, "SELECT id, info FROM jobs WHERE id IS NOT NULL ORDER BY seq DESC",
+                         -1, &st.s, nullptr) != SQLITE_OK)
+    Fail("read jobs");
+  while (sqlite3_step(st.s) == SQLITE_ROW) {
+    proto::JobInfo info;
+    if (!info.ParseFromArray(sqlite3_column_blob(st.s, 1), sqlite3_column_bytes(st.s, 1))) {
+      throw StoreError(StoreError::kCorrupt,
+                       "--db " + path_ + ": job " +
+                           reinterpret_cast<const char*>(sqlite3_column_text(st.s, 0)) +
+                           ": unreadable record");
+    }
+    if (owner.empty() || info.owner() == owner) out.push_back(std::move(info));
+  }
+  return out;
+}
+
+std::vector<StoredJob> JobStore::LoadActive() {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<StoredJob> jobs;
   Statement st;
@@ -237,12 +271,10 @@ std::vector<StoredJob> JobStore::LoadAll() {
       throw StoreError(StoreError::kCorrupt,
                        "--db " + path_ + ": job " + id + ": unreadable record");
     }
-    jobs.push_back(std::move(j));
-  }
-  for (StoredJob& j : jobs) {
     if (j.info.state() == proto::JOB_QUEUED || j.info.state() == proto::JOB_RUNNING)
-      j.episodes = LoadEpisodesLocked(j.info.id());
+      jobs.push_back(std::move(j));
   }
+  for (StoredJob& j : jobs) j.episodes = LoadEpisodesLocked(j.info.id());
   return jobs;
 }
 

@@ -11,6 +11,7 @@
 #include <sqlite3.h>
 
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,8 +51,12 @@ class JobStore {
   // Stores one finished episode; a second write of the same (job, index) is refused (returns
   // false).
   bool SaveEpisode(const std::string& id, const proto::EpisodeResult& episode);
-  // Every job, oldest first; the stored episodes only of jobs still queued or running.
-  std::vector<StoredJob> LoadAll();
+  // The jobs still queued or running, oldest first, with their stored episodes.
+  std::vector<StoredJob> LoadActive();
+  // One job's record (an ended job is read from here when asked for); nullopt when unknown.
+  std::optional<proto::JobInfo> LoadJob(const std::string& id);
+  // Every job's record, newest first; only `owner`'s when not empty.
+  std::vector<proto::JobInfo> ListJobs(const std::string& owner);
   std::vector<proto::EpisodeResult> LoadEpisodes(const std::string& id);
   // A write that stores nothing (a transaction on the meta table): succeeds once space returns.
   void Probe();

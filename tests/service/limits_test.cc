@@ -17,15 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using Stream = grpc::ClientReaderWriter<proto::AgentMessage, proto::ServerMessage>;
 
-int Threads(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
-  }
-  return -1;
-}
-
 // A RemoteAgent.Run stream that sends nothing: its context and stream.
 struct IdleRun {
   IdleRun(const std::string& address, const std::string& token = "") {
@@ -65,7 +56,7 @@ TEST(Limits, RemoteRunsAreCappedFromTheirFirstByteAndCutWithoutAStart) {
       testing::StartServer({"--workers", "1", "--max-remote-runs", "3", "--remote-start-timeout-s",
                             "1.5", "--max-remote-runs-per-owner", "3"});
   ASSERT_FALSE(server.address.empty());
-  const int threads_before = Threads(server.process->pid());
+  const int threads_before = testing::ProcStatus(server.process->pid(), "Threads");
   std::vector<std::unique_ptr<IdleRun>> idle;
   for (int i = 0; i < 3; ++i) idle.push_back(std::make_unique<IdleRun>(server.address));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the three hold their slots
@@ -79,7 +70,7 @@ TEST(Limits, RemoteRunsAreCappedFromTheirFirstByteAndCutWithoutAStart) {
                 "remote runs: 3 starting or running, the server's limit is 3 (--max-remote-runs)");
     }
   }
-  const int threads_during = Threads(server.process->pid());
+  const int threads_during = testing::ProcStatus(server.process->pid(), "Threads");
   EXPECT_LT(threads_during - threads_before, 20)
       << threads_before << " threads before, " << threads_during << " with 53 streams opened";
   // The three that never sent 'start' are cut at the deadline.
@@ -147,6 +138,59 @@ TEST(Limits, WithoutTokensTheJobQuotaIsPerPeerAddress) {
   EXPECT_EQ(again.error_message().rfind("jobs: peer ipv", 0), 0u) << again.error_message();
   const grpc::Status other = SubmitLong(v6);
   EXPECT_TRUE(other.ok()) << "one peer filled the quota of another: " << other.error_message();
+}
+
+// A submitted-then-cancelled 10,000-task job once left 11 MB behind, and a restart reloaded every
+// job (232 MB against 74 MB fresh). Ended jobs now live in the store and are read when asked for.
+TEST(Limits, MemoryDoesNotGrowWithTheJobsHistory) {
+  testing::TempDir tmp;
+  const fs::path db = tmp.path() / "jobs.db";
+  long fresh = 0;
+  {
+    testing::RunningServer clean = testing::StartServer({"--workers", "1"});
+    fresh = testing::ProcStatus(clean.process->pid(), "VmRSS");
+  }
+  testing::RunningServer server = testing::StartServer({"--workers", "1", "--db", db.string()});
+  ASSERT_FALSE(server.address.empty());
+  auto stub = proto::Benchmark::NewStub(
+      grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+  std::string last;
+  long warm = 0;
+  for (int i = 0; i < 40; ++i) {
+    if (i == 10) warm = testing::ProcStatus(server.process->pid(), "VmRSS");
+    grpc::ClientContext c1, c2;
+    proto::SubmitRequest q;
+    q.mutable_spec()->add_areas("demo");
+    q.mutable_spec()->set_agent("expert");
+    q.mutable_spec()->set_seed(i);
+    q.mutable_spec()->mutable_tasks()->mutable_random()->set_count(10000);
+    proto::SubmitResponse r;
+    ASSERT_TRUE(stub->Submit(&c1, q, &r).ok());
+    proto::CancelRequest cq;
+    cq.set_job(r.job().id());
+    proto::CancelResponse cr;
+    ASSERT_TRUE(stub->Cancel(&c2, cq, &cr).ok());
+    last = r.job().id();
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the heap is trimmed each second
+  const long end = testing::ProcStatus(server.process->pid(), "VmRSS");
+  EXPECT_LT(end - warm, 50 * 1024)
+      << "RSS " << warm << " kB after 10 cancelled 10,000-task jobs, " << end << " kB after 40";
+  // Ended jobs are still there when asked for.
+  grpc::ClientContext c3;
+  proto::ListJobsRequest lq;
+  proto::ListJobsResponse lr;
+  ASSERT_TRUE(stub->ListJobs(&c3, lq, &lr).ok());
+  ASSERT_EQ(lr.jobs_size(), 40);
+  EXPECT_EQ(lr.jobs(0).id(), last);
+  EXPECT_EQ(lr.jobs(0).state(), proto::JOB_CANCELLED);
+  // A restart does not load the history.
+  server.process->Kill(SIGTERM);
+  EXPECT_EQ(server.process->Wait(), 0);
+  testing::RunningServer again = testing::StartServer({"--workers", "1", "--db", db.string()});
+  const long restarted = testing::ProcStatus(again.process->pid(), "VmRSS");
+  EXPECT_LT(restarted - fresh, 30 * 1024)
+      << "RSS " << fresh << " kB fresh, " << restarted << " kB restarted on 40 ended jobs";
 }
 
 }  // namespace

@@ -223,20 +223,11 @@ TEST_F(RemoteAgentTest, AClientThatDisconnectsEndsItsRunWithoutHarmingOtherJobs)
   EXPECT_EQ(expert.done(), 6);
 }
 
-long RssKb(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
-
 // A client that sends every action ahead and never reads once made the server queue every
 // observation (1024x1024 images: RSS 72 to 688 MB after 300 steps). With one observation in
 // flight the server holds at most one image for it, and the run fails its own episodes.
 TEST_F(RemoteAgentTest, AClientThatNeverReadsHoldsOneObservationNotAll) {
-  const long before = RssKb(server_->process->pid());
+  const long before = testing::ProcStatus(server_->process->pid(), "VmRSS");
   auto stub = proto::RemoteAgent::NewStub(Channel());
   grpc::ClientContext ctx;
   auto stream = stub->Run(&ctx);
@@ -249,7 +240,7 @@ TEST_F(RemoteAgentTest, AClientThatNeverReadsHoldsOneObservationNotAll) {
     ASSERT_TRUE(stream->Write(a));
   }
   std::this_thread::sleep_for(std::chrono::seconds(5));
-  const long during = RssKb(server_->process->pid());
+  const long during = testing::ProcStatus(server_->process->pid(), "VmRSS");
   ctx.TryCancel();
   ASSERT_GT(before, 0);
   EXPECT_LT(during - before, 100 * 1024)

@@ -153,4 +153,13 @@ RunningServer StartServer(const std::vector<std::string>& args) {
   return s;
 }
 
+long ProcStatus(int pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
+  }
+  return -1;
+}
+
 }  // namespace gnbench::testing

@@ -56,6 +56,10 @@ class ChildProcess {
   int status_ = 0;
 };
 
+// A number of /proc/PID/status: ProcStatus(pid, "VmRSS") in kB, ProcStatus(pid, "Threads");
+// -1 when absent.
+long ProcStatus(int pid, const std::string& field);
+
 // The bytes of a file ("" when it cannot be read).
 std::string ReadFile(const std::filesystem::path& path);
 

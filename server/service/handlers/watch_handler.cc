@@ -7,7 +7,7 @@ grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context
                          grpc::ServerWriter<proto::JobEvent>* writer) {
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
   std::shared_ptr<Job> job;
-  if (grpc::Status s = ctx.jobs.Find(request.job(), &job); !s.ok()) return s;
+  if (grpc::Status s = ctx.jobs.Find(request.job(), &job, /*episodes=*/true); !s.ok()) return s;
   proto::JobEvent first = ctx.jobs.Snapshot(job);
   std::string reader;
   if (grpc::Status s = AuthorizeRead(ctx, context, &first.job(), &reader); !s.ok()) return s;
