@@ -11,6 +11,21 @@ endif()
 # module folder defines it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# scripts/test --sanitize and scripts/fuzz: a build (build-asan/, clang) under ASan and UBSan, its
+# code instrumented for libFuzzer's coverage when GNBENCH_FUZZ is on.
+option(GNBENCH_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GNBENCH_FUZZ "also build the libFuzzer targets (clang)" OFF)
+if(GNBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(GNBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GNBENCH_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 # GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105329).
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

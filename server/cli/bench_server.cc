@@ -159,8 +159,9 @@ long RssKb(pid_t pid) {
   return -1;
 }
 
-// --soak N: N cycles of submit-and-cancel (a 10,000-task job), submit-and-watch (one episode) and a
-// remote run (one episode of 3 steps), against a server with a database; the server's RSS at the
+// --soak N: N cycles of submit-and-cancel (a 10,000-task job), submit-and-watch (one episode, a
+// step limit of its own each cycle) and a remote run (one episode of 3 steps, image widths cycling
+// through 64 sizes), against a server with a database; the server's RSS at the
 // start (after `warmup` cycles), its peak and the end, and a server restarted on that database
 // against a fresh one.
 int Soak(const fs::path& server_exe, const std::string& area, int cycles, int warmup, bool json) {
@@ -199,8 +200,9 @@ int Soak(const fs::path& server_exe, const std::string& area, int cycles, int wa
       if (const auto s = stub->Cancel(&c2, cq, &cr); !s.ok())
         throw std::runtime_error("cancel: " + s.error_message());
       proto::JobSpec one = Spec(area, 1, static_cast<unsigned>(i));
-      one.set_max_steps(20);
+      one.set_max_steps(20 + i);  // a new step limit each time: no cache may grow with them
       RunJob(channel, one);
+      small.width = 32 + i % 64;  // and a new image size for each of 64 remote runs in turn
       RemoteRun(channel, area, 1, 3, small);
       if (i >= warmup) peak = std::max(peak, RssKb(server.pid));
     }
@@ -229,7 +231,7 @@ int Soak(const fs::path& server_exe, const std::string& area, int cycles, int wa
   } else {
     std::printf(
         "bench_server --soak on %s: %d cycles (after %d of warm-up) of submit+cancel (10,000 "
-        "tasks), submit+watch (1 episode), remote run (1 episode), %.0f s\n",
+        "tasks), submit+watch (1 episode, its own step limit), remote run (1 episode), %.0f s\n",
         area.c_str(), cycles, warmup, seconds);
     std::printf("%-44s %10s\n", "server RSS", "MB");
     std::printf("%-44s %10.1f\n", "fresh server (baseline)", mb(fresh));

@@ -515,26 +515,32 @@ grpc::Status JobManager::Cancel(const std::string& caller, bool check_owner, con
 }
 
 std::vector<proto::JobInfo> JobManager::List(const std::string& owner) {
-  // The store's records, newest first, with the live counts of the jobs in memory.
+  // The store's records, newest first, with the live counts of the jobs in memory. The live ones
+  // are copied first: a job that ends in between is then newer in the store, whose record wins.
+  std::map<std::string, proto::JobInfo> live;
+  std::vector<proto::JobInfo> fresh;  // live jobs the store's list does not have yet
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) {
+      if (owner.empty() || (*it)->info.owner() == owner) live[(*it)->info.id()] = (*it)->info;
+    }
+  }
   std::vector<proto::JobInfo> out;
   try {
     out = store_.ListJobs(owner);
   } catch (const StoreError&) {
     out.clear();  // an unreadable store: at least the jobs in memory
   }
-  std::lock_guard<std::mutex> lock(mu_);
-  std::map<std::string, const proto::JobInfo*> live;
-  for (const auto& j : jobs_) live[j->info.id()] = &j->info;
   for (proto::JobInfo& info : out) {
-    if (auto it = live.find(info.id()); it != live.end()) {
-      info = *it->second;
-      live.erase(it);
-    }
+    auto it = live.find(info.id());
+    if (it == live.end()) continue;
+    if (Active(info.state())) info = it->second;
+    live.erase(it);
   }
-  for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) {  // not in the store's list
-    if (live.count((*it)->info.id()) && (owner.empty() || (*it)->info.owner() == owner))
-      out.insert(out.begin(), (*it)->info);
-  }
+  for (auto& [id, info] : live) fresh.push_back(std::move(info));
+  std::sort(fresh.begin(), fresh.end(),
+            [](const proto::JobInfo& a, const proto::JobInfo& b) { return a.id() > b.id(); });
+  out.insert(out.begin(), fresh.begin(), fresh.end());
   return out;
 }
 

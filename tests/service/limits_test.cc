@@ -193,5 +193,29 @@ TEST(Limits, MemoryDoesNotGrowWithTheJobsHistory) {
       << "RSS " << fresh << " kB fresh, " << restarted << " kB restarted on 40 ended jobs";
 }
 
+// A 1 MB name once came back whole in the error, and the client saw "RESOURCE_EXHAUSTED: received
+// initial metadata size exceeds limit" instead of the real INVALID_ARGUMENT.
+TEST(Limits, AHugeNameGetsItsOwnErrorQuotedShort) {
+  testing::RunningServer server = testing::StartServer({"--workers", "1"});
+  ASSERT_FALSE(server.address.empty());
+  auto stub = proto::Benchmark::NewStub(
+      grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+  for (const char* field : {"agent", "area"}) {
+    grpc::ClientContext ctx;
+    proto::SubmitRequest q;
+    q.mutable_spec()->add_areas(std::string(field) == "area" ? std::string(1 << 20, 'a') : "demo");
+    q.mutable_spec()->set_agent(std::string(field) == "agent" ? std::string(1 << 20, 'x')
+                                                              : "expert");
+    q.mutable_spec()->mutable_tasks()->mutable_random()->set_count(1);
+    proto::SubmitResponse r;
+    const grpc::Status s = stub->Submit(&ctx, q, &r);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
+        << field << ": " << s.error_message().substr(0, 200);
+    EXPECT_LT(s.error_message().size(), 300u) << field;
+    EXPECT_NE(s.error_message().find("... (1048576 bytes)"), std::string::npos)
+        << s.error_message().substr(0, 300);
+  }
+}
+
 }  // namespace
 }  // namespace gnbench

@@ -1,0 +1,25 @@
+# Fuzzing (scripts/fuzz): the map-bundle loader and request validation as libFuzzer targets when
+# configured with clang and -DGNBENCH_FUZZ=ON; in every build, the same targets without libFuzzer
+# replay the regression inputs (tests/fuzz/regressions, each crash ever found) as a CTest test.
+set(demo_maps GNBENCH_DEMO_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps/demo")
+add_executable(bundle_replay bundle_fuzzer.cc replay_main.cc)
+target_link_libraries(bundle_replay PRIVATE gnbench_eval)
+add_executable(request_replay request_fuzzer.cc replay_main.cc)
+target_link_libraries(request_replay PRIVATE gnbench_service)
+add_executable(fuzz_seeds write_seeds.cc)
+target_link_libraries(fuzz_seeds PRIVATE gnbench_eval gnbench_proto)
+target_compile_definitions(bundle_replay PRIVATE ${demo_maps})
+target_compile_definitions(request_replay PRIVATE ${demo_maps})
+target_compile_definitions(fuzz_seeds PRIVATE ${demo_maps})
+add_test(NAME fuzz_regressions COMMAND bash -c "$<TARGET_FILE:bundle_replay> ${CMAKE_CURRENT_SOURCE_DIR}/regressions/bundle && \
+$<TARGET_FILE:request_replay> ${CMAKE_CURRENT_SOURCE_DIR}/regressions/request")
+if(GNBENCH_FUZZ)
+  add_executable(bundle_fuzzer bundle_fuzzer.cc)
+  target_link_libraries(bundle_fuzzer PRIVATE gnbench_eval)
+  add_executable(request_fuzzer request_fuzzer.cc)
+  target_link_libraries(request_fuzzer PRIVATE gnbench_service)
+  foreach(t bundle_fuzzer request_fuzzer)
+    target_compile_definitions(${t} PRIVATE ${demo_maps})
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
