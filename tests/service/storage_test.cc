@@ -250,6 +250,22 @@ TEST(Storage, AFullDiskPausesTheJobKeepsServingReadsAndResumesWhenSpaceReturns) 
   EXPECT_NE(s.error_message().find("--db " + db.string()), std::string::npos) << s.error_message();
   proto::JobReport old;
   EXPECT_TRUE(Report(server.address, first.id(), &old).ok());  // reads go on
+  {  // A remote run cannot be stored either: refused at its start, naming the database.
+    auto stub = proto::RemoteAgent::NewStub(
+        grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+    grpc::ClientContext ctx;
+    auto stream = stub->Run(&ctx);
+    proto::AgentMessage start;
+    *start.mutable_start()->mutable_spec() = DemoSpec(2, 9);
+    start.mutable_start()->mutable_spec()->set_agent("remote");
+    ASSERT_TRUE(stream->Write(start));
+    proto::ServerMessage m;
+    EXPECT_FALSE(stream->Read(&m)) << m.ShortDebugString();
+    const grpc::Status rs = stream->Finish();
+    EXPECT_EQ(rs.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << rs.error_message();
+    EXPECT_NE(rs.error_message().find("--db " + db.string()), std::string::npos)
+        << rs.error_message();
+  }
   std::this_thread::sleep_for(std::chrono::seconds(2));
   EXPECT_EQ(Listed(server.address, id).done(), paused_at);  // paused, not running on unstored
   // Space returns: the job resumes and finishes with the report of an uninterrupted run.
