@@ -41,9 +41,6 @@ std::string TaskProblem(const Area& area, Sim& sim, const NavTask& task) {
   const ResolvedTask r = ResolveTask(area, task);
   if (!r.error.empty()) return "plan: " + r.error;
   const Node& start = area.topo.nodes[r.start_node];
-  std::ostringstream where;
-  where.precision(10);
-  where << "(" << task.start.x << ", " << task.start.y << ")";
   const Room* want = area.FindRoom(start.room);
   if (!want) {
     return "start_node: the room of " + start.name + " (" + start.room +
@@ -52,6 +49,9 @@ std::string TaskProblem(const Area& area, Sim& sim, const NavTask& task) {
   const Room* at = area.RoomAt({task.start.x, task.start.y});
   if (at != want && !FootprintTouches(area, *want, task.start) &&
       !(at && at->node < 0 && OwnsNodelessRoomStart(area, *at, r.start_node, task.start))) {
+    std::ostringstream where;
+    where.precision(10);
+    where << "(" << task.start.x << ", " << task.start.y << ")";
     return "start: " + where.str() + " lies " + (at ? "in " + at->name : "outside every room") +
            ", not in " + want->name + ", the room of start_node " + start.name;
   }

@@ -18,6 +18,13 @@ struct Statement {
   ~Statement() { sqlite3_finalize(s); }
 };
 
+// A failed SQLite call's kind: a record that cannot be read, else a write to retry (a full disk,
+// an I/O error).
+StoreError::Kind KindOf(sqlite3* db) {
+  const int code = db ? (sqlite3_extended_errcode(db) & 0xff) : SQLITE_NOMEM;
+  return code == SQLITE_CORRUPT || code == SQLITE_NOTADB ? StoreError::kCorrupt : StoreError::kFull;
+}
+
 std::string RandomTag() {
   std::random_device rd;
   char tag[8];
@@ -99,11 +106,8 @@ JobStore::~JobStore() {
 }
 
 void JobStore::Fail(const std::string& what) {
-  const int code = db_ ? (sqlite3_extended_errcode(db_) & 0xff) : SQLITE_NOMEM;
-  const std::string msg =
-      "--db " + path_ + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory");
-  if (code == SQLITE_CORRUPT || code == SQLITE_NOTADB) throw StoreError(StoreError::kCorrupt, msg);
-  throw StoreError(StoreError::kFull, msg);
+  throw StoreError(KindOf(db_), "--db " + path_ + ": " + what + ": " +
+                                    (db_ ? sqlite3_errmsg(db_) : "out of memory"));
 }
 
 void JobStore::CheckFile() {
@@ -122,11 +126,7 @@ void JobStore::Exec(const char* sql) {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string e = err ? err : "?";
     sqlite3_free(err);
-    const int code = sqlite3_extended_errcode(db_) & 0xff;
-    const std::string msg = "--db " + path_ + ": " + e + " (" + sql + ")";
-    throw StoreError(
-        code == SQLITE_CORRUPT || code == SQLITE_NOTADB ? StoreError::kCorrupt : StoreError::kFull,
-        msg);
+    throw StoreError(KindOf(db_), "--db " + path_ + ": " + e + " (" + sql + ")");
   }
 }
 
