@@ -57,7 +57,7 @@ target_include_directories(gnbench_mujoco INTERFACE ${MUJOCO_INCLUDE_DIR})
 include(CTest)
 
 # The modules, each a library of its own folder (its CMakeLists.txt), in dependency order:
-#   proto (below) -> area -> sim -> eval (the judge) -> expert -> nn -> nav -> agents -> dataset -> service
+#   proto (below) -> area -> sim -> eval (the judge) -> expert -> nn -> nav -> agents -> dataset -> leaderboard -> service -> web
 # proto/: the schema shared by the server and its clients (C++ messages and gRPC stubs), generated
 # here so that the generated files keep their proto/ prefix (build/proto/gnbench.pb.h).
 add_library(gnbench_proto proto/gnbench.proto)
@@ -76,7 +76,9 @@ add_subdirectory(server/nn)
 add_subdirectory(server/nav)
 add_subdirectory(server/agents)
 add_subdirectory(server/dataset)
+add_subdirectory(server/leaderboard)
 add_subdirectory(server/service)
+add_subdirectory(server/web)
 add_subdirectory(server/cli)
 add_subdirectory(client)
 add_subdirectory(maps)

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "proto/status_name.h"
+
 namespace gnbench::client {
 namespace {
 
@@ -41,25 +43,7 @@ std::string Pct(double f) {
 }  // namespace
 
 std::string StatusLine(const grpc::Status& s) {
-  static const char* kNames[] = {"OK",
-                                 "CANCELLED",
-                                 "UNKNOWN",
-                                 "INVALID_ARGUMENT",
-                                 "DEADLINE_EXCEEDED",
-                                 "NOT_FOUND",
-                                 "ALREADY_EXISTS",
-                                 "PERMISSION_DENIED",
-                                 "RESOURCE_EXHAUSTED",
-                                 "FAILED_PRECONDITION",
-                                 "ABORTED",
-                                 "OUT_OF_RANGE",
-                                 "UNIMPLEMENTED",
-                                 "INTERNAL",
-                                 "UNAVAILABLE",
-                                 "DATA_LOSS",
-                                 "UNAUTHENTICATED"};
-  const int code = static_cast<int>(s.error_code());
-  return std::string(code >= 0 && code <= 16 ? kNames[code] : "ERROR") + ": " + s.error_message();
+  return std::string(StatusCodeName(s.error_code())) + ": " + s.error_message();
 }
 
 std::string StateName(proto::JobState s) {

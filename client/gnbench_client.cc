@@ -5,6 +5,9 @@
 //     submit --area A [--area B] [--agent expert] [--tasks authors|random:N|FILE] [--seed S] ...
 //     watch JOB | report JOB [--format md|json|csv] [-o FILE] | jobs [--owner NAME] | cancel JOB
 //     run ... (submit, watch, report) [--min-success F] [--junit FILE]
+//     suites | standings SUITE --split S [--format md|json|csv] | submission ID
+//     submissions [--suite S] [--split P] [--owner NAME]
+//     submit|run --suite S --split P --name NAME --agent A [--url U] [--description D]
 // The token for calls that start or stop work comes from GNBENCH_TOKEN; --server defaults to
 // GNBENCH_SERVER, else 127.0.0.1:50051. --wait S waits up to S seconds for the server to come up.
 // Exit codes (client/README.md): 0 success; 1 `run` below --min-success; 2 bad input or an error
@@ -16,10 +19,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "client/formatting.h"
+#include "client/leaderboard_format.h"
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/depth_colour.h"
 #include "server/area/image_io.h"
@@ -64,10 +70,36 @@ void WriteOut(const std::string& path, const std::string& text) {
 struct SpecFlags {
   std::vector<std::string> areas;
   std::string agent = "expert", tasks = "authors", difficulty, protocol = "authors", random_starts;
+  std::string suite, split, entry_name, url, description, weights;
   unsigned seed = 0;
   int max_steps = 0;
+  gp::SubmitEntryRequest Entry(CLI::App* c) const {
+    for (const char* flag : {"--area", "--tasks", "--seed", "--protocol", "--max-steps",
+                             "--difficulty", "--random-starts"}) {
+      if (c->count(flag) > 0)
+        throw std::invalid_argument(std::string(flag) + ": the suite's split fixes it (--suite " +
+                                    suite + ")");
+    }
+    if (split.empty()) throw std::invalid_argument("--split: needed with --suite");
+    gp::SubmitEntryRequest q;
+    q.set_suite(suite);
+    q.set_split(split);
+    q.set_agent(agent);
+    q.mutable_entry()->set_name(entry_name.empty() ? agent : entry_name);
+    q.mutable_entry()->set_url(url);
+    q.mutable_entry()->set_description(description);
+    return q;
+  }
   void Add(CLI::App* c) {
-    c->add_option("--area", areas, "area name (repeatable)")->required();
+    c->add_option("--area", areas, "area name (repeatable; not with --suite)");
+    c->add_option("--suite", suite, "a leaderboard submission to this suite's --split");
+    c->add_option("--split", split, "the suite's split (val, test)");
+    c->add_option("--name", entry_name, "with --suite: the method's name in the standings");
+    c->add_option("--url", url, "with --suite: a link shown with the entry");
+    c->add_option("--description", description, "with --suite: a line about the method");
+    c->add_option("--weights", weights,
+                  "with --suite and --agent gtl, graphnav or graphnav_pf: your networks, the "
+                  "cf/fd/tl/tr/s/gln[.N].gnw files of this models folder");
     c->add_option("--agent", agent, "server agent (expert)");
     c->add_option("--tasks", tasks, "authors | random:N | FILE (a gnbench task list)");
     c->add_option("--difficulty", difficulty, "with random:N, only I, II or III");
@@ -79,6 +111,12 @@ struct SpecFlags {
     c->add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)");
   }
   gp::JobSpec Spec() const {
+    if (areas.empty()) throw std::invalid_argument("--area: needed (or --suite and --split)");
+    for (const std::string* f : {&split, &entry_name, &url, &description, &weights}) {
+      if (!f->empty())
+        throw std::invalid_argument(
+            "--split, --name, --url, --description, --weights: only with --suite");
+    }
     gp::JobSpec s;
     for (const auto& a : areas) s.add_areas(a);
     s.set_agent(agent);
@@ -109,6 +147,74 @@ struct SpecFlags {
     return s;
   }
 };
+
+// Sends the network files of `dir` (cf/fd/tl/tr/s/gln[.N].gnw) in chunks of 1 MB; the server
+// checks them as `agent` loads them and answers with the set's digest.
+int UploadWeights(const Connection& c, const std::string& agent, const std::string& dir,
+                  std::string* digest) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw std::invalid_argument("--weights: " + dir + " is not a folder");
+  static const std::regex kName(R"((cf|fd|tl|tr|s|gln)(\.[0-9]+)?\.gnw)");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (std::regex_match(e.path().filename().string(), kName)) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::invalid_argument("--weights: no cf.gnw, fd.gnw, ... in " + dir);
+  auto stub = gp::Leaderboard::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 600);
+  gp::WeightSet set;
+  auto writer = stub->UploadWeights(&ctx, &set);
+  bool first = true;
+  for (const fs::path& f : files) {
+    const std::string bytes = Slurp(f.string(), "--weights");
+    for (size_t at = 0; at == 0 || at < bytes.size(); at += 1 << 20) {
+      gp::WeightChunk chunk;
+      if (first) chunk.set_agent(agent);
+      first = false;
+      chunk.set_name(f.filename().string());
+      chunk.set_data(bytes.substr(at, 1 << 20));
+      if (!writer->Write(chunk)) break;  // the server has answered: Finish says why
+    }
+  }
+  writer->WritesDone();
+  const grpc::Status s = writer->Finish();
+  if (!s.ok()) return Fail(s);
+  *digest = set.digest();
+  std::fprintf(stderr, "gnbench: weights %s: %d files, %lld bytes\n", digest->c_str(),
+               set.files_size(), static_cast<long long>(set.bytes()));
+  return 0;
+}
+
+int SubmitEntry(const Connection& c, gp::SubmitEntryRequest q, const std::string& weights_dir,
+                std::string* id) {
+  if (!weights_dir.empty()) {
+    std::string digest;
+    if (const int rc = UploadWeights(c, q.agent(), weights_dir, &digest)) return rc;
+    q.set_weights(digest);
+  }
+  auto stub = gp::Leaderboard::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 600);
+  gp::SubmitEntryResponse r;
+  const grpc::Status s = stub->Submit(&ctx, q, &r);
+  if (!s.ok()) return Fail(s);
+  *id = r.submission().job().id();
+  std::fprintf(stderr, "gnbench: submission %s: %s; %s\n", id->c_str(),
+               r.submission().summary().c_str(), r.submission().quota().c_str());
+  return 0;
+}
+
+int GetSubmission(const Connection& c, const std::string& id, gp::GetSubmissionResponse* r) {
+  auto stub = gp::Leaderboard::NewStub(c.channel);
+  grpc::ClientContext ctx;
+  c.Prepare(ctx, 120);
+  gp::GetSubmissionRequest q;
+  q.set_id(id);
+  const grpc::Status s = stub->GetSubmission(&ctx, q, r);
+  return s.ok() ? 0 : Fail(s);
+}
 
 int Submit(const Connection& c, const gp::JobSpec& spec, std::string* id) {
   auto stub = gp::Benchmark::NewStub(c.channel);
@@ -225,6 +331,24 @@ int main(int argc, char** argv) {
                   "fail (exit 1) when the success rate is below this fraction")
       ->check(CLI::Range(0.0, 1.0));
   run->add_option("--junit", junit, "write a JUnit XML file (one test case per episode)");
+  auto* suites = app.add_subcommand("suites", "the server's benchmark suites and their splits");
+  std::string suite_name, split_name;
+  auto* standings = app.add_subcommand("standings", "a suite split's ranked submissions");
+  standings->add_option("SUITE", suite_name)->required();
+  standings->add_option("--split", split_name, "the split (val, test)")->required();
+  standings->add_option("--format", format, "md, json or csv")
+      ->check(CLI::IsMember({"md", "json", "csv"}));
+  standings->add_option("-o,--output", out, "write here instead of standard output");
+  auto* submission = app.add_subcommand("submission", "where a submission stands, its figures");
+  submission->add_option("ID", job)->required();
+  auto* baselines = app.add_subcommand(
+      "baselines", "the operator's seeding: submit the six built-in agents to a suite split");
+  baselines->add_option("SUITE", suite_name)->required();
+  baselines->add_option("--split", split_name, "the split (val, test)")->required();
+  auto* submissions = app.add_subcommand("submissions", "leaderboard submissions, newest first");
+  submissions->add_option("--suite", suite_name, "only this suite's");
+  submissions->add_option("--split", split_name, "only this split's");
+  submissions->add_option("--owner", owner, "only this owner's");
   CLI11_PARSE(app, argc, argv);
 
   Connection c;
@@ -312,8 +436,65 @@ int main(int argc, char** argv) {
       }
     } else if (*submit) {
       std::string id;
-      if (const int rc = Submit(c, submit_flags.Spec(), &id)) return rc;
+      if (!submit_flags.suite.empty()) {
+        if (const int rc = SubmitEntry(c, submit_flags.Entry(submit), submit_flags.weights, &id))
+          return rc;
+      } else if (const int rc = Submit(c, submit_flags.Spec(), &id)) {
+        return rc;
+      }
       std::printf("%s\n", id.c_str());
+    } else if (*suites) {
+      auto stub = gp::Leaderboard::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::ListSuitesResponse r;
+      const grpc::Status s = stub->ListSuites(&ctx, {}, &r);
+      if (!s.ok()) return Fail(s);
+      std::fputs(gnbench::client::SuitesTable(r).c_str(), stdout);
+    } else if (*standings) {
+      auto stub = gp::Leaderboard::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 120);
+      gp::StandingsRequest q;
+      q.set_suite(suite_name);
+      q.set_split(split_name);
+      gp::StandingsResponse r;
+      const grpc::Status s = stub->Standings(&ctx, q, &r);
+      if (!s.ok()) return Fail(s);
+      WriteOut(out, gnbench::client::StandingsText(r, format));
+    } else if (*submission) {
+      gp::GetSubmissionResponse r;
+      if (const int rc = GetSubmission(c, job, &r)) return rc;
+      std::fputs(gnbench::client::SubmissionText(r).c_str(), stdout);
+    } else if (*baselines) {
+      // The server's built-in agents (server/agents/builtin.h), named as the paper's tables.
+      const std::pair<const char*, const char*> kBaselines[] = {
+          {"expert", "Expert (privileged)"}, {"gtl", "GTL"},           {"graphnav", "GraphNav"},
+          {"graphnav_pf", "GraphNavPF"},     {"phasenet", "PhaseNet"}, {"behavrnn", "BehavRNN"}};
+      for (const auto& [agent, label] : kBaselines) {
+        gp::SubmitEntryRequest q;
+        q.set_suite(suite_name);
+        q.set_split(split_name);
+        q.set_agent(agent);
+        q.mutable_entry()->set_name(label);
+        q.mutable_entry()->set_description(std::string("gnbench's built-in ") + agent +
+                                           " with the server's models");
+        std::string id;
+        if (const int rc = SubmitEntry(c, q, "", &id)) return rc;
+        std::printf("%s %s\n", id.c_str(), agent);
+      }
+    } else if (*submissions) {
+      auto stub = gp::Leaderboard::NewStub(c.channel);
+      grpc::ClientContext ctx;
+      c.Prepare(ctx, 60);
+      gp::ListSubmissionsRequest q;
+      q.set_suite(suite_name);
+      q.set_split(split_name);
+      q.set_owner(owner);
+      gp::ListSubmissionsResponse r;
+      const grpc::Status s = stub->ListSubmissions(&ctx, q, &r);
+      if (!s.ok()) return Fail(s);
+      std::fputs(gnbench::client::SubmissionsTable(r).c_str(), stdout);
     } else if (*watch) {
       return Watch(c, job);
     } else if (*report) {
@@ -343,11 +524,24 @@ int main(int argc, char** argv) {
                   r.job().total());
     } else if (*run) {
       std::string id;
-      if (const int rc = Submit(c, run_flags.Spec(), &id)) return rc;
+      const bool entry = !run_flags.suite.empty();
+      if (entry) {
+        if (const int rc = SubmitEntry(c, run_flags.Entry(run), run_flags.weights, &id)) return rc;
+      } else if (const int rc = Submit(c, run_flags.Spec(), &id)) {
+        return rc;
+      }
       std::fprintf(stderr, "gnbench: job %s submitted\n", id.c_str());
       if (const int rc = Watch(c, id)) return rc;
       gp::JobReport r;
-      if (const int rc = Report(c, id, &r)) return rc;
+      if (entry) {
+        // The submission's report: on a hidden split only its aggregate cells.
+        gp::GetSubmissionResponse g;
+        if (const int rc = GetSubmission(c, id, &g)) return rc;
+        r = g.report();
+        if (r.markdown().empty()) r.set_markdown(gnbench::client::SubmissionText(g));
+      } else if (const int rc = Report(c, id, &r)) {
+        return rc;
+      }
       WriteOut(out, Rendering(r, format));
       if (!junit.empty()) WriteOut(junit, gnbench::client::JUnitXml(r));
       const double rate = r.success().attempts() ? static_cast<double>(r.success().successes()) /

@@ -56,6 +56,9 @@ def main():
     ap.add_argument("--width", type=int, default=160)
     ap.add_argument("--height", type=int, default=120)
     ap.add_argument("--name", default="python-depth-policy", help="the agent's name in reports")
+    ap.add_argument("--suite", help="a leaderboard submission to this suite's --split (it fixes areas and tasks)")
+    ap.add_argument("--split", help="with --suite: the split (val, test)")
+    ap.add_argument("--entry", help="with --suite: the method's name in the standings (default --name)")
     ap.add_argument("--stubs", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "python"))
     args = ap.parse_args()
     pb, pb_grpc = load_stubs(args.stubs)
@@ -69,8 +72,15 @@ def main():
     else:
         ap.error("--tasks: authors or random:N")
 
+    start = pb.RemoteStart(spec=spec, width=args.width, height=args.height)
+    if args.suite:
+        if not args.split:
+            ap.error("--split: needed with --suite")
+        start = pb.RemoteStart(spec=pb.JobSpec(agent=args.name), width=args.width, height=args.height,
+                               suite=args.suite, split=args.split,
+                               entry=pb.Entry(name=args.entry or args.name))
     outgoing = queue.Queue()
-    outgoing.put(pb.AgentMessage(start=pb.RemoteStart(spec=spec, width=args.width, height=args.height)))
+    outgoing.put(pb.AgentMessage(start=start))
 
     def requests():
         while True:

@@ -14,19 +14,33 @@
 namespace gnbench {
 namespace {
 
-// The model sets of the folders a registry's agents were made from, one per folder.
+// The model sets of the folders a registry's agents were made from, one per folder. The default
+// folder's stays for the registry's life; another folder's (a leaderboard submission's weights)
+// lives as long as an agent made from it holds its networks, so that memory does not grow with
+// the number of folders ever used.
 class ModelSets {
  public:
+  explicit ModelSets(std::string default_dir) : default_dir_(std::move(default_dir)) {}
   std::shared_ptr<const ModelSet> Get(const std::string& dir) {
     std::lock_guard<std::mutex> lock(mu_);
-    auto& set = sets_[dir];
-    if (!set) set = std::make_shared<const ModelSet>(dir);
+    if (dir == default_dir_) {
+      if (!default_set_) default_set_ = std::make_shared<const ModelSet>(dir);
+      return default_set_;
+    }
+    std::erase_if(others_, [](const auto& kv) { return kv.second.expired(); });
+    std::shared_ptr<const ModelSet> set = others_[dir].lock();
+    if (!set) {
+      set = std::make_shared<const ModelSet>(dir);
+      others_[dir] = set;
+    }
     return set;
   }
 
  private:
   std::mutex mu_;
-  std::map<std::string, std::shared_ptr<const ModelSet>> sets_;
+  const std::string default_dir_;
+  std::shared_ptr<const ModelSet> default_set_;
+  std::map<std::string, std::weak_ptr<const ModelSet>> others_;
 };
 
 }  // namespace
@@ -38,7 +52,7 @@ std::string DefaultModelsDir() {
 
 AgentRegistry BuiltinAgents(const std::string& models_dir) {
   AgentRegistry r(models_dir);
-  auto sets = std::make_shared<ModelSets>();
+  auto sets = std::make_shared<ModelSets>(models_dir);
   r.Add("expert", "privileged: the plan-consistent search, elastic band and path controller",
         [](const AgentSpec& spec) {
           CheckOptions(spec, {});

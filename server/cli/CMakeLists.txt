@@ -23,3 +23,8 @@ target_link_libraries(bench_server PRIVATE gnbench_expert gnbench_proto gRPC::gr
   nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_server PRIVATE ${demo_maps})
 add_dependencies(bench_server gnbench-server)
+add_executable(bench_leaderboard bench_leaderboard.cc)
+target_link_libraries(bench_leaderboard PRIVATE gnbench_proto gRPC::grpc++ CLI11::CLI11
+  nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+add_dependencies(bench_leaderboard gnbench-server)
+target_include_directories(bench_leaderboard PRIVATE ${PROJECT_SOURCE_DIR})

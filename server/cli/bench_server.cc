@@ -29,6 +29,7 @@
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/bundle.h"
+#include "server/cli/bench_support.h"
 #include "server/eval/executor.h"
 #include "server/expert/expert_agent.h"
 #include "server/sim/depth_renderer.h"
@@ -38,54 +39,6 @@ using namespace gnbench;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-struct Child {
-  pid_t pid = -1;
-  std::string address;
-  ~Child() {
-    if (pid > 0) {
-      kill(pid, SIGTERM);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-};
-
-// `quiet`: the server's log (stderr) goes to /dev/null.
-void StartServer(const fs::path& exe, const std::vector<std::string>& args, Child* c,
-                 bool quiet = false) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error("pipe");
-  c->pid = fork();
-  if (c->pid == 0) {
-    dup2(fds[1], 1);
-    close(fds[0]);
-    if (quiet) {
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) dup2(null, 2);
-    }
-    std::vector<char*> argv = {const_cast<char*>(exe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  std::string out;
-  char buf[256];
-  while (out.find('\n') == std::string::npos) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n <= 0) throw std::runtime_error("gnbench-server did not start");
-    out.append(buf, static_cast<size_t>(n));
-  }
-  close(fds[0]);
-  const auto at = out.find("listening on ");
-  if (at == std::string::npos) throw std::runtime_error("gnbench-server: " + out);
-  c->address = out.substr(at + 13, out.find(' ', at + 13) - at - 13);
-}
 
 proto::JobSpec Spec(const std::string& area, int n, unsigned seed) {
   proto::JobSpec s;

@@ -1,13 +1,14 @@
 # server/service: the gRPC server (gnbench-server).
 add_library(gnbench_service
   area_registry.cc areas_service.cc auth.cc benchmark_service.cc episode_codec.cc job_manager.cc
-  job_report.cc job_spec.cc job_store.cc remote_agent.cc
+  job_report.cc job_spec.cc job_store.cc leaderboard_service.cc remote_agent.cc submissions.cc
   handlers/cancel_handler.cc handlers/get_area_handler.cc handlers/list_areas_handler.cc
   handlers/list_jobs_handler.cc handlers/remote_run_handler.cc handlers/render_depth_handler.cc
   handlers/report_handler.cc handlers/submit_handler.cc handlers/watch_handler.cc)
-target_link_libraries(gnbench_service PUBLIC gnbench_agents gRPC::grpc++ SQLite::SQLite3
+target_link_libraries(gnbench_service PUBLIC gnbench_agents gnbench_leaderboard gRPC::grpc++ SQLite::SQLite3
   PRIVATE nlohmann_json::nlohmann_json)
 add_executable(gnbench-server main.cc)
-target_link_libraries(gnbench-server PRIVATE gnbench_service gRPC::grpc++_reflection CLI11::CLI11
+target_link_libraries(gnbench-server PRIVATE gnbench_service gnbench_web gRPC::grpc++_reflection CLI11::CLI11
   Threads::Threads)
-target_compile_definitions(gnbench-server PRIVATE GNBENCH_DEMO_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps/demo")
+target_compile_definitions(gnbench-server PRIVATE GNBENCH_DEMO_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps/demo"
+  GNBENCH_SUITES_DIR="${PROJECT_SOURCE_DIR}/maps/suites")

@@ -8,29 +8,59 @@
 namespace gnbench {
 namespace fs = std::filesystem;
 
-AreaRegistry::AreaRegistry(const std::vector<std::string>& folders) {
-  for (const std::string& folder : folders) {
-    if (!fs::is_directory(folder))
-      throw std::invalid_argument("--maps: " + folder + " is not a folder");
-    std::vector<fs::path> yamls;
-    for (const auto& entry : fs::directory_iterator(folder)) {
-      if (entry.path().extension() == ".yaml") yamls.push_back(entry.path());
-    }
-    std::sort(yamls.begin(), yamls.end());
-    for (const fs::path& y : yamls) {
-      const std::string name = y.stem().string();
-      if (areas_.count(name)) continue;
-      areas_[name] = std::make_unique<Area>(LoadArea(y.string()));
-      const fs::path tasks = y.parent_path() / (name + "_tasks.json");
-      if (fs::exists(tasks)) tasks_files_[name] = tasks.string();
+AreaRegistry::AreaRegistry(const std::vector<std::string>& folders,
+                           const std::vector<std::string>& hidden_folders) {
+  for (const bool hidden : {false, true}) {
+    const char* flag = hidden ? "--hidden-maps" : "--maps";
+    for (const std::string& folder : hidden ? hidden_folders : folders) {
+      if (!fs::is_directory(folder))
+        throw std::invalid_argument(std::string(flag) + ": " + folder + " is not a folder");
+      std::vector<fs::path> yamls;
+      for (const auto& entry : fs::directory_iterator(folder)) {
+        if (entry.path().extension() == ".yaml") yamls.push_back(entry.path());
+      }
+      std::sort(yamls.begin(), yamls.end());
+      for (const fs::path& y : yamls) {
+        const std::string name = y.stem().string();
+        if (areas_.count(name)) {
+          if (hidden && !hidden_.count(name)) {
+            throw std::invalid_argument(std::string(flag) + ": " + y.string() + ": area '" + name +
+                                        "' is also a public area (--maps)");
+          }
+          continue;
+        }
+        areas_[name] = std::make_unique<Area>(LoadArea(y.string()));
+        yaml_files_[name] = y.string();
+        if (hidden) hidden_.insert(name);
+        const fs::path tasks = y.parent_path() / (name + "_tasks.json");
+        if (fs::exists(tasks)) tasks_files_[name] = tasks.string();
+      }
     }
   }
 }
 
 std::vector<std::string> AreaRegistry::Names() const {
   std::vector<std::string> out;
-  for (const auto& [name, area] : areas_) out.push_back(name);
+  for (const auto& [name, area] : areas_) {
+    if (!hidden_.count(name)) out.push_back(name);
+  }
   return out;
+}
+
+std::vector<std::string> AreaRegistry::HiddenNames() const {
+  return {hidden_.begin(), hidden_.end()};
+}
+
+std::vector<std::string> AreaRegistry::BundleFiles(const std::string& name) const {
+  const Area* area = Find(name);
+  if (!area) return {};
+  const fs::path yaml = yaml_files_.at(name);
+  std::set<std::string> files = {yaml.string()};
+  for (const std::string& f : {area->meta.image, area->meta.mat_file, area->meta.graph_file}) {
+    if (!f.empty()) files.insert((yaml.parent_path() / f).string());
+  }
+  if (const std::string t = AuthorsTasksFile(name); !t.empty()) files.insert(t);
+  return {files.begin(), files.end()};
 }
 
 const Area* AreaRegistry::Find(const std::string& name) const {

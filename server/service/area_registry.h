@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,11 +15,20 @@ namespace gnbench {
 
 class AreaRegistry {
  public:
-  // Loads every *.yaml bundle of the folders (later folders do not replace earlier names).
-  // Throws BundleError for a malformed bundle, naming it.
-  explicit AreaRegistry(const std::vector<std::string>& folders);
+  // Loads every *.yaml bundle of the folders (later folders do not replace earlier names), and
+  // the hidden ones of `hidden_folders` (--hidden-maps: a leaderboard's test areas, which no
+  // participant gets; a hidden name may not also be public). Throws BundleError for a malformed
+  // bundle, naming it, and std::invalid_argument for a name both hidden and public.
+  explicit AreaRegistry(const std::vector<std::string>& folders,
+                        const std::vector<std::string>& hidden_folders = {});
 
+  // The public areas, by name (hidden ones are listed only as a suite's split).
   std::vector<std::string> Names() const;
+  std::vector<std::string> HiddenNames() const;
+  bool IsHidden(const std::string& name) const { return hidden_.count(name) > 0; }
+  // The area's bundle files (yaml, picture, .mat, graph, authors' tasks when present), sorted,
+  // for a suite's digest.
+  std::vector<std::string> BundleFiles(const std::string& name) const;
   // nullptr when unknown.
   const Area* Find(const std::string& name) const;
   // The area's compiled scene (compiled on first use, then shared).
@@ -29,6 +39,8 @@ class AreaRegistry {
  private:
   std::map<std::string, std::unique_ptr<Area>> areas_;
   std::map<std::string, std::string> tasks_files_;
+  std::map<std::string, std::string> yaml_files_;
+  std::set<std::string> hidden_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<const CompiledScene>> scenes_;
 };

@@ -18,6 +18,14 @@ class TokenTable {
   grpc::Status Authenticate(const grpc::ServerContext& context, std::string* owner) const;
   // Whom a caller's quotas count against: its token's name, or without tokens (everyone is
   // "anonymous") its peer's address without the port ("peer ipv4:127.0.0.1").
+  // Whether `name` is a token's name ("anonymous" on an open server).
+  bool HasName(const std::string& name) const {
+    if (!enabled_) return name == "anonymous";
+    for (const auto& [token, n] : names_by_token_) {
+      if (n == name) return true;
+    }
+    return false;
+  }
   std::string QuotaKey(const grpc::ServerContext& context, const std::string& owner) const;
 
  private:

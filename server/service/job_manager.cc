@@ -24,7 +24,12 @@ std::string Percent(int num, int den) {
 std::string Describe(const proto::JobSpec& spec, const ExpandedJob& e) {
   std::string areas;
   for (const auto& a : spec.areas()) areas += (areas.empty() ? "" : ",") + a;
-  return spec.agent() + " on " + areas + ", " + e.task_spec + " tasks, seed " +
+  std::string specs;
+  for (const AreaTasks& at : e.areas) {
+    if (specs.find(at.task_spec) == std::string::npos)
+      specs += (specs.empty() ? "" : "+") + at.task_spec;
+  }
+  return spec.agent() + " on " + areas + ", " + specs + " tasks, seed " +
          std::to_string(spec.seed()) + ", " + std::to_string(e.total) + " episodes";
 }
 
@@ -44,8 +49,13 @@ const AreaTasks& Job::AreaOf(int index, int* task_index) const {
 }
 
 JobManager::JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store,
-                       const ServerLimits& limits, int workers, Log log)
-    : areas_(areas), agents_(agents), store_(store), limits_(limits), log_(std::move(log)) {
+                       const ServerLimits& limits, int workers, Log log, std::string weights_dir)
+    : areas_(areas),
+      agents_(agents),
+      store_(store),
+      limits_(limits),
+      log_(std::move(log)),
+      weights_dir_(std::move(weights_dir)) {
   for (int i = 0; i < workers; ++i) workers_.emplace_back([this, i] { WorkerLoop(i); });
   storage_watcher_ = std::thread([this] { StorageWatcher(); });
 }
@@ -171,7 +181,8 @@ void JobManager::Resume() {
     }
     grpc::Status s;
     try {
-      s = ExpandJob(job->info.spec(), areas_, limits_, &agents_, &job->expanded);
+      s = ExpandJob(job->info.spec(), areas_, limits_, &agents_, &job->expanded,
+                    !job->info.suite().empty());
     } catch (const std::exception& e) {
       s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
     }
@@ -211,11 +222,13 @@ void JobManager::Resume() {
 }
 
 grpc::Status JobManager::Admit(const std::string& owner, const std::string& quota_key,
-                               const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out) {
+                               const proto::JobSpec& spec, bool remote, const proto::JobInfo* tag,
+                               std::shared_ptr<Job>* out) {
   auto job = std::make_shared<Job>();
+  const bool submission = tag && !tag->suite().empty();
   try {
-    if (grpc::Status s =
-            ExpandJob(spec, areas_, limits_, remote ? nullptr : &agents_, &job->expanded);
+    if (grpc::Status s = ExpandJob(spec, areas_, limits_, remote ? nullptr : &agents_,
+                                   &job->expanded, submission);
         !s.ok()) {
       return s;
     }
@@ -239,6 +252,14 @@ grpc::Status JobManager::Admit(const std::string& owner, const std::string& quot
   job->info.set_total(job->expanded.total);
   job->info.set_remote(remote);
   job->info.set_created_unix(static_cast<int64_t>(std::time(nullptr)));
+  if (submission) {
+    job->info.set_suite(tag->suite());
+    job->info.set_split(tag->split());
+    job->info.set_digest(tag->digest());
+    *job->info.mutable_entry() = tag->entry();
+    job->info.set_method(tag->method());
+    job->info.set_weights(tag->weights());
+  }
   try {
     job->info.set_id(store_.CreateJob(job->info));
   } catch (const StoreError& e) {
@@ -265,17 +286,19 @@ grpc::Status JobManager::Admit(const std::string& owner, const std::string& quot
 }
 
 grpc::Status JobManager::Submit(const std::string& owner, const std::string& quota_key,
-                                const proto::JobSpec& spec, proto::JobInfo* out) {
+                                const proto::JobSpec& spec, proto::JobInfo* out,
+                                const proto::JobInfo* tag) {
   std::shared_ptr<Job> job;
-  if (grpc::Status s = Admit(owner, quota_key, spec, false, &job); !s.ok()) return s;
+  if (grpc::Status s = Admit(owner, quota_key, spec, false, tag, &job); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   *out = job->info;
   return grpc::Status::OK;
 }
 
 grpc::Status JobManager::CreateRemote(const std::string& owner, const std::string& quota_key,
-                                      const proto::JobSpec& spec, std::shared_ptr<Job>* out) {
-  return Admit(owner, quota_key, spec, true, out);
+                                      const proto::JobSpec& spec, std::shared_ptr<Job>* out,
+                                      const proto::JobInfo* tag) {
+  return Admit(owner, quota_key, spec, true, tag, out);
 }
 
 grpc::Status JobManager::AcquireRemoteSlot(const std::string& quota_key) {
@@ -338,8 +361,17 @@ void JobManager::WorkerLoop(int) {
     try {
       int t = 0;
       const AreaTasks& at = job->AreaOf(index, &t);
-      auto& agent = agents[job->info.spec().agent()];
-      if (!agent) agent = agents_.Make(job->info.spec().agent());
+      // A submission's own weights make an agent of their own (a few kept per worker).
+      const std::string& weights = job->info.weights();
+      const std::string key = job->info.spec().agent() + (weights.empty() ? "" : "@" + weights);
+      if (!agents.count(key) && agents.size() >= 16)
+        std::erase_if(agents,
+                      [](const auto& kv) { return kv.first.find('@') != std::string::npos; });
+      auto& agent = agents[key];
+      if (!agent) {
+        agent = agents_.Make(AgentSpec{job->info.spec().agent(),
+                                       weights.empty() ? "" : weights_dir_ + "/" + weights});
+      }
       const NavTask& task = at.tasks[t];
       const EpisodeRecord rec =
           executor.Run({at.area, areas_.Scene(at.area->name)}, task, *agent,
@@ -380,8 +412,40 @@ void JobManager::Finish(const std::shared_ptr<Job>& job, int index, proto::Episo
   job->finished.push_back(WithoutTrace(result));
   job->successes_after.push_back(job->info.successes());
   job->results[index] = std::move(result);
+  if (!job->info.remote()) {
+    finish_times_.push_back(std::chrono::steady_clock::now());
+    if (finish_times_.size() > 64) finish_times_.pop_front();
+  }
   if (job->info.done() == job->info.total()) End(job, proto::JOB_DONE, "");
   event_cv_.notify_all();
+}
+
+bool JobManager::QueuePlace(const std::string& id, int* position, int* sharing, double* running_s) {
+  std::lock_guard<std::mutex> lock(mu_);
+  *position = 0;
+  *running_s = 0;
+  *sharing = static_cast<int>(queue_.size());
+  int queued = 0;
+  for (const auto& j : queue_) {
+    queued += j->info.state() == proto::JOB_QUEUED;
+    if (j->info.id() == id) {
+      if (j->info.state() == proto::JOB_QUEUED) *position = queued;
+      if (j->started) {
+        *running_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - *j->started).count();
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+double JobManager::EpisodeRate() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (finish_times_.size() < 2) return 0;
+  const double s =
+      std::chrono::duration<double>(finish_times_.back() - finish_times_.front()).count();
+  return s > 0 ? static_cast<double>(finish_times_.size() - 1) / s : 0;
 }
 
 void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
@@ -396,6 +460,7 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
   }
   job->results.clear();
   job->results.shrink_to_fit();
+  ++ended_count_;
   job->info.set_state(state);
   job->info.set_error(error);
   job->pending.clear();
@@ -573,7 +638,8 @@ grpc::Status JobManager::Report(const std::string& id,
   ExpandedJob expanded;
   grpc::Status s;
   try {
-    s = ExpandJob(info.spec(), areas_, limits_, info.remote() ? nullptr : &agents_, &expanded);
+    s = ExpandJob(info.spec(), areas_, limits_, info.remote() ? nullptr : &agents_, &expanded,
+                  !info.suite().empty());
   } catch (const std::exception& e) {
     s = {grpc::StatusCode::FAILED_PRECONDITION, e.what()};
   }

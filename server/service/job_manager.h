@@ -3,6 +3,7 @@
 // episodes of every queued job, round-robin across jobs so that several jobs share the workers
 // fairly, and the events watchers receive. Every finished episode is committed to the store
 // before anyone hears of it; a restarted server resumes unfinished jobs from the store.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -44,8 +45,9 @@ struct Job {
 class JobManager {
  public:
   using Log = std::function<void(const std::string&)>;
+  // `weights_dir`: where submitted weight sets live, one folder per JobInfo.weights digest.
   JobManager(const AreaRegistry& areas, const AgentRegistry& agents, JobStore& store,
-             const ServerLimits& limits, int workers, Log log);
+             const ServerLimits& limits, int workers, Log log, std::string weights_dir = "");
   ~JobManager();  // stops the workers (in-flight episodes finish first)
 
   // Loads the store's unfinished jobs: server jobs back into the queue with their stored
@@ -53,12 +55,25 @@ class JobManager {
   // and are read from it when asked for: memory does not grow with the history.
   void Resume();
 
-  // `quota_key`: whom the job counts against (TokenTable::QuotaKey).
+  // `quota_key`: whom the job counts against (TokenTable::QuotaKey). `tag`: a leaderboard
+  // submission's suite, split, digest, entry and method, stored with the job; only such a job may
+  // run on hidden areas.
   grpc::Status Submit(const std::string& owner, const std::string& quota_key,
-                      const proto::JobSpec& spec, proto::JobInfo* out);
+                      const proto::JobSpec& spec, proto::JobInfo* out,
+                      const proto::JobInfo* tag = nullptr);
   // A remote run: stored and listed like any job, but its episodes are run by the caller.
   grpc::Status CreateRemote(const std::string& owner, const std::string& quota_key,
-                            const proto::JobSpec& spec, std::shared_ptr<Job>* out);
+                            const proto::JobSpec& spec, std::shared_ptr<Job>* out,
+                            const proto::JobInfo* tag = nullptr);
+  // Where a job with episodes to start stands: its place among the queued jobs (1: next; 0 once
+  // running) and how many jobs share the workers round-robin, and the seconds since its first
+  // episode started (0 before); false when it has none to start.
+  bool QueuePlace(const std::string& id, int* position, int* sharing, double* running_s);
+  // Episodes finished per second over the server's last finished episodes (0: none measured).
+  double EpisodeRate();
+  // How many jobs have ended since the server started: what a cache of finished jobs' figures
+  // (the leaderboard's standings) is valid for.
+  uint64_t EndedCount() const { return ended_count_.load(); }
   // A remote run's slot, held from its stream's opening to its end: RESOURCE_EXHAUSTED over
   // --max-remote-runs or --max-remote-runs-per-owner.
   grpc::Status AcquireRemoteSlot(const std::string& quota_key);
@@ -93,7 +108,8 @@ class JobManager {
 
  private:
   grpc::Status Admit(const std::string& owner, const std::string& quota_key,
-                     const proto::JobSpec& spec, bool remote, std::shared_ptr<Job>* out);
+                     const proto::JobSpec& spec, bool remote, const proto::JobInfo* tag,
+                     std::shared_ptr<Job>* out);
   void WorkerLoop(int worker);
   // With mu_ held: records a finished episode, ends the job when it was the last.
   void Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result);
@@ -112,6 +128,8 @@ class JobManager {
   JobStore& store_;
   const ServerLimits limits_;
   Log log_;
+  const std::string weights_dir_;
+  std::atomic<uint64_t> ended_count_{0};
   std::mutex mu_;
   std::condition_variable work_cv_, event_cv_;
   std::vector<std::shared_ptr<Job>> jobs_;  // the queued and running jobs, oldest first
@@ -120,7 +138,8 @@ class JobManager {
   std::list<std::pair<std::string, std::shared_ptr<const proto::JobReport>>> reports_;
   void CacheReportLocked(const std::string& id, std::shared_ptr<const proto::JobReport> r);
   std::vector<std::shared_ptr<Job>> queue_;  // server jobs with episodes to start, oldest first
-  size_t next_job_ = 0;                      // round-robin position in queue_
+  std::deque<std::chrono::steady_clock::time_point> finish_times_;  // the last episodes' ends
+  size_t next_job_ = 0;  // round-robin position in queue_
   bool stopping_ = false;
   bool shutting_down_ = false;
   bool trim_memory_ = false;                  // a job ended since the storage watcher's last tick

@@ -75,10 +75,44 @@ grpc::Status ListTasks(const proto::TaskList& list, const Area& area, Sim& sim,
   return grpc::Status::OK;
 }
 
+// Checks one task spec; `field` names it ("tasks" or "area_tasks[i]").
+grpc::Status CheckTaskSpec(const proto::TaskSpec& ts, const std::string& field, int areas,
+                           const ServerLimits& limits) {
+  if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET)
+    return Invalid(field + ": empty (authors, random or list)");
+  if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors())
+    return Invalid(field + ".authors: must be true");
+  if (ts.kind_case() == proto::TaskSpec::kList && areas != 1) {
+    return Invalid(field + ".list: a task list belongs to one area, the job names " +
+                   std::to_string(areas));
+  }
+  if (ts.kind_case() == proto::TaskSpec::kRandom) {
+    const auto& r = ts.random();
+    if (r.count() < 1) {
+      return Invalid(field + ".random.count: must be at least 1, got " + std::to_string(r.count()));
+    }
+    if (r.count() > limits.max_tasks_per_job) {
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              field + ".random.count: " + std::to_string(r.count()) +
+                  " tasks, the limit per job is " + std::to_string(limits.max_tasks_per_job)};
+    }
+    if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" &&
+        r.difficulty() != "III") {
+      return Invalid(field + ".random.difficulty: " + Quote(r.difficulty()) +
+                     " is not I, II or III");
+    }
+    if (!r.starts().empty() && r.starts() != "node" && r.starts() != "room") {
+      return Invalid(field + ".random.starts: " + Quote(r.starts()) + " is not node or room");
+    }
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace
 
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
-                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out) {
+                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
+                       bool allow_hidden) {
   if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
   if (spec.areas_size() > limits.max_areas_per_job) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "areas: " + std::to_string(spec.areas_size()) +
@@ -115,31 +149,19 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     default:
       out->episode.protocol = EpisodeOptions::Protocol::kAuthors;
   }
-  const proto::TaskSpec& ts = spec.tasks();
-  if (ts.kind_case() == proto::TaskSpec::KIND_NOT_SET)
-    return Invalid("tasks: empty (authors, random or list)");
-  if (ts.kind_case() == proto::TaskSpec::kAuthors && !ts.authors())
-    return Invalid("tasks.authors: must be true");
-  if (ts.kind_case() == proto::TaskSpec::kList && spec.areas_size() != 1) {
-    return Invalid("tasks.list: a task list belongs to one area, the job names " +
-                   std::to_string(spec.areas_size()));
+  const bool per_area = spec.area_tasks_size() > 0;
+  if (per_area && spec.has_tasks())
+    return Invalid("area_tasks: give either tasks or area_tasks, not both");
+  if (per_area && spec.area_tasks_size() != spec.areas_size()) {
+    return Invalid("area_tasks: " + std::to_string(spec.area_tasks_size()) + " specs for " +
+                   std::to_string(spec.areas_size()) + " areas (one per area)");
   }
-  if (ts.kind_case() == proto::TaskSpec::kRandom) {
-    const auto& r = ts.random();
-    if (r.count() < 1)
-      return Invalid("tasks.random.count: must be at least 1, got " + std::to_string(r.count()));
-    if (r.count() > limits.max_tasks_per_job) {
-      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
-              "tasks.random.count: " + std::to_string(r.count()) + " tasks, the limit per job is " +
-                  std::to_string(limits.max_tasks_per_job)};
-    }
-    if (!r.difficulty().empty() && r.difficulty() != "I" && r.difficulty() != "II" &&
-        r.difficulty() != "III") {
-      return Invalid("tasks.random.difficulty: " + Quote(r.difficulty()) + " is not I, II or III");
-    }
-    if (!r.starts().empty() && r.starts() != "node" && r.starts() != "room") {
-      return Invalid("tasks.random.starts: " + Quote(r.starts()) + " is not node or room");
-    }
+  for (int i = 0; i < (per_area ? spec.area_tasks_size() : 1); ++i) {
+    const std::string field = per_area ? "area_tasks[" + std::to_string(i) + "]" : "tasks";
+    if (grpc::Status s = CheckTaskSpec(per_area ? spec.area_tasks(i) : spec.tasks(), field,
+                                       spec.areas_size(), limits);
+        !s.ok())
+      return s;
   }
   std::set<std::string> seen;
   for (int i = 0; i < spec.areas_size(); ++i) {
@@ -147,6 +169,13 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     const std::string field = "areas[" + std::to_string(i) + "]";
     const Area* area = registry.Find(name);
     if (!area) return Invalid(field + ": unknown area " + Quote(name));
+    if (registry.IsHidden(name) && !allow_hidden) {
+      return {grpc::StatusCode::PERMISSION_DENIED,
+              field + ": '" + name +
+                  "' is a hidden area: it runs only as a leaderboard submission of its suite"};
+    }
+    const proto::TaskSpec& ts = per_area ? spec.area_tasks(i) : spec.tasks();
+    const std::string tfield = per_area ? "area_tasks[" + std::to_string(i) + "]" : "tasks";
     if (!seen.insert(name).second) return Invalid(field + ": area '" + name + "' named twice");
     AreaTasks at;
     at.area = area;
@@ -156,16 +185,16 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
       case proto::TaskSpec::kAuthors: {
         const std::string file = registry.AuthorsTasksFile(name);
         if (file.empty())
-          return Invalid("tasks.authors: area '" + name + "' has no authors' task file");
+          return Invalid(tfield + ".authors: area '" + name + "' has no authors' task file");
         at.tasks = AuthorsTasks(*area, file);
         for (const NavTask& t : at.tasks) {
           if (const std::string p = TaskProblem(*area, sim, t); !p.empty()) {
             return {grpc::StatusCode::FAILED_PRECONDITION,
-                    "tasks.authors: " + name + " task " + std::to_string(t.id) + " (" + t.source +
-                        ") cannot run, a defect of the area's task file: " + p};
+                    tfield + ".authors: " + name + " task " + std::to_string(t.id) + " (" +
+                        t.source + ") cannot run, a defect of the area's task file: " + p};
           }
         }
-        out->task_spec = "authors";
+        at.task_spec = "authors";
         break;
       }
       case proto::TaskSpec::kRandom: {
@@ -175,19 +204,19 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
         if (d == "II") filter.difficulty = Difficulty::kII;
         if (d == "III") filter.difficulty = Difficulty::kIII;
         if (!ts.random().starts().empty())
-          filter.start = StartPlacementFromName(ts.random().starts(), "tasks.random.starts");
+          filter.start = StartPlacementFromName(ts.random().starts(), tfield + ".random.starts");
         filter.runnable = [&](const NavTask& t) { return TaskProblem(*area, sim, t).empty(); };
         try {
           at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
         } catch (const std::invalid_argument& e) {
-          return Invalid(std::string("tasks.random: ") + name + ": " + e.what());
+          return Invalid(tfield + ".random: " + name + ": " + e.what());
         }
-        out->task_spec = RandomTaskSpec(ts.random().count(), filter.start);
+        at.task_spec = RandomTaskSpec(ts.random().count(), filter.start);
         break;
       }
       case proto::TaskSpec::kList: {
         if (grpc::Status s = ListTasks(ts.list(), *area, sim, &at.tasks); !s.ok()) return s;
-        out->task_spec = "list";
+        at.task_spec = "list";
         break;
       }
       default:

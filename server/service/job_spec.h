@@ -32,20 +32,22 @@ struct ServerLimits {
 struct AreaTasks {
   const Area* area = nullptr;
   std::vector<NavTask> tasks;
+  std::string task_spec;  // as gnbench-eval names it in report.json: "authors", "random:N", "list"
 };
 
 struct ExpandedJob {
   std::vector<AreaTasks> areas;
   int total = 0;
-  std::string task_spec;  // as gnbench-eval names it in report.json: "authors", "random:N", "list"
   EpisodeOptions episode;
 };
 
 // Checks every field (unknown area or agent, bad counts, non-finite poses, unknown nodes, empty
 // specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
 // `agents`: the server's agents, one of which the spec must name (nullptr for remote runs, whose
-// agent name is the client's label).
+// agent name is the client's label). A hidden area (--hidden-maps) is PERMISSION_DENIED unless
+// `allow_hidden` (a leaderboard submission of its suite).
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas,
-                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out);
+                       const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
+                       bool allow_hidden = false);
 
 }  // namespace gnbench

@@ -143,6 +143,24 @@ void JobStore::Probe() {
   }
 }
 
+std::string JobStore::Secret() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string fresh = RandomTag() + RandomTag() + RandomTag() + RandomTag() + RandomTag() +
+                            RandomTag().substr(0, 2);
+  Statement st;
+  if (sqlite3_prepare_v2(db_, "INSERT OR IGNORE INTO meta(key, value) VALUES('secret', ?)", -1,
+                         &st.s, nullptr) != SQLITE_OK ||
+      sqlite3_bind_text(st.s, 1, fresh.c_str(), -1, SQLITE_TRANSIENT) != SQLITE_OK ||
+      sqlite3_step(st.s) != SQLITE_DONE)
+    Fail("write secret");
+  Statement rd;
+  if (sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = 'secret'", -1, &rd.s, nullptr) !=
+          SQLITE_OK ||
+      sqlite3_step(rd.s) != SQLITE_ROW)
+    Fail("read secret");
+  return reinterpret_cast<const char*>(sqlite3_column_text(rd.s, 0));
+}
+
 std::string JobStore::CreateJob(const proto::JobInfo& info) {
   std::lock_guard<std::mutex> lock(mutex_);
   CheckFile();

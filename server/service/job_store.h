@@ -58,6 +58,9 @@ class JobStore {
   // Every job's record, newest first; only `owner`'s when not empty.
   std::vector<proto::JobInfo> ListJobs(const std::string& owner);
   std::vector<proto::EpisodeResult> LoadEpisodes(const std::string& id);
+  // The database's own secret (32 random hex digits, made on first use and kept): what seeds a
+  // leaderboard's hidden tasks when the operator gives no --leaderboard-secret.
+  std::string Secret();
   // A write that stores nothing (a transaction on the meta table): succeeds once space returns.
   void Probe();
 

@@ -5,6 +5,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -21,6 +23,8 @@
 #include "server/agents/builtin.h"
 #include "server/service/areas_service.h"
 #include "server/service/benchmark_service.h"
+#include "server/service/leaderboard_service.h"
+#include "server/web/web_server.h"
 
 namespace {
 std::unique_ptr<grpc::Server> g_server;
@@ -99,6 +103,40 @@ int main(int argc, char** argv) {
                  "seconds a remote run's stream may wait for its 'start' message")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 3600.0));
+  std::vector<std::string> hidden_maps;
+  app.add_option("--hidden-maps", hidden_maps,
+                 "folder of area bundles for the suites' hidden splits: they run only as "
+                 "leaderboard submissions and nothing metric of them leaves the server "
+                 "(repeatable)");
+  std::string suites_dir = GNBENCH_SUITES_DIR;
+  app.add_option("--suites", suites_dir, "folder of benchmark suites (NAME.yaml)")
+      ->capture_default_str();
+  gnbench::LeaderboardOptions board;
+  app.add_option("--daily-submissions", board.daily_hidden,
+                 "submissions per owner to a hidden split in any 24 hours (0: unlimited)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--daily-submissions-public", board.daily_public,
+                 "the same for public splits (0: unlimited)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  int http_port = -1;
+  app.add_option("--http-port", http_port,
+                 "serve the leaderboard's web page and JSON API on this port of --host (0: a free "
+                 "one); prints 'http on HOST:PORT'")
+      ->check(CLI::Range(0, 65535));
+  std::string weights_dir;
+  app.add_option("--weights-dir", weights_dir,
+                 "where submissions' uploaded weight sets are kept (default: --db PATH.weights; "
+                 "a temporary folder, removed at exit, without --db)");
+  app.add_option("--max-weights-bytes", board.max_weights_bytes,
+                 "the largest uploaded weight set (UploadWeights, in chunks)")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{1}, int64_t{1} << 32));
+  std::string secret_file;
+  app.add_option("--leaderboard-secret", secret_file,
+                 "file whose contents seed the hidden splits' random tasks (default: a secret "
+                 "kept in --db)");
   CLI11_PARSE(app, argc, argv);
   limits.remote_start_timeout_ms = static_cast<int>(std::lround(start_timeout_s * 1000));
   const gnbench::AgentRegistry agents = gnbench::BuiltinAgents(models);
@@ -106,19 +144,46 @@ int main(int argc, char** argv) {
     if (tls_cert.empty() != tls_key.empty())
       throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
-    const gnbench::AreaRegistry areas(maps);
+    const gnbench::AreaRegistry areas(maps, hidden_maps);
     const gnbench::TokenTable tokens =
         tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
     if (private_reads && !tokens.enabled())
       throw std::invalid_argument("--private-reads needs --tokens (reads are by token name)");
     gnbench::JobStore store(db);
-    gnbench::JobManager jobs(areas, agents, store, limits, workers, Log);
+    std::filesystem::path scratch;  // the weights folder of a server without a database
+    if (weights_dir.empty()) {
+      if (store.path() == ":memory:" || store.path().empty()) {
+        scratch = std::filesystem::temp_directory_path() /
+                  ("gnbench-weights-" + std::to_string(::getpid()));
+        weights_dir = scratch.string();
+      } else {
+        weights_dir = store.path() + ".weights";
+      }
+    }
+    std::filesystem::create_directories(weights_dir);
+    board.weights_dir = weights_dir;
+    struct RemoveScratch {
+      std::filesystem::path dir;
+      ~RemoveScratch() {
+        std::error_code ec;
+        if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+      }
+    } remove_scratch{scratch};
+    gnbench::JobManager jobs(areas, agents, store, limits, workers, Log, weights_dir);
     jobs.Resume();
     g_jobs = &jobs;
-    const gnbench::ServiceContext context{areas, jobs, tokens, limits, private_reads};
+    if (!secret_file.empty()) {
+      board.secret = Slurp(secret_file, "--leaderboard-secret");
+      if (board.secret.empty())
+        throw std::invalid_argument("--leaderboard-secret: " + secret_file + " is empty");
+    }
+    gnbench::Submissions submissions(gnbench::LoadSuites(suites_dir), areas, agents, jobs, store,
+                                     tokens, limits, board);
+    const gnbench::ServiceContext context{areas, jobs, tokens, limits, private_reads, &submissions};
     gnbench::AreasService areas_service(areas, limits.max_image_side);
     gnbench::BenchmarkService benchmark_service(context);
     gnbench::RemoteAgentService remote_service(context);
+    gnbench::LeaderboardService leaderboard_service(context, submissions);
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
     std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
@@ -140,16 +205,25 @@ int main(int argc, char** argv) {
     builder.RegisterService(&areas_service);
     builder.RegisterService(&benchmark_service);
     builder.RegisterService(&remote_service);
+    builder.RegisterService(&leaderboard_service);
     g_server = builder.BuildAndStart();
     if (!g_server || bound == 0) {
       std::fprintf(stderr, "gnbench-server: cannot listen on %s:%d\n", host.c_str(), port);
       return 2;
     }
+    gnbench::WebServer web(submissions);
+    if (http_port >= 0) {
+      const int http_bound = web.Start(host, http_port);
+      std::printf("http on %s:%d\n", host.c_str(), http_bound);
+    }
     std::signal(SIGTERM, Stop);
     std::signal(SIGINT, Stop);
-    std::printf("listening on %s:%d (%zu areas, %d workers%s%s)\n", host.c_str(), bound,
-                areas.Names().size(), workers, tokens.enabled() ? ", tokens" : "",
-                tls_cert.empty() ? "" : ", TLS");
+    std::printf("listening on %s:%d (%zu areas%s, %d workers%s%s)\n", host.c_str(), bound,
+                areas.Names().size(),
+                areas.HiddenNames().empty()
+                    ? ""
+                    : (" + " + std::to_string(areas.HiddenNames().size()) + " hidden").c_str(),
+                workers, tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
     std::fflush(stdout);
     g_server->Wait();
     g_server.reset();

@@ -7,6 +7,8 @@
 
 namespace gnbench {
 
+class Submissions;  // server/service/submissions.h
+
 struct ServiceContext {
   const AreaRegistry& areas;
   JobManager& jobs;
@@ -15,6 +17,8 @@ struct ServiceContext {
   // --private-reads: reading calls (ListJobs, Watch, GetReport) need a token and see only the
   // caller's own jobs. Off, reads are open (the single-user default).
   bool private_reads = false;
+  // The leaderboard, for remote runs that name a suite (nullptr: no suites).
+  Submissions* submissions = nullptr;
 };
 
 // Who may read `job` (nullptr: a listing): OK when reads are open; else the caller's token name

@@ -20,6 +20,12 @@ job=$(sed -n 's/^job \(job-[0-9a-f-]*\): 2 episodes$/\1/p' "$tmp/agent.out")
 grep -q '"agent": "py-example"' "$tmp/report.json" || { echo "report lacks the agent"; head -5 "$tmp/report.json"; exit 1; }
 grep -q '"episodes": 2' "$tmp/report.json" || { echo "report lacks the episodes"; exit 1; }
 "$bin/gnbench" --server "$address" jobs | grep -q "$job .*py-example\*" || { echo "jobs does not list the remote run"; exit 1; }
+# A leaderboard submission: the suite's split fixes the areas and tasks (the demo's 24).
+/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --stubs "$bin/python" \
+  --suite demo-v1 --split val --name py-example --entry "Python example" --width 32 --height 24 >"$tmp/suite.out"
+[[ $(grep -c "^  result: " "$tmp/suite.out") == 24 ]] || { echo "expected 24 episode results"; tail "$tmp/suite.out"; exit 1; }
+"$bin/gnbench" --server "$address" standings demo-v1 --split val | grep -q "| 1 | Python example | anonymous |" \
+  || { echo "the standings lack the remote submission"; exit 1; }
 # A refused start comes back as one readable line and exit 2.
 set +e
 /usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --stubs "$bin/python" --area nowhere 2>"$tmp/err"

@@ -141,6 +141,10 @@ check("gate failed with exit 1" in out, "the gate at 90 % fails gtl with exit 1"
 junit = open(os.path.join(tour, "junit.xml")).read() if os.path.exists(
     os.path.join(tour, "junit.xml")) else ""
 check(junit.count("<testcase") == 24, "the gate's JUnit file: one test case per episode")
+mine = open(os.path.join(tour, "mine.md")).read() if os.path.exists(os.path.join(tour, "mine.md")) else ""
+check("| demo | gtl |" in mine, "the leaderboard run's report")
+check("# demo-v1 / val" in out and "| my GTL | anonymous |" in out,
+      "the standings list the tour's submission")
 
 # The results table against results/table1.json (the authors' protocol) and, in brackets,
 # results/gnbench/table1.json (gnbench's).

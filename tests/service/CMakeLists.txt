@@ -12,3 +12,5 @@ gnbench_test(storage_test SOURCES storage_test.cc LIBS gnbench_proto gRPC::grpc+
 add_dependencies(storage_test gnbench-server)
 gnbench_test(limits_test SOURCES limits_test.cc LIBS gnbench_proto gRPC::grpc++)
 add_dependencies(limits_test gnbench-server)
+gnbench_test(leaderboard_test SOURCES leaderboard_test.cc LIBS gnbench_proto gRPC::grpc++)
+add_dependencies(leaderboard_test gnbench-server gnbench)

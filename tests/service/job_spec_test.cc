@@ -158,5 +158,54 @@ TEST(SharedJobs, EveryTaskOfAJobCanRun) {
   }
 }
 
+TEST_F(DemoJobs, PerAreaTaskSpecsAreCheckedOneByOne) {
+  proto::JobSpec spec;
+  spec.add_areas("demo");
+  spec.set_agent("expert");
+  spec.add_area_tasks()->set_authors(true);
+  ExpandedJob e;
+  ASSERT_TRUE(Expand(spec, &e).ok());
+  EXPECT_EQ(e.total, 24);
+  EXPECT_EQ(e.areas[0].task_spec, "authors");
+  spec.mutable_area_tasks(0)->mutable_random()->set_count(0);
+  EXPECT_EQ(Expand(spec, &e).error_message(),
+            "area_tasks[0].random.count: must be at least 1, got 0");
+  spec.mutable_area_tasks(0)->mutable_random()->set_count(5);
+  ExpandedJob r;
+  ASSERT_TRUE(Expand(spec, &r).ok());
+  EXPECT_EQ(r.total, 5);
+  EXPECT_EQ(r.areas[0].task_spec, "random:5");
+  spec.mutable_tasks()->set_authors(true);
+  EXPECT_EQ(Expand(spec, &e).error_message(),
+            "area_tasks: give either tasks or area_tasks, not both");
+  spec.clear_tasks();
+  spec.add_area_tasks()->set_authors(true);
+  EXPECT_EQ(Expand(spec, &e).error_message(), "area_tasks: 2 specs for 1 areas (one per area)");
+}
+
+TEST(HiddenAreas, RunOnlyAsSubmissionsAndListApart) {
+  testing::TempDir tmp;
+  const std::filesystem::path demo = testing::SourceDir() / "maps" / "demo";
+  for (const char* f : {"demo.png", "demo.mat", "demo_graph_v1.json"})
+    std::filesystem::copy_file(demo / f, tmp.path() / f);
+  std::filesystem::copy_file(demo / "demo.yaml", tmp.path() / "secret.yaml");
+  const AreaRegistry areas({demo.string()}, {tmp.path().string()});
+  EXPECT_EQ(areas.Names(), std::vector<std::string>{"demo"});
+  EXPECT_EQ(areas.HiddenNames(), std::vector<std::string>{"secret"});
+  EXPECT_TRUE(areas.IsHidden("secret"));
+  EXPECT_EQ(areas.BundleFiles("secret").size(), 4u) << "yaml, png, mat, graph (no task file)";
+  proto::JobSpec spec;
+  spec.add_areas("secret");
+  spec.set_agent("expert");
+  spec.mutable_tasks()->mutable_random()->set_count(2);
+  ExpandedJob e;
+  const grpc::Status s = ExpandJob(spec, areas, ServerLimits(), nullptr, &e);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  EXPECT_TRUE(ExpandJob(spec, areas, ServerLimits(), nullptr, &e, /*allow_hidden=*/true).ok());
+  // A hidden name may not shadow a public one.
+  std::filesystem::copy_file(demo / "demo.yaml", tmp.path() / "demo.yaml");
+  EXPECT_THROW(AreaRegistry({demo.string()}, {tmp.path().string()}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace gnbench

@@ -1,5 +1,7 @@
 #include "server/service/handlers/list_jobs_handler.h"
 
+#include "server/service/redact.h"
+
 namespace gnbench {
 
 grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext& context,
@@ -15,7 +17,10 @@ grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext
     }
     owner = reader;
   }
-  for (proto::JobInfo& j : ctx.jobs.List(owner)) *response->add_jobs() = std::move(j);
+  for (proto::JobInfo& j : ctx.jobs.List(owner)) {
+    Redact(ctx.areas, &j);
+    *response->add_jobs() = std::move(j);
+  }
   return grpc::Status::OK;
 }
 

@@ -3,7 +3,9 @@
 #include <future>
 #include <thread>
 
+#include "server/service/redact.h"
 #include "server/service/remote_agent.h"
+#include "server/service/submissions.h"
 
 namespace gnbench {
 namespace {
@@ -70,8 +72,18 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
                    std::to_string(start.step_timeout_ms()));
   }
   std::shared_ptr<Job> job;
-  if (grpc::Status s = ctx.jobs.CreateRemote(owner, quota_key, start.spec(), &job); !s.ok())
+  if (!start.suite().empty() || !start.split().empty()) {
+    // A leaderboard submission: the suite's split gives the spec.
+    if (!ctx.submissions) return {grpc::StatusCode::NOT_FOUND, "suite: this server has no suites"};
+    grpc::Status s = ctx.submissions->AdmitRemote(
+        owner, start, [&](const proto::JobSpec& spec, const proto::JobInfo& tag) {
+          return ctx.jobs.CreateRemote(owner, quota_key, spec, &job, &tag);
+        });
+    if (!s.ok()) return s;
+  } else if (grpc::Status s = ctx.jobs.CreateRemote(owner, quota_key, start.spec(), &job);
+             !s.ok()) {
     return s;
+  }
 
   Mailbox mailbox;
   std::thread reader([&] {
@@ -86,6 +98,7 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
     Outbox outbox(stream);
     proto::ServerMessage started;
     *started.mutable_started() = job->info;
+    Redact(ctx.areas, started.mutable_started());
     outbox.Send(started);
     RemoteAgent agent(start.spec().agent(), mailbox, outbox, std::chrono::milliseconds(timeout_ms),
                       camera.clip);
@@ -97,6 +110,7 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
     if (ended.empty()) {
       proto::ServerMessage fm;
       *fm.mutable_finished() = ctx.jobs.Snapshot(job).job();
+      Redact(ctx.areas, fm.mutable_finished());
       outbox.Send(fm);
       if (!outbox.Drain(grace)) context.TryCancel();
     } else if (ended == "storage") {  // the run has failed, saying what was stored

@@ -14,6 +14,10 @@ grpc::Status HandleRenderDepth(const AreaRegistry& areas, int max_image_side,
   const Area* area = areas.Find(request.area());
   if (!area)
     return {grpc::StatusCode::INVALID_ARGUMENT, "area: unknown area " + Quote(request.area())};
+  if (areas.IsHidden(request.area())) {
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            "area: '" + request.area() + "' is a hidden area: no depth is rendered of it"};
+  }
   CameraSpec camera;
   if (request.width() != 0) camera.width = request.width();
   if (request.height() != 0) camera.height = request.height();

@@ -1,5 +1,7 @@
 #include "server/service/handlers/report_handler.h"
 
+#include "server/service/redact.h"
+
 namespace gnbench {
 
 grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& context,
@@ -15,6 +17,7 @@ grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& 
   std::shared_ptr<const proto::JobReport> report;
   if (grpc::Status s = ctx.jobs.Report(request.job(), &report); !s.ok()) return s;
   *response = *report;
+  Redact(ctx.areas, response);
   return grpc::Status::OK;
 }
 

@@ -1,5 +1,7 @@
 #include "server/service/handlers/watch_handler.h"
 
+#include "server/service/redact.h"
+
 namespace gnbench {
 
 grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context,
@@ -14,12 +16,14 @@ grpc::Status HandleWatch(const ServiceContext& ctx, grpc::ServerContext& context
   // The first event tells the job as it stands; then every episode this server has seen finish
   // (the earlier ones at once, each with the counts after it), then the last event.
   size_t cursor = 0;
+  Redact(ctx.areas, &first);
   if (!writer->Write(first)) return grpc::Status::OK;
   for (;;) {
     if (context.IsCancelled()) return {grpc::StatusCode::CANCELLED, "the client went away"};
     std::vector<proto::JobEvent> events;
     const bool ended = ctx.jobs.WaitEvents(job, &cursor, &events, std::chrono::milliseconds(250));
-    for (const proto::JobEvent& e : events) {
+    for (proto::JobEvent& e : events) {
+      Redact(ctx.areas, &e);
       if (!writer->Write(e)) return grpc::Status::OK;
     }
     if (ended) return grpc::Status::OK;

@@ -1,0 +1,204 @@
+// bench_leaderboard: the leaderboard's reading calls with many finished submissions in the store,
+// all measured in one invocation against a real gnbench-server on loopback:
+//   - ListSuites round trips (the baseline: a call that reads nothing);
+//   - the first Standings of a split after a (re)start, when every submission's score is built
+//     from its stored report and episodes, then Standings per second (scores cached);
+//   - the web page: GET / (the page), GET /api/standings/SUITE/SPLIT and GET /api/submissions/ID
+//     per second, one client at a time and four at once.
+// The submissions run on a suite of its own (2 random demo tasks, 30 steps each), four agents in
+// turn, so that the standings have ties and differences.
+//
+//   bench_leaderboard [--submissions 500] [--seconds 3] [--json]
+#include <grpcpp/grpcpp.h>
+#include <httplib.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "proto/gnbench.grpc.pb.h"
+#include "server/cli/bench_support.h"
+
+namespace fs = std::filesystem;
+using namespace gnbench;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Calls `call` from `threads` threads for `seconds`; calls per second. Throws on a failed call.
+double Rate(int threads, double seconds, const std::function<bool()>& call) {
+  std::atomic<long> n{0};
+  std::atomic<bool> ok{true};
+  const auto t0 = Clock::now();
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) {
+    pool.emplace_back([&] {
+      while (ok && Since(t0) < seconds) {
+        if (!call()) ok = false;
+        ++n;
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  if (!ok) throw std::runtime_error("a call failed");
+  return n / Since(t0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_leaderboard: standings and page requests per second"};
+  int submissions = 500;
+  double seconds = 3;
+  bool json = false;
+  app.add_option("--submissions", submissions, "finished submissions in the store")
+      ->check(CLI::Range(2, 100000));
+  app.add_option("--seconds", seconds, "seconds per measurement")->check(CLI::Range(0.1, 600.0));
+  app.add_flag("--json", json, "JSON instead of a table");
+  CLI11_PARSE(app, argc, argv);
+  const fs::path exe = fs::path(argv[0]).parent_path() / "gnbench-server";
+  const fs::path dir =
+      fs::temp_directory_path() / ("bench_leaderboard_" + std::to_string(getpid()));
+  fs::create_directories(dir / "suites");
+  std::ofstream(dir / "suites" / "bench-v1.yaml")
+      << "name: bench-v1\nversion: 1\nsplits:\n  - name: val\n    areas: [demo]\n"
+         "    tasks: {random: {count: 2, starts: node}}\n    seed: 5\n    max_steps: 30\n";
+  const std::vector<std::string> args = {"--port",
+                                         "0",
+                                         "--http-port",
+                                         "0",
+                                         "--workers",
+                                         "2",
+                                         "--db",
+                                         (dir / "jobs.db").string(),
+                                         "--suites",
+                                         (dir / "suites").string(),
+                                         "--max-jobs-per-owner",
+                                         "100000"};
+  try {
+    const char* agents[] = {"expert", "gtl", "phasenet", "behavrnn"};
+    auto t = Clock::now();
+    {
+      Child server;
+      StartServer(exe, args, &server, true);
+      auto board = proto::Leaderboard::NewStub(
+          grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
+      std::vector<std::string> ids;
+      for (int i = 0; i < submissions; ++i) {
+        grpc::ClientContext ctx;
+        proto::SubmitEntryRequest q;
+        q.set_suite("bench-v1");
+        q.set_split("val");
+        q.set_agent(agents[i % 4]);
+        q.mutable_entry()->set_name(std::string(agents[i % 4]) + " #" + std::to_string(i));
+        proto::SubmitEntryResponse r;
+        if (const auto s = board->Submit(&ctx, q, &r); !s.ok())
+          throw std::runtime_error("submit: " + s.error_message());
+        ids.push_back(r.submission().job().id());
+      }
+      for (const std::string& id : ids) {
+        for (;;) {
+          grpc::ClientContext ctx;
+          proto::GetSubmissionRequest q;
+          q.set_id(id);
+          proto::GetSubmissionResponse r;
+          if (const auto s = board->GetSubmission(&ctx, q, &r); !s.ok())
+            throw std::runtime_error("get: " + s.error_message());
+          if (r.submission().job().state() == proto::JOB_DONE) break;
+          if (r.submission().job().state() != proto::JOB_QUEUED &&
+              r.submission().job().state() != proto::JOB_RUNNING)
+            throw std::runtime_error(id + ": " + r.submission().summary());
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+      }
+    }
+    const double fill_s = Since(t);
+    // Measured on a server restarted on the filled database: nothing cached.
+    Child server;
+    StartServer(exe, args, &server, true);
+    auto channel = grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials());
+    auto board = proto::Leaderboard::NewStub(channel);
+    auto standings = [&] {
+      grpc::ClientContext ctx;
+      proto::StandingsRequest q;
+      q.set_suite("bench-v1");
+      q.set_split("val");
+      proto::StandingsResponse r;
+      const bool ok = board->Standings(&ctx, q, &r).ok();
+      return ok && r.rows_size() == submissions;
+    };
+    t = Clock::now();
+    if (!standings()) throw std::runtime_error("standings: not every submission ranked");
+    const double cold_s = Since(t);
+    std::string some_id;
+    {
+      grpc::ClientContext ctx;
+      proto::StandingsRequest q;
+      q.set_suite("bench-v1");
+      q.set_split("val");
+      proto::StandingsResponse r;
+      board->Standings(&ctx, q, &r);
+      some_id = r.rows(r.rows_size() / 2).job().id();
+    }
+    auto suites = [&] {
+      grpc::ClientContext ctx;
+      proto::ListSuitesResponse r;
+      return board->ListSuites(&ctx, {}, &r).ok();
+    };
+    const std::string host = server.http_address.substr(0, server.http_address.rfind(':'));
+    const int port = std::stoi(server.http_address.substr(server.http_address.rfind(':') + 1));
+    auto http = [&](const std::string& path) {
+      return [&, path] {
+        thread_local std::unique_ptr<httplib::Client> client;
+        if (!client) client = std::make_unique<httplib::Client>(host, port);
+        auto res = client->Get(path);
+        return res && res->status == 200;
+      };
+    };
+    struct Row {
+      std::string what;
+      double value;
+    };
+    std::vector<Row> rows;
+    const double base = Rate(1, seconds, suites);
+    rows.push_back({"gRPC ListSuites (baseline)", base});
+    rows.push_back({"gRPC Standings", Rate(1, seconds, standings)});
+    rows.push_back({"gRPC Standings, 4 clients", Rate(4, seconds, standings)});
+    rows.push_back({"GET / (the page)", Rate(1, seconds, http("/"))});
+    rows.push_back(
+        {"GET /api/standings/bench-v1/val", Rate(1, seconds, http("/api/standings/bench-v1/val"))});
+    rows.push_back({"GET /api/standings/..., 4 clients",
+                    Rate(4, seconds, http("/api/standings/bench-v1/val"))});
+    rows.push_back(
+        {"GET /api/submissions/ID", Rate(1, seconds, http("/api/submissions/" + some_id))});
+    fs::remove_all(dir);
+    if (json) {
+      nlohmann::ordered_json j = {{"submissions", submissions},
+                                  {"fill_s", fill_s},
+                                  {"first_standings_after_restart_s", cold_s}};
+      for (const Row& r : rows) j["per_second"][r.what] = r.value;
+      std::printf("%s\n", j.dump(1).c_str());
+      return 0;
+    }
+    std::printf(
+        "bench_leaderboard: %d finished submissions (2 episodes each, filled in %.0f s), "
+        "%.1f s per figure, loopback\n",
+        submissions, fill_s, seconds);
+    std::printf("first Standings after a restart (every score built from the store): %.3f s\n",
+                cold_s);
+    std::printf("%-40s %12s %12s\n", "requests", "per second", "vs baseline");
+    for (const Row& r : rows)
+      std::printf("%-40s %12.1f %12.3f\n", r.what.c_str(), r.value, r.value / base);
+  } catch (const std::exception& e) {
+    fs::remove_all(dir);
+    std::fprintf(stderr, "bench_leaderboard: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

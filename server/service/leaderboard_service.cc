@@ -1,0 +1,47 @@
+#include "server/service/leaderboard_service.h"
+
+namespace gnbench {
+
+grpc::Status LeaderboardService::ListSuites(grpc::ServerContext*, const proto::ListSuitesRequest*,
+                                            proto::ListSuitesResponse* response) {
+  *response = submissions_.ListSuites();
+  return grpc::Status::OK;
+}
+
+grpc::Status LeaderboardService::Submit(grpc::ServerContext* context,
+                                        const proto::SubmitEntryRequest* request,
+                                        proto::SubmitEntryResponse* response) {
+  std::string owner;
+  if (grpc::Status s = ctx_.tokens.Authenticate(*context, &owner); !s.ok()) return s;
+  return submissions_.Submit(owner, ctx_.tokens.QuotaKey(*context, owner), *request,
+                             response->mutable_submission());
+}
+
+grpc::Status LeaderboardService::UploadWeights(grpc::ServerContext* context,
+                                               grpc::ServerReader<proto::WeightChunk>* reader,
+                                               proto::WeightSet* response) {
+  std::string owner;
+  if (grpc::Status s = ctx_.tokens.Authenticate(*context, &owner); !s.ok()) return s;
+  return submissions_.UploadWeights([&](proto::WeightChunk* c) { return reader->Read(c); },
+                                    response);
+}
+
+grpc::Status LeaderboardService::GetSubmission(grpc::ServerContext*,
+                                               const proto::GetSubmissionRequest* request,
+                                               proto::GetSubmissionResponse* response) {
+  return submissions_.Get(request->id(), response);
+}
+
+grpc::Status LeaderboardService::ListSubmissions(grpc::ServerContext*,
+                                                 const proto::ListSubmissionsRequest* request,
+                                                 proto::ListSubmissionsResponse* response) {
+  return submissions_.List(*request, response);
+}
+
+grpc::Status LeaderboardService::Standings(grpc::ServerContext*,
+                                           const proto::StandingsRequest* request,
+                                           proto::StandingsResponse* response) {
+  return submissions_.Standings(*request, response);
+}
+
+}  // namespace gnbench

@@ -1,0 +1,33 @@
+#pragma once
+// The Leaderboard service: suites, submissions and standings (server/service/submissions.h).
+// Submitting needs a token where the server has --tokens; reading is open.
+#include "proto/gnbench.grpc.pb.h"
+#include "server/service/service_context.h"
+#include "server/service/submissions.h"
+
+namespace gnbench {
+
+class LeaderboardService final : public proto::Leaderboard::Service {
+ public:
+  LeaderboardService(const ServiceContext& ctx, Submissions& submissions)
+      : ctx_(ctx), submissions_(submissions) {}
+  grpc::Status ListSuites(grpc::ServerContext*, const proto::ListSuitesRequest*,
+                          proto::ListSuitesResponse* response) override;
+  grpc::Status Submit(grpc::ServerContext* context, const proto::SubmitEntryRequest* request,
+                      proto::SubmitEntryResponse* response) override;
+  grpc::Status UploadWeights(grpc::ServerContext* context,
+                             grpc::ServerReader<proto::WeightChunk>* reader,
+                             proto::WeightSet* response) override;
+  grpc::Status GetSubmission(grpc::ServerContext*, const proto::GetSubmissionRequest* request,
+                             proto::GetSubmissionResponse* response) override;
+  grpc::Status ListSubmissions(grpc::ServerContext*, const proto::ListSubmissionsRequest* request,
+                               proto::ListSubmissionsResponse* response) override;
+  grpc::Status Standings(grpc::ServerContext*, const proto::StandingsRequest* request,
+                         proto::StandingsResponse* response) override;
+
+ private:
+  ServiceContext ctx_;
+  Submissions& submissions_;
+};
+
+}  // namespace gnbench

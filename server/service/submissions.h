@@ -1,0 +1,97 @@
+#pragma once
+// The leaderboard's submissions: a suite split run as a job (built-in agent or remote agent), its
+// status at every moment (queue place, ETA from the measured episode rate, running success), the
+// daily limit per owner and split, and the split's standings. A submission is a job whose
+// JobInfo names its suite, split and digest: it is stored, resumed and cancelled as any job.
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "proto/gnbench.pb.h"
+#include "server/leaderboard/suite.h"
+#include "server/service/area_registry.h"
+#include "server/service/auth.h"
+#include "server/service/job_manager.h"
+
+namespace gnbench {
+
+struct LeaderboardOptions {
+  int daily_hidden = 5;  // submissions per owner, hidden split and rolling 24 hours (0: unlimited)
+  int daily_public = 0;  // the same for public splits
+  std::string secret;    // seeds hidden splits' random tasks (default: the database's own)
+  std::string weights_dir;               // where uploaded weight sets are kept, by digest
+  int64_t max_weights_bytes = 32 << 20;  // an uploaded set's total size
+};
+
+class Submissions {
+ public:
+  // Expands every split once (unavailable splits say why) and computes its digest.
+  Submissions(std::vector<Suite> suites, const AreaRegistry& areas, const AgentRegistry& agents,
+              JobManager& jobs, JobStore& store, const TokenTable& tokens,
+              const ServerLimits& limits, LeaderboardOptions options);
+
+  proto::ListSuitesResponse ListSuites() const;
+  grpc::Status Submit(const std::string& owner, const std::string& quota_key,
+                      const proto::SubmitEntryRequest& request, proto::SubmissionStatus* out);
+  // A remote agent's submission: checks the suite, split, entry and daily limit and calls
+  // `create` with the split's spec and the job's tag, under the limit's lock.
+  using Create = std::function<grpc::Status(const proto::JobSpec&, const proto::JobInfo& tag)>;
+  // Stores a weight set from its chunks (`next` gives each in turn, false at the end), checked as
+  // the first chunk's agent loads it, kept under its digest in --weights-dir.
+  grpc::Status UploadWeights(const std::function<bool(proto::WeightChunk*)>& next,
+                             proto::WeightSet* out);
+  grpc::Status AdmitRemote(const std::string& owner, const proto::RemoteStart& start,
+                           const Create& create);
+  grpc::Status Get(const std::string& id, proto::GetSubmissionResponse* out);
+  grpc::Status List(const proto::ListSubmissionsRequest& request,
+                    proto::ListSubmissionsResponse* out);
+  grpc::Status Standings(const proto::StandingsRequest& request, proto::StandingsResponse* out);
+  // Changes whenever a job ends (the standings may then change).
+  uint64_t Generation() const { return jobs_.EndedCount(); }
+  // The picture of a finished public submission's episode `index` (gnbench-eval's
+  // pictures/episode_N.png) as PNG bytes; PERMISSION_DENIED on a hidden split.
+  grpc::Status EpisodePicture(const std::string& id, int index, std::string* png);
+
+ private:
+  struct SplitState {
+    const Suite* suite = nullptr;
+    const SuiteSplit* split = nullptr;
+    proto::SuiteSplit info;  // as listed
+    proto::JobSpec spec;     // without an agent
+  };
+  grpc::Status FindSplit(const std::string& suite, const std::string& split,
+                         const SplitState** out) const;
+  std::string FirstSplit(const std::string& suite) const;  // "" for an unknown suite
+  grpc::Status CheckEntry(const proto::Entry& entry) const;
+  // OK when `agent` loads the networks of `dir`, else INVALID_ARGUMENT naming the file and fault.
+  grpc::Status CheckWeights(const std::string& agent, const std::string& dir) const;
+  // With limit_mu_ held: OK, or RESOURCE_EXHAUSTED saying when the next is allowed.
+  grpc::Status CheckDaily(const std::string& owner, const SplitState& s) const;
+  std::string Quota(const std::string& owner, const SplitState& s) const;
+  // Whether `job` counts against its owner's daily limit of split `s` at `now`.
+  static bool Counts(const proto::JobInfo& job, const SplitState& s, int64_t now);
+  proto::SubmissionStatus StatusOf(const proto::JobInfo& job) const;
+  grpc::Status ScoreOf(const proto::JobInfo& job, proto::Score* out);
+  bool Hidden(const proto::JobInfo& job) const;
+
+  std::vector<Suite> suites_;
+  const AreaRegistry& areas_;
+  const AgentRegistry& agents_;
+  JobManager& jobs_;
+  JobStore& store_;
+  const TokenTable& tokens_;
+  const ServerLimits limits_;
+  LeaderboardOptions options_;
+  std::map<std::string, SplitState> splits_;  // by "suite/split"
+  std::mutex limit_mu_;                       // a daily limit's check and the job's creation
+  std::mutex score_mu_;
+  std::mutex weights_mu_;
+  // The standings last built, by "suite/split", with the JobManager::EndedCount they hold for.
+  std::mutex standings_mu_;
+  std::map<std::string, std::pair<uint64_t, proto::StandingsResponse>> standings_;
+  std::map<std::string, proto::Score> scores_;  // of finished submissions, by job id
+};
+
+}  // namespace gnbench

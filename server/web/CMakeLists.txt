@@ -1,0 +1,11 @@
+# server/web: the leaderboard's web page and its JSON API (cpp-httplib, Debian's libcpp-httplib-dev).
+file(GLOB web_assets ${CMAKE_CURRENT_SOURCE_DIR}/assets/*)
+set(web_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cc)
+add_custom_command(OUTPUT ${web_assets_cc}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/assets -DOUT=${web_assets_cc}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
+  DEPENDS ${web_assets} ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+add_library(gnbench_web web_server.cc ${web_assets_cc})
+target_include_directories(gnbench_web PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gnbench_web PUBLIC gnbench_service PRIVATE PkgConfig::HTTPLIB Threads::Threads)

@@ -1,0 +1,176 @@
+#include "server/web/web_server.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <httplib.h>
+
+#include <cstring>
+
+#include "proto/status_name.h"
+
+namespace gnbench {
+
+// The page's files (server/web/assets), generated into web_assets.cc by embed.cmake.
+struct WebAsset {
+  const char* path;
+  const char* type;
+  const unsigned char* data;
+  size_t size;
+};
+extern const WebAsset kWebAssets[];
+extern const size_t kWebAssetCount;
+
+namespace {
+
+int HttpStatus(grpc::StatusCode c) {
+  switch (c) {
+    case grpc::StatusCode::OK:
+      return 200;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return 400;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return 401;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return 403;
+    case grpc::StatusCode::NOT_FOUND:
+      return 404;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return 429;
+    case grpc::StatusCode::UNAVAILABLE:
+      return 503;
+    default:
+      return 500;
+  }
+}
+
+void Json(httplib::Response& res, const google::protobuf::Message& m) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions o;
+  o.preserve_proto_field_names = true;
+  o.always_print_primitive_fields = true;
+  (void)google::protobuf::util::MessageToJsonString(m, &out, o);
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(out, "application/json");
+}
+
+void Error(httplib::Response& res, grpc::StatusCode code, const std::string& message) {
+  res.status = HttpStatus(code);
+  std::string escaped;
+  for (char c : message) {
+    if (c == '"' || c == '\\') {
+      escaped += '\\';
+      escaped += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      escaped += ' ';
+    } else {
+      escaped += c;
+    }
+  }
+  res.set_content(
+      std::string("{\"code\": \"") + StatusCodeName(code) + "\", \"message\": \"" + escaped + "\"}",
+      "application/json");
+}
+
+// Answers with `m` when `s` is OK, else with the error.
+void Reply(httplib::Response& res, const grpc::Status& s, const google::protobuf::Message& m) {
+  if (s.ok()) {
+    Json(res, m);
+  } else {
+    Error(res, s.error_code(), s.error_message());
+  }
+}
+
+}  // namespace
+
+WebServer::WebServer(Submissions& submissions) : submissions_(submissions) {}
+
+WebServer::~WebServer() { Stop(); }
+
+int WebServer::Start(const std::string& host, int port, int threads) {
+  server_ = std::make_unique<httplib::Server>();
+  httplib::Server& svr = *server_;
+  svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  svr.set_payload_max_length(64 * 1024);
+  svr.set_read_timeout(10, 0);
+  for (size_t i = 0; i < kWebAssetCount; ++i) {
+    const WebAsset& a = kWebAssets[i];
+    const std::string path = std::strcmp(a.path, "/index.html") == 0 ? "/" : a.path;
+    svr.Get(path, [a](const httplib::Request&, httplib::Response& res) {
+      res.set_content(reinterpret_cast<const char*>(a.data), a.size, a.type);
+    });
+  }
+  svr.Get("/api/suites", [this](const httplib::Request&, httplib::Response& res) {
+    Json(res, submissions_.ListSuites());
+  });
+  svr.Get(R"(/api/standings/([^/]+)/([^/]+))",
+          [this](const httplib::Request& req, httplib::Response& res) {
+            // The JSON of 500 rows costs more than building them: kept until a job ends.
+            const std::string key = req.matches[1].str() + "/" + req.matches[2].str();
+            const uint64_t generation = submissions_.Generation();
+            {
+              std::lock_guard<std::mutex> lock(cache_mu_);
+              if (auto it = standings_json_.find(key);
+                  it != standings_json_.end() && it->second.first == generation) {
+                res.set_header("Cache-Control", "no-store");
+                res.set_content(it->second.second, "application/json");
+                return;
+              }
+            }
+            proto::StandingsRequest q;
+            q.set_suite(req.matches[1]);
+            q.set_split(req.matches[2]);
+            proto::StandingsResponse r;
+            Reply(res, submissions_.Standings(q, &r), r);
+            if (res.status == 200 || res.status == -1) {
+              std::lock_guard<std::mutex> lock(cache_mu_);
+              if (standings_json_.size() > 64) standings_json_.clear();
+              standings_json_[key] = {generation, res.body};
+            }
+          });
+  svr.Get("/api/submissions", [this](const httplib::Request& req, httplib::Response& res) {
+    proto::ListSubmissionsRequest q;
+    q.set_suite(req.get_param_value("suite"));
+    q.set_split(req.get_param_value("split"));
+    q.set_owner(req.get_param_value("owner"));
+    proto::ListSubmissionsResponse r;
+    Reply(res, submissions_.List(q, &r), r);
+  });
+  svr.Get(R"(/api/submissions/([^/]+))",
+          [this](const httplib::Request& req, httplib::Response& res) {
+            proto::GetSubmissionResponse r;
+            Reply(res, submissions_.Get(req.matches[1], &r), r);
+          });
+  svr.Get(R"(/api/submissions/([^/]+)/episodes/([0-9]{1,9})\.png)",
+          [this](const httplib::Request& req, httplib::Response& res) {
+            std::string png;
+            const grpc::Status s =
+                submissions_.EpisodePicture(req.matches[1], std::stoi(req.matches[2]), &png);
+            if (!s.ok()) return Error(res, s.error_code(), s.error_message());
+            res.set_header("Cache-Control", "max-age=3600");
+            res.set_content(png, "image/png");
+          });
+  svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404 && res.body.empty()) {
+      const std::string shown = req.path.size() > 100 ? req.path.substr(0, 100) + "..." : req.path;
+      Error(res, grpc::StatusCode::NOT_FOUND,
+            "path: no page or API call at " + shown + " (the API is under /api/)");
+    }
+  });
+  const int bound =
+      port == 0 ? svr.bind_to_any_port(host) : (svr.bind_to_port(host, port) ? port : -1);
+  if (bound <= 0) {
+    server_.reset();
+    throw std::runtime_error("--http-port: cannot listen on " + host + ":" + std::to_string(port));
+  }
+  thread_ = std::thread([&svr] { svr.listen_after_bind(); });
+  return bound;
+}
+
+void WebServer::Stop() {
+  if (!server_) return;
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+  server_.reset();
+}
+
+}  // namespace gnbench

@@ -1,0 +1,43 @@
+#pragma once
+// The leaderboard's web page (gnbench-server --http-port N), served with cpp-httplib: the page's
+// own assets (server/web/assets, compiled into the binary: no file is read from the disk) and the
+// same data as the Leaderboard gRPC service in protobuf's JSON mapping of its messages:
+//   GET /api/suites                         ListSuitesResponse
+//   GET /api/standings/SUITE/SPLIT          StandingsResponse
+//   GET /api/submissions[?suite=&split=&owner=]  ListSubmissionsResponse
+//   GET /api/submissions/ID                 GetSubmissionResponse
+//   GET /api/submissions/ID/episodes/N.png  the episode's picture (public splits only)
+// An error is {"code": "NOT_FOUND", "message": "..."} with the matching HTTP status; any other path
+// is 404. Reading only: submitting goes through gRPC (it needs a token).
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "server/service/submissions.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace gnbench {
+
+class WebServer {
+ public:
+  explicit WebServer(Submissions& submissions);
+  ~WebServer();  // stops serving
+  // Binds host:port (0: a free port) and serves on threads of its own (at most `threads`
+  // requests at once); returns the bound port. Throws std::runtime_error when it cannot bind.
+  int Start(const std::string& host, int port, int threads = 4);
+  void Stop();
+
+ private:
+  Submissions& submissions_;
+  std::unique_ptr<httplib::Server> server_;
+  std::thread thread_;
+  std::mutex cache_mu_;
+  std::map<std::string, std::pair<uint64_t, std::string>> standings_json_;  // by suite/split
+};
+
+}  // namespace gnbench

@@ -1,0 +1,116 @@
+// Suite files: the shipped suites read as documented, and each malformed file is refused naming
+// the file and the field.
+#include "server/leaderboard/suite.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Suite, TheShippedSuites) {
+  const std::vector<Suite> suites = LoadSuites((testing::SourceDir() / "maps/suites").string());
+  ASSERT_EQ(suites.size(), 2u);
+  const Suite& demo = suites[0];
+  EXPECT_EQ(demo.name, "demo-v1");
+  EXPECT_EQ(demo.version, 1);
+  ASSERT_NE(demo.FindSplit("val"), nullptr);
+  EXPECT_EQ(demo.FindSplit("val")->areas, std::vector<std::string>{"demo"});
+  EXPECT_TRUE(demo.FindSplit("val")->tasks.authors());
+  EXPECT_FALSE(demo.FindSplit("val")->hidden);
+  const SuiteSplit* test = demo.FindSplit("test");
+  ASSERT_NE(test, nullptr);
+  EXPECT_TRUE(test->hidden);
+  ASSERT_TRUE(test->otherwise.has_value());
+  EXPECT_EQ(test->otherwise->random().count(), 8);
+  EXPECT_EQ(test->otherwise->random().starts(), "room");
+  const Suite& gn = suites[1];
+  EXPECT_EQ(gn.name, "graphnav-v1");
+  EXPECT_EQ(gn.FindSplit("val")->areas,
+            (std::vector<std::string>{"area_1", "area_3", "area_5b", "area_6"}));
+  EXPECT_EQ(gn.FindSplit("val")->protocol, proto::PROTOCOL_AUTHORS);
+  EXPECT_EQ(gn.FindSplit("nope"), nullptr);
+}
+
+std::string Refusal(const std::string& name, const std::string& text) {
+  testing::TempDir tmp;
+  const fs::path file = tmp.path() / (name + ".yaml");
+  std::ofstream(file) << text;
+  try {
+    LoadSuite(file.string());
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
+    return what.substr(file.string().size() + 2);
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return "";
+}
+
+TEST(Suite, BadFilesAreRefusedNamingTheField) {
+  const std::string head = "name: s\nversion: 1\n";
+  EXPECT_EQ(
+      Refusal("s", "name: other\nversion: 1\nsplits: [{name: a, areas: [demo], tasks: authors}]\n"),
+      "name: 'other' is not the file's name");
+  EXPECT_EQ(Refusal("s", "name: s\nsplits: [{name: a, areas: [demo], tasks: authors}]\n"),
+            "version: missing");
+  EXPECT_EQ(Refusal("s", head + "splits: []\n"), "splits: missing or empty (a list of splits)");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, tasks: authors}]\n"),
+            "splits[0].areas: missing or empty (a list of area names)");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: everything}]\n"),
+            "splits[0].tasks: must be 'authors', {random: {...}} or {list: FILE}");
+  EXPECT_EQ(
+      Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: {random: {count: 0}}}]\n"),
+      "splits[0].tasks.random.count: must be in 1..1000000");
+  EXPECT_EQ(
+      Refusal(
+          "s",
+          head +
+              "splits: [{name: a, areas: [demo], tasks: {random: {count: 3, difficulty: IV}}}]\n"),
+      "splits[0].tasks.random.difficulty: 'IV' is not I, II or III");
+  EXPECT_EQ(
+      Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: authors, protocol: mine}]\n"),
+      "splits[0].protocol: 'mine' is not authors, neighbour, gnbench or gnbench-neighbour");
+  EXPECT_EQ(
+      Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: authors, colour: red}]\n"),
+      "splits[0].colour: unknown key");
+  EXPECT_EQ(
+      Refusal("s", head + "splits: [{name: a, hidden: true, areas: [demo], tasks: authors}]\n"),
+      "splits[0].areas: a hidden split runs on every --hidden-maps area; name none");
+  EXPECT_EQ(
+      Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: authors}, {name: a, areas: "
+                          "[demo], tasks: authors}]\n"),
+      "splits[1].name: 'a' given twice");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: {list: nowhere.json}}]\n")
+                .find("splits[0].tasks.list: cannot read "),
+            0u);
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: {random: {count: 2}}, "
+                                "otherwise: {random: {count: 1}}}]\n"),
+            "splits[0].otherwise: only after 'tasks: authors' (for areas without them)");
+  EXPECT_EQ(Refusal("s", "{{{"), Refusal("s", "{{{"));  // a yaml syntax error names "yaml"
+  EXPECT_EQ(Refusal("s", "{{{").rfind("yaml: ", 0), 0u);
+}
+
+TEST(Suite, DigestsSeparateTheirParts) {
+  EXPECT_EQ(Sha256Hex({}), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_NE(Sha256Hex({"ab", "c"}), Sha256Hex({"a", "bc"}));
+  EXPECT_EQ(Sha256Hex({"ab", "c"}), Sha256Hex({"ab", "c"}));
+  EXPECT_EQ(Sha256Hex({"x"}).size(), 64u);
+}
+
+TEST(Suite, DescribesTaskSpecs) {
+  proto::TaskSpec t;
+  t.set_authors(true);
+  EXPECT_EQ(DescribeTasks(t), "authors");
+  t.mutable_random()->set_count(100);
+  t.mutable_random()->set_starts("room");
+  EXPECT_EQ(DescribeTasks(t), "random:100 starts room");
+}
+
+}  // namespace
+}  // namespace gnbench

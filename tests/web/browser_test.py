@@ -1,0 +1,203 @@
+#!/usr/bin/env python3
+"""The leaderboard page in headless Chromium against a real gnbench-server.
+
+Starts the server with the demo suite, makes two finished submissions and a third still running,
+then checks that:
+- /api/... answers with the gRPC service's own messages (protobuf's JSON mapping, one schema),
+  and 404 for any other path, serving no file from the disk;
+- the standings table the browser renders holds the rows of the gRPC Standings call, in order,
+  and sorts by a clicked column;
+- a submission page shows its Table I figures, its bar charts and its episode pictures, and a
+  running submission's page follows it live to its end.
+Screenshots: build/leaderboard.png, build/leaderboard_submission.png.
+"""
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+BIN = os.environ["GNBENCH_BINARY_DIR"]
+sys.path.insert(0, os.path.join(BIN, "python"))
+
+import grpc  # noqa: E402
+from google.protobuf import json_format  # noqa: E402
+from proto import gnbench_pb2 as pb  # noqa: E402
+from proto import gnbench_pb2_grpc as rpc  # noqa: E402
+from selenium import webdriver  # noqa: E402
+from selenium.webdriver.chrome.options import Options  # noqa: E402
+from selenium.webdriver.chrome.service import Service  # noqa: E402
+from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
+
+
+def fail(msg):
+    print("FAIL:", msg)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def get(url):
+    try:
+        with urllib.request.urlopen(url, timeout=30) as r:
+            return r.status, r.headers.get("Content-Type", ""), r.read()
+    except urllib.error.HTTPError as e:
+        return e.code, e.headers.get("Content-Type", ""), e.read()
+
+
+def raw_get(host, port, path):
+    """A request sent as written (urllib would normalise '..' away)."""
+    with socket.create_connection((host, port), timeout=10) as s:
+        s.sendall(f"GET {path} HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n".encode())
+        data = b""
+        while chunk := s.recv(65536):
+            data += chunk
+    return int(data.split(b" ", 2)[1]), data
+
+
+def main():
+    tmp = tempfile.mkdtemp()
+    out = open(os.path.join(tmp, "server.out"), "w+")
+    server = subprocess.Popen([os.path.join(BIN, "gnbench-server"), "--port", "0", "--http-port", "0",
+                               "--workers", "2", "--db", os.path.join(tmp, "jobs.sqlite")],
+                              stdout=out, stderr=subprocess.DEVNULL)
+    driver = None
+    try:
+        grpc_addr = http_addr = None
+        for _ in range(600):
+            out.seek(0)
+            for line in out.read().splitlines():
+                if line.startswith("http on "):
+                    http_addr = line.split()[2]
+                if line.startswith("listening on "):
+                    grpc_addr = line.split()[2]
+            if grpc_addr and http_addr:
+                break
+            time.sleep(0.1)
+        check(grpc_addr and http_addr, "the server did not print its addresses")
+        base = f"http://{http_addr}"
+        board = rpc.LeaderboardStub(grpc.insecure_channel(grpc_addr))
+
+        def submit(agent, name):
+            q = pb.SubmitEntryRequest(suite="demo-v1", split="val", agent=agent,
+                                      entry=pb.Entry(name=name, url="https://example.org/" + agent))
+            return board.Submit(q).submission.job.id
+
+        def wait_done(sid):
+            for _ in range(3000):
+                g = board.GetSubmission(pb.GetSubmissionRequest(id=sid))
+                if g.submission.job.state not in (pb.JOB_QUEUED, pb.JOB_RUNNING):
+                    return g
+                time.sleep(0.1)
+            fail(f"{sid} did not finish")
+
+        ids = [submit("gtl", "GTL"), submit("expert", "Expert")]
+        subs = {i: wait_done(i) for i in ids}
+        check(all(g.submission.job.state == pb.JOB_DONE for g in subs.values()), "not finished")
+        standings = board.Standings(pb.StandingsRequest(suite="demo-v1", split="val"))
+        check([r.job.id for r in standings.rows] == ids[::-1], "the expert ranks first")
+
+        # The JSON API is the gRPC messages in protobuf's JSON mapping.
+        status, ctype, body = get(base + "/api/standings/demo-v1/val")
+        check(status == 200 and ctype.startswith("application/json"), f"standings: {status} {ctype}")
+        check(json_format.Parse(body, pb.StandingsResponse()) == standings, "/api/standings differs")
+        status, _, body = get(base + "/api/suites")
+        check(json_format.Parse(body, pb.ListSuitesResponse()) == board.ListSuites(pb.ListSuitesRequest()),
+              "/api/suites differs")
+        status, _, body = get(base + f"/api/submissions/{ids[0]}")
+        check(json_format.Parse(body, pb.GetSubmissionResponse()) == subs[ids[0]], "/api/submissions/ID differs")
+        status, ctype, body = get(base + f"/api/submissions/{ids[0]}/episodes/0.png")
+        check(status == 200 and ctype == "image/png" and body[:8] == b"\x89PNG\r\n\x1a\n", "episode picture")
+        for path, code in [("/api/nope", 404), ("/api/standings/demo-v1/dev", 404),
+                           ("/api/submissions/job-999999-000000", 404),
+                           (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
+                           ("/api/submissions?owner=mallory", 400)]:
+            status, ctype, body = get(base + path)
+            check(status == code, f"{path}: {status}, expected {code}")
+            err = json.loads(body)
+            check(err["message"] and err["code"] in ("NOT_FOUND", "INVALID_ARGUMENT"), f"{path}: {err}")
+        host, port = http_addr.rsplit(":", 1)
+        for path in ["/../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/app.js/../../etc/passwd",
+                     "/server/web/assets/app.js", "/CMakeLists.txt"]:
+            status, data = raw_get(host, int(port), path)
+            check(status in (400, 404), f"{path}: {status}")
+            check(b"root:" not in data and b"cmake_minimum_required" not in data, f"{path} served a file")
+
+        # A third submission, still running when its page opens.
+        live = submit("phasenet", "PhaseNet")
+
+        o = Options()
+        o.binary_location = "/usr/bin/chromium"
+        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                  "--window-size=1280,900"]:
+            o.add_argument(a)
+        driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+        wait = WebDriverWait(driver, 60)
+
+        def load(route):
+            driver.get(base + "/" + route)
+            wait.until(lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-loaded") == route)
+
+        load("#/")
+        check("demo-v1 (version 1)" in driver.find_element(By.ID, "view").text, "the suites page")
+        load("#/standings/demo-v1/val")
+        rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
+        check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows],
+              "the rendered rows are not the gRPC standings in order")
+        for r, want in zip(rows, standings.rows):
+            check(r.find_element(By.CSS_SELECTOR, ".method").text == want.job.entry.name, "method name")
+            check(r.find_element(By.CSS_SELECTOR, ".rank").text == str(want.rank), "rank")
+            check(r.find_element(By.CSS_SELECTOR, ".success").text == f"{100 * want.score.success.rate:.1f}",
+                  "success %")
+            check(len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn")
+        driver.save_screenshot(os.path.join(BIN, "leaderboard.png"))
+        header = [h for h in driver.find_elements(By.CSS_SELECTOR, "#standings th") if h.text.startswith("success")][0]
+        header.click()  # ascending
+        rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
+        check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows][::-1],
+              "sorting by success did not reorder the rows")
+
+        g = subs[ids[0]]
+        load(f"#/submission/{ids[0]}")
+        view = driver.find_element(By.ID, "view")
+        check(driver.find_element(By.ID, "status").text == g.submission.summary, "the status line")
+        all_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='all'] .success").text
+        check(all_row == f"{100 * g.score.success.rate:.1f}", f"Table I success {all_row}")
+        area_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='demo'] .success").text
+        check(area_row == f"{100 * g.report.areas[0].success.rate:.1f}", "Table I per area")
+        bars = driver.find_elements(By.CSS_SELECTOR, "svg.chart rect[data-key]")
+        keys = {b.get_attribute("data-key"): float(b.get_attribute("data-rate")) for b in bars}
+        for b, cell in g.score.per_behavior.items():
+            check(abs(keys[b] - cell.successes / cell.attempts) < 1e-3, f"the {b} bar")
+        check("demo" in keys, "the per-area bar")
+        imgs = view.find_elements(By.CSS_SELECTOR, ".pictures img")
+        check(len(imgs) == 24, f"{len(imgs)} episode pictures")
+        driver.execute_script("arguments[0].scrollIntoView()", imgs[0])
+        wait.until(lambda d: d.execute_script("return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]))
+        driver.save_screenshot(os.path.join(BIN, "leaderboard_submission.png"))
+
+        load(f"#/submission/{live}")
+        first = driver.find_element(By.ID, "status").text
+        WebDriverWait(driver, 300).until(
+            lambda d: d.find_element(By.ID, "status").text.startswith("finished"))
+        final = board.GetSubmission(pb.GetSubmissionRequest(id=live))
+        check(driver.find_element(By.ID, "status").text == final.submission.summary, "live status end")
+        print(f"live status: '{first}' -> '{final.submission.summary}'")
+        print("browser: ok")
+    finally:
+        if driver:
+            driver.quit()
+        server.terminate()
+        server.wait(timeout=30)
+
+
+if __name__ == "__main__":
+    main()
