@@ -349,6 +349,8 @@ int main(int argc, char** argv) {
   submissions->add_option("--suite", suite_name, "only this suite's");
   submissions->add_option("--split", split_name, "only this split's");
   submissions->add_option("--owner", owner, "only this owner's");
+  bool active = false;
+  submissions->add_flag("--active", active, "only the queued and running ones");
   CLI11_PARSE(app, argc, argv);
 
   Connection c;
@@ -491,6 +493,7 @@ int main(int argc, char** argv) {
       q.set_suite(suite_name);
       q.set_split(split_name);
       q.set_owner(owner);
+      q.set_active(active);
       gp::ListSubmissionsResponse r;
       const grpc::Status s = stub->ListSubmissions(&ctx, q, &r);
       if (!s.ok()) return Fail(s);

@@ -3,8 +3,9 @@
 //   - ListSuites round trips (the baseline: a call that reads nothing);
 //   - the first Standings of a split after a (re)start, when every submission's score is built
 //     from its stored report and episodes, then Standings per second (scores cached);
-//   - the web page: GET / (the page), GET /api/standings/SUITE/SPLIT and GET /api/submissions/ID
-//     per second, one client at a time and four at once.
+//   - the web page: GET / (the page), GET /api/standings/SUITE/SPLIT, GET /api/submissions/ID
+//     and the split's whole submission list (which the standings page loads too) per second, one
+//     client at a time and four at once.
 // The submissions run on a suite of its own (2 random demo tasks, 30 steps each), four agents in
 // turn, so that the standings have ties and differences.
 //
@@ -177,6 +178,8 @@ int main(int argc, char** argv) {
                     Rate(4, seconds, http("/api/standings/bench-v1/val"))});
     rows.push_back(
         {"GET /api/submissions/ID", Rate(1, seconds, http("/api/submissions/" + some_id))});
+    rows.push_back({"GET /api/submissions?suite=&split= (all 500)",
+                    Rate(1, seconds, http("/api/submissions?suite=bench-v1&split=val"))});
     fs::remove_all(dir);
     if (json) {
       nlohmann::ordered_json j = {{"submissions", submissions},

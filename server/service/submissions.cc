@@ -269,12 +269,17 @@ grpc::Status Submissions::CheckDaily(const std::string& owner, const SplitState&
               Duration(static_cast<double>(next - now)) + ")"};
 }
 
-std::string Submissions::Quota(const std::string& owner, const SplitState& s) const {
+std::string Submissions::Quota(const std::string& owner, const SplitState& s,
+                               const std::vector<proto::JobInfo>* jobs) const {
   const int limit = s.info.daily_submissions();
   if (limit <= 0) return "unlimited submissions to " + s.suite->name + "/" + s.split->name;
   const int64_t now = static_cast<int64_t>(std::time(nullptr));
   int used = 0;
-  for (const proto::JobInfo& j : jobs_.List(owner)) used += Counts(j, s, now);
+  if (jobs) {
+    for (const proto::JobInfo& j : *jobs) used += j.owner() == owner && Counts(j, s, now);
+  } else {
+    for (const proto::JobInfo& j : jobs_.List(owner)) used += Counts(j, s, now);
+  }
   return std::to_string(std::max(0, limit - used)) + " of " + std::to_string(limit) + " left today";
 }
 
@@ -455,7 +460,8 @@ grpc::Status Submissions::AdmitRemote(const std::string& owner, const proto::Rem
   return create(spec, tag);
 }
 
-proto::SubmissionStatus Submissions::StatusOf(const proto::JobInfo& job) const {
+proto::SubmissionStatus Submissions::StatusOf(const proto::JobInfo& job,
+                                              const std::string* quota) const {
   proto::SubmissionStatus st;
   *st.mutable_job() = job;
   Redact(areas_, st.mutable_job());
@@ -486,8 +492,11 @@ proto::SubmissionStatus Submissions::StatusOf(const proto::JobInfo& job) const {
     }
   }
   if (waiting) st.set_queue_position(position);
-  if (const SplitState* s = nullptr; FindSplit(job.suite(), job.split(), &s).ok())
+  if (quota) {
+    st.set_quota(*quota);
+  } else if (const SplitState* s = nullptr; FindSplit(job.suite(), job.split(), &s).ok()) {
     st.set_quota(Quota(job.owner(), *s));
+  }
   switch (job.state()) {
     case proto::JOB_QUEUED:
       st.set_summary("queued, " + Ordinal(std::max(1, position)) + " in line" + eta);
@@ -564,11 +573,25 @@ grpc::Status Submissions::List(const proto::ListSubmissionsRequest& request,
   }
   if (!request.owner().empty() && !tokens_.HasName(request.owner()))
     return Invalid("owner: unknown owner " + Quote(request.owner()) + " (not a token's name)");
-  for (const proto::JobInfo& j : jobs_.List(request.owner())) {
+  // One read of the jobs, and each owner's quota of a split counted once from it.
+  const std::vector<proto::JobInfo> all = jobs_.List(request.owner());
+  std::map<std::string, std::string> quotas;  // by owner and split
+  for (const proto::JobInfo& j : all) {
     if (j.suite().empty()) continue;
     if (!request.suite().empty() && j.suite() != request.suite()) continue;
     if (!request.split().empty() && j.split() != request.split()) continue;
-    *out->add_submissions() = StatusOf(j);
+    if (request.active() && j.state() != proto::JOB_QUEUED && j.state() != proto::JOB_RUNNING)
+      continue;
+    const std::string key = j.owner() + "\n" + j.suite() + "/" + j.split();
+    auto q = quotas.find(key);
+    if (q == quotas.end()) {
+      const SplitState* s = nullptr;
+      q = quotas
+              .emplace(key,
+                       FindSplit(j.suite(), j.split(), &s).ok() ? Quota(j.owner(), *s, &all) : "")
+              .first;
+    }
+    *out->add_submissions() = StatusOf(j, &q->second);
   }
   return grpc::Status::OK;
 }

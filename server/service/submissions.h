@@ -69,10 +69,14 @@ class Submissions {
   grpc::Status CheckWeights(const std::string& agent, const std::string& dir) const;
   // With limit_mu_ held: OK, or RESOURCE_EXHAUSTED saying when the next is allowed.
   grpc::Status CheckDaily(const std::string& owner, const SplitState& s) const;
-  std::string Quota(const std::string& owner, const SplitState& s) const;
+  // From `jobs` (the server's, or a list holding all of `owner`'s) when given, else the store.
+  std::string Quota(const std::string& owner, const SplitState& s,
+                    const std::vector<proto::JobInfo>* jobs = nullptr) const;
   // Whether `job` counts against its owner's daily limit of split `s` at `now`.
   static bool Counts(const proto::JobInfo& job, const SplitState& s, int64_t now);
-  proto::SubmissionStatus StatusOf(const proto::JobInfo& job) const;
+  // `quota`: its owner's, when the caller has counted it.
+  proto::SubmissionStatus StatusOf(const proto::JobInfo& job,
+                                   const std::string* quota = nullptr) const;
   grpc::Status ScoreOf(const proto::JobInfo& job, proto::Score* out);
   bool Hidden(const proto::JobInfo& job) const;
 

@@ -132,6 +132,7 @@ int WebServer::Start(const std::string& host, int port, int threads) {
     q.set_suite(req.get_param_value("suite"));
     q.set_split(req.get_param_value("split"));
     q.set_owner(req.get_param_value("owner"));
+    q.set_active(req.get_param_value("active") == "true");
     proto::ListSubmissionsResponse r;
     Reply(res, submissions_.List(q, &r), r);
   });

@@ -4,7 +4,7 @@
 // same data as the Leaderboard gRPC service in protobuf's JSON mapping of its messages:
 //   GET /api/suites                         ListSuitesResponse
 //   GET /api/standings/SUITE/SPLIT          StandingsResponse
-//   GET /api/submissions[?suite=&split=&owner=]  ListSubmissionsResponse
+//   GET /api/submissions[?suite=&split=&owner=&active=true]  ListSubmissionsResponse
 //   GET /api/submissions/ID                 GetSubmissionResponse
 //   GET /api/submissions/ID/episodes/N.png  the episode's picture (public splits only)
 // An error is {"code": "NOT_FOUND", "message": "..."} with the matching HTTP status; any other path

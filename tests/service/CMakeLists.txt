@@ -14,3 +14,8 @@ gnbench_test(limits_test SOURCES limits_test.cc LIBS gnbench_proto gRPC::grpc++)
 add_dependencies(limits_test gnbench-server)
 gnbench_test(leaderboard_test SOURCES leaderboard_test.cc LIBS gnbench_proto gRPC::grpc++)
 add_dependencies(leaderboard_test gnbench-server gnbench)
+# Its quick part (refusals, a remote agent's submission, a run the server cut), which
+# scripts/test --sanitize runs under ASan and UBSan.
+add_test(NAME leaderboard_quick_test COMMAND leaderboard_test
+  --gtest_filter=LeaderboardTest.BadRequestsNameTheField:LeaderboardTest.ARemoteAgentSubmitsToTheHiddenSplit)
+set_tests_properties(leaderboard_quick_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")

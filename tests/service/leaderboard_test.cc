@@ -471,6 +471,7 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
     q.set_job(second.job().id());
     proto::CancelResponse r;
     ASSERT_TRUE(proto::Benchmark::NewStub(b.channel)->Cancel(&ctx, q, &r).ok());
+    EXPECT_EQ(r.job().spec().seed(), 0u);
   }
   const grpc::Status over = b.Submit("alice-token-1", "test", "expert", "Again", &third);
   EXPECT_EQ(over.error_code(), StatusCode::RESOURCE_EXHAUSTED);
@@ -489,6 +490,20 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
   ASSERT_EQ(list.submissions_size(), 2);
   EXPECT_EQ(list.submissions(0).job().state(), proto::JOB_CANCELLED);
   EXPECT_NE(list.submissions(0).summary().find("(not ranked)"), std::string::npos);
+  {  // Only the ones still queued or running: bob's.
+    grpc::ClientContext ctx;
+    b.Prepare(ctx, "");
+    proto::ListSubmissionsRequest q;
+    q.set_suite("demo-v1");
+    q.set_split("test");
+    q.set_active(true);
+    proto::ListSubmissionsResponse active;
+    ASSERT_TRUE(proto::Leaderboard::NewStub(b.channel)->ListSubmissions(&ctx, q, &active).ok());
+    for (const auto& x : active.submissions()) {
+      EXPECT_TRUE(x.job().state() == proto::JOB_QUEUED || x.job().state() == proto::JOB_RUNNING);
+      EXPECT_EQ(x.job().owner(), "bob");
+    }
+  }
   b.WaitEnd(bobs.job().id());
   ASSERT_TRUE(b.Standings("test", &st).ok());
   EXPECT_EQ(st.rows_size(), 2) << "the cancelled one is not ranked";
@@ -612,6 +627,8 @@ TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
       std::string::npos)
       << list.submissions(0).summary();
   EXPECT_EQ(list.submissions(0).quota(), "1 of 2 left today");
+  again.process->Kill(SIGTERM);
+  EXPECT_EQ(again.process->Wait(), 0) << "a clean exit (under the sanitizers: no leak, no error)";
 }
 
 TEST_F(LeaderboardTest, BadRequestsNameTheField) {
@@ -690,6 +707,8 @@ TEST_F(LeaderboardTest, BadRequestsNameTheField) {
   testing::ChildProcess bad((testing::BinaryDir() / "gnbench-server").string(),
                             {"--port", "0", "--suites", suites.string()});
   EXPECT_EQ(bad.Wait(), 2);
+  server.process->Kill(SIGTERM);
+  EXPECT_EQ(server.process->Wait(), 0) << "a clean exit (under the sanitizers: no leak, no error)";
 }
 
 TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLoaderDoes) {

@@ -1,5 +1,7 @@
 #include "server/service/handlers/cancel_handler.h"
 
+#include "server/service/redact.h"
+
 namespace gnbench {
 
 grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context,
@@ -7,7 +9,10 @@ grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& 
   std::string caller;
   if (grpc::Status s = ctx.tokens.Authenticate(context, &caller); !s.ok()) return s;
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
-  return ctx.jobs.Cancel(caller, ctx.tokens.enabled(), request.job(), response->mutable_job());
+  grpc::Status s =
+      ctx.jobs.Cancel(caller, ctx.tokens.enabled(), request.job(), response->mutable_job());
+  Redact(ctx.areas, response->mutable_job());
+  return s;
 }
 
 }  // namespace gnbench

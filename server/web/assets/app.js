@@ -131,7 +131,7 @@ async function standingsPage(suite, split, refreshOf) {
   setCrumbs(link("#/", "suites"), el("span", {}, `${suite} / ${split}`));
   const [r, subs] = await Promise.all([
     api(`/api/standings/${encodeURIComponent(suite)}/${encodeURIComponent(split)}`),
-    api(`/api/submissions?suite=${encodeURIComponent(suite)}&split=${encodeURIComponent(split)}`),
+    api(`/api/submissions?suite=${encodeURIComponent(suite)}&split=${encodeURIComponent(split)}&active=true`),
   ]);
   if (location.hash !== here) return;  // the reader has moved on
   const t = el("table", { id: "standings" });
