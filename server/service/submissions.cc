@@ -285,26 +285,37 @@ std::string Submissions::Quota(const std::string& owner, const SplitState& s,
 
 bool Submissions::Hidden(const proto::JobInfo& job) const { return OnHiddenArea(areas_, job); }
 
+grpc::Status Submissions::OpenSplit(const std::string& suite, const std::string& split,
+                                    const proto::Entry& entry, const SplitState** out) const {
+  if (grpc::Status st = FindSplit(suite, split, out); !st.ok()) return st;
+  if (!(*out)->info.available()) {
+    return {grpc::StatusCode::FAILED_PRECONDITION,
+            "split: " + suite + "/" + split + " is unavailable: " + (*out)->info.unavailable()};
+  }
+  return CheckEntry(entry);
+}
+
+proto::JobInfo Submissions::Tag(const SplitState& s, const proto::Entry& entry,
+                                const std::string& method) {
+  proto::JobInfo tag;
+  tag.set_suite(s.suite->name);
+  tag.set_split(s.split->name);
+  tag.set_digest(s.info.digest());
+  *tag.mutable_entry() = entry;
+  tag.set_method(method);
+  return tag;
+}
+
 grpc::Status Submissions::Submit(const std::string& owner, const std::string& quota_key,
                                  const proto::SubmitEntryRequest& request,
                                  proto::SubmissionStatus* out) {
   const SplitState* s = nullptr;
-  if (grpc::Status st = FindSplit(request.suite(), request.split(), &s); !st.ok()) return st;
-  if (!s->info.available()) {
-    return {grpc::StatusCode::FAILED_PRECONDITION, "split: " + request.suite() + "/" +
-                                                       request.split() +
-                                                       " is unavailable: " + s->info.unavailable()};
-  }
-  if (grpc::Status st = CheckEntry(request.entry()); !st.ok()) return st;
+  if (grpc::Status st = OpenSplit(request.suite(), request.split(), request.entry(), &s); !st.ok())
+    return st;
   if (request.agent().empty()) return Invalid("agent: empty (a built-in agent of the server)");
   proto::JobSpec spec = s->spec;
   spec.set_agent(request.agent());
-  proto::JobInfo tag;
-  tag.set_suite(s->suite->name);
-  tag.set_split(s->split->name);
-  tag.set_digest(s->info.digest());
-  *tag.mutable_entry() = request.entry();
-  tag.set_method("builtin");
+  proto::JobInfo tag = Tag(*s, request.entry(), "builtin");
   if (!request.weights().empty()) {
     // A set sent with UploadWeights, checked again as this agent loads it.
     if (!GraphNavArchitecture(request.agent())) return NotGraphNav("agent", request.agent());
@@ -434,12 +445,8 @@ grpc::Status Submissions::UploadWeights(const std::function<bool(proto::WeightCh
 grpc::Status Submissions::AdmitRemote(const std::string& owner, const proto::RemoteStart& start,
                                       const Create& create) {
   const SplitState* s = nullptr;
-  if (grpc::Status st = FindSplit(start.suite(), start.split(), &s); !st.ok()) return st;
-  if (!s->info.available()) {
-    return {grpc::StatusCode::FAILED_PRECONDITION, "split: " + start.suite() + "/" + start.split() +
-                                                       " is unavailable: " + s->info.unavailable()};
-  }
-  if (grpc::Status st = CheckEntry(start.entry()); !st.ok()) return st;
+  if (grpc::Status st = OpenSplit(start.suite(), start.split(), start.entry(), &s); !st.ok())
+    return st;
   const proto::JobSpec& given = start.spec();
   if (given.areas_size() > 0 || given.has_tasks() || given.area_tasks_size() > 0 ||
       given.seed() != 0 || given.max_steps() != 0 || given.protocol() != 0) {
@@ -449,12 +456,7 @@ grpc::Status Submissions::AdmitRemote(const std::string& owner, const proto::Rem
   }
   proto::JobSpec spec = s->spec;
   spec.set_agent(given.agent());
-  proto::JobInfo tag;
-  tag.set_suite(s->suite->name);
-  tag.set_split(s->split->name);
-  tag.set_digest(s->info.digest());
-  *tag.mutable_entry() = start.entry();
-  tag.set_method("remote");
+  const proto::JobInfo tag = Tag(*s, start.entry(), "remote");
   std::lock_guard<std::mutex> lock(limit_mu_);
   if (grpc::Status st = CheckDaily(owner, *s); !st.ok()) return st;
   return create(spec, tag);

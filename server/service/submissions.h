@@ -65,6 +65,12 @@ class Submissions {
                          const SplitState** out) const;
   std::string FirstSplit(const std::string& suite) const;  // "" for an unknown suite
   grpc::Status CheckEntry(const proto::Entry& entry) const;
+  // The split to submit to: known, available, and the entry well-formed.
+  grpc::Status OpenSplit(const std::string& suite, const std::string& split,
+                         const proto::Entry& entry, const SplitState** out) const;
+  // What a submission's job records of its split and entry.
+  static proto::JobInfo Tag(const SplitState& s, const proto::Entry& entry,
+                            const std::string& method);
   // OK when `agent` loads the networks of `dir`, else INVALID_ARGUMENT naming the file and fault.
   grpc::Status CheckWeights(const std::string& agent, const std::string& dir) const;
   // With limit_mu_ held: OK, or RESOURCE_EXHAUSTED saying when the next is allowed.
