@@ -63,6 +63,16 @@ std::string StateName(proto::JobState s) {
   }
 }
 
+std::string RunningLine(const proto::JobInfo& j) {
+  if (j.running().empty()) return "";
+  std::string o = "  running:";
+  for (int i = 0; i < j.running_size(); ++i) {
+    o += std::string(i ? "," : "") + " episode " + std::to_string(j.running(i).index()) + " on " +
+         j.running(i).where();
+  }
+  return o + "\n";
+}
+
 std::string JobsTable(const proto::ListJobsResponse& r) {
   std::ostringstream o;
   char line[512];
@@ -77,7 +87,7 @@ std::string JobsTable(const proto::ListJobsResponse& r) {
                   j.owner().c_str(), StateName(j.state()).c_str(),
                   (j.spec().agent() + (j.remote() ? "*" : "")).c_str(), areas.c_str(), done.c_str(),
                   j.done() ? Pct(static_cast<double>(j.successes()) / j.done()).c_str() : "-");
-    o << line;
+    o << line << RunningLine(j);
   }
   if (r.jobs().empty()) o << "(no jobs)\n";
   return o.str();

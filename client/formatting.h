@@ -14,6 +14,9 @@ namespace gnbench::client {
 std::string StatusLine(const grpc::Status& s);
 std::string StateName(proto::JobState s);
 std::string JobsTable(const proto::ListJobsResponse& r);
+// Where a job's episodes run now, one line ("  running: episode 3 on slurm job 12 (node1),
+// episode 4 on local worker 1\n"), or "" when none runs.
+std::string RunningLine(const proto::JobInfo& j);
 // One test suite per area, one test case per episode; non-successes are failures.
 std::string JUnitXml(const proto::JobReport& r);
 // A gnbench task list (gnbench-eval's tasks.json). Throws std::invalid_argument naming `what`.

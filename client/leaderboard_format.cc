@@ -121,7 +121,7 @@ std::string SubmissionText(const proto::GetSubmissionResponse& r) {
   const proto::JobInfo& j = st.job();
   std::string o = "submission " + j.id() + ": " + j.entry().name() + " by " + j.owner() + " on " +
                   j.suite() + "/" + j.split() + " (" + j.method() + " " + j.spec().agent() + ")\n" +
-                  st.summary() + "\n" + st.quota() + "\n";
+                  st.summary() + "\n" + RunningLine(j) + st.quota() + "\n";
   if (!j.entry().url().empty()) o += "url: " + j.entry().url() + "\n";
   if (j.state() != proto::JOB_DONE) return o;
   const proto::Score& s = r.score();

@@ -491,4 +491,13 @@ std::string FindAreaYaml(const std::vector<std::string>& folders, const std::str
                               ".yaml in any --maps folder)");
 }
 
+std::vector<std::string> BundleFiles(const Area& area, const std::string& yaml_path) {
+  const std::filesystem::path yaml = yaml_path;
+  std::set<std::string> files = {yaml.string()};
+  for (const std::string& f : {area.meta.image, area.meta.mat_file, area.meta.graph_file}) {
+    if (!f.empty()) files.insert((yaml.parent_path() / f).string());
+  }
+  return {files.begin(), files.end()};
+}
+
 }  // namespace gnbench

@@ -15,4 +15,8 @@ Area LoadArea(const std::string& yaml_path);
 std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name,
                          const std::string& flag);
 
+// The bundle's files: the yaml and the picture, .mat and graph it names, sorted (what a digest of
+// the area covers; the authors' tasks file beside it is not included).
+std::vector<std::string> BundleFiles(const Area& area, const std::string& yaml_path);
+
 }  // namespace gnbench

@@ -3,7 +3,8 @@
 //
 //   gnbench-dataset --maps DIR --areas area_1,area_5b,area_6 --trajectories N --seed S --out DIR
 //                   [--workers K] [--width 80 --height 60] [--learner gtl --learner-share 0.5]
-//                   [--starts room] [--max-plan-nodes N]
+//                   [--starts room] [--max-plan-nodes N] [--shard I/N]
+//   gnbench-dataset merge --out DIR SHARD_DIR...   (the shards of one --shard run: every I once)
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -36,7 +37,19 @@ int main(int argc, char** argv) {
   app.add_option("--width", options.camera.width, "depth image width")->check(CLI::Range(1, 4096));
   app.add_option("--height", options.camera.height, "depth image height")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--out", out, "output folder (required)");
+  std::string shard_text;
+  app.add_option("--shard", shard_text,
+                 "I/N: only the I-th of N parts of the trajectories (by index; e.g. "
+                 "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT), for gnbench-dataset merge");
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "merge the shard folders of one --shard run into one dataset, file for file the "
+      "unsharded one");
+  std::vector<std::string> shard_dirs;
+  std::string merge_out;
+  merge->add_option("--out", merge_out, "output folder")->required();
+  merge->add_option("shards", shard_dirs, "the shard folders")->required();
   app.add_option("--learner", options.learner,
                  "relabelling (DAgger): this agent (e.g. gtl, with the weights of --models) "
                  "drives a share of each episode, the expert labels every frame");
@@ -64,9 +77,25 @@ int main(int argc, char** argv) {
                  "before pursuit)")
       ->check(CLI::IsMember({"pursuit", "segments"}));
   CLI11_PARSE(app, argc, argv);
+  if (merge->parsed()) {
+    try {
+      const DatasetSummary s = MergeDatasetShards(shard_dirs, merge_out);
+      std::printf("%s", s.ToText().c_str());
+      std::printf("merged %zu shards into %s\n", shard_dirs.size(), merge_out.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gnbench-dataset: %s\n", e.what());
+      return 2;
+    }
+    return 0;
+  }
+  if (out.empty()) {
+    std::fprintf(stderr, "gnbench-dataset: --out is required\n");
+    return 2;
+  }
   options.pursuit = expert == "pursuit";
   try {
     options.starts = StartPlacementFromName(starts, "--starts");
+    if (!shard_text.empty()) options.shard = Shard::Parse(shard_text);
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
     const AgentRegistry registry = BuiltinAgents(models);
     options.registry = &registry;
@@ -102,7 +131,8 @@ int main(int argc, char** argv) {
       }
     });
     std::printf("%s", s.ToText().c_str());
-    std::printf("written to %s (manifest.json, traj_*.npz)\n", out.c_str());
+    std::printf("written to %s (%s, traj_*.npz)\n", out.c_str(),
+                options.shard.count > 1 ? "shard.json" : "manifest.json");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-dataset: %s\n", e.what());
     return 2;

@@ -3,6 +3,8 @@
 //   gnbench-eval --maps DIR --area area_3 --agent expert --tasks authors --seed 1 --workers 2 --out
 //   DIR
 //   --tasks authors | random:N | FILE (an authors' area_X_tasks.json, or a gnbench task list)
+//   --shard I/N: only the I-th of N parts of the task list (by position), into a shard folder
+//   gnbench-eval merge --out DIR SHARD_DIR...: the shards' reports, byte-identical to one run
 // Exit codes: 0 success, 2 bad input (message on stderr).
 #include <unistd.h>
 
@@ -11,23 +13,28 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "proto/gnbench.pb.h"
 #include "server/agents/builtin.h"
 #include "server/area/bundle.h"
 #include "server/eval/executor.h"
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
+#include "server/eval/shard.h"
 #include "server/eval/task_check.h"
+#include "server/leaderboard/suite.h"
+#include "server/service/episode_codec.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;
 
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--tasks: cannot read " + path);
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("cannot read " + path.string());
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -41,6 +48,170 @@ void Write(const fs::path& p, const std::string& s) {
     if (!out) throw std::runtime_error("cannot write " + p.string());
   }
   fs::rename(tmp, p);  // never a half-written report
+}
+
+// Every report of a run: report.json, report.md, episodes.csv, tasks.json, timings.json, traces
+// and pictures. One function for a run and a merge of shards, so the two write the same bytes.
+RunSummary WriteReports(const std::string& out_dir, const Area& area,
+                        const std::vector<NavTask>& tasks,
+                        const std::vector<EpisodeRecord>& records, unsigned seed,
+                        const std::string& tasks_spec, const std::string& protocol, bool pictures,
+                        bool traces) {
+  const RunSummary summary = Summarize(area, tasks, records);
+  fs::create_directories(out_dir);
+  Write(fs::path(out_dir) / "report.json",
+        JsonReport(summary, tasks, records, seed, tasks_spec, protocol));
+  Write(fs::path(out_dir) / "report.md", MarkdownReport(summary, tasks, records));
+  Write(fs::path(out_dir) / "episodes.csv", CsvReport(tasks, records));
+  Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
+  Write(fs::path(out_dir) / "timings.json", TimingsJson(records));
+  if (traces) Write(fs::path(out_dir) / "traces.csv", TraceCsv(area, records));
+  if (pictures) {
+    const EpisodePainter painter(area);
+    std::vector<RgbImage> painted;
+    fs::create_directories(fs::path(out_dir) / "pictures");
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      if (records[i].outcome == Outcome::kNoPlan || records[i].outcome == Outcome::kInvalid)
+        continue;
+      painted.push_back(painter.Paint(tasks[i], records[i]));
+      WritePngRgb(
+          (fs::path(out_dir) / "pictures" / ("episode_" + std::to_string(tasks[i].id) + ".png"))
+              .string(),
+          painted.back());
+    }
+    WritePngRgb((fs::path(out_dir) / "episodes.png").string(), PictureGrid(painted));
+  }
+  return summary;
+}
+
+// A shard folder: shard.json (what must agree across shards, in `spec`), tasks.json (the whole
+// list) and episodes.pb (this shard's records, traces included, by task position).
+void WriteShard(const std::string& out_dir, const Shard& shard, const nlohmann::ordered_json& spec,
+                const std::string& yaml, const std::vector<NavTask>& tasks,
+                const std::vector<EpisodeRecord>& records, int first) {
+  fs::create_directories(out_dir);
+  proto::EpisodeShard episodes;
+  for (size_t i = 0; i < records.size(); ++i)
+    *episodes.add_episodes() = EncodeEpisode(records[i], first + static_cast<int>(i));
+  std::string bytes;
+  if (!episodes.SerializeToString(&bytes)) throw std::runtime_error("cannot encode the episodes");
+  Write(fs::path(out_dir) / "episodes.pb", bytes);
+  Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
+  nlohmann::ordered_json j;
+  j["format"] = "gnbench-eval shard 1";
+  j["shard"] = shard.index;
+  j["of"] = shard.count;
+  j["first"] = first;
+  j["last"] = first + static_cast<int>(records.size());
+  j["area_yaml"] = fs::absolute(yaml).string();
+  j["spec"] = spec;
+  Write(fs::path(out_dir) / "shard.json", j.dump(1) + "\n");
+}
+
+nlohmann::ordered_json ReadJsonFile(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::invalid_argument(p.string() + ": cannot read (not a gnbench-eval shard?)");
+  try {
+    return nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(p.string() + ": " + e.what());
+  }
+}
+
+// gnbench-eval merge: checks the shards are of one run and cover its tasks exactly once, then
+// writes the reports as the unsharded run does.
+int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+          std::vector<std::string> maps_dirs, bool pictures, bool traces) {
+  nlohmann::ordered_json spec;
+  std::string spec_from, yaml, tasks_text;
+  std::vector<std::optional<proto::EpisodeResult>> results;
+  std::vector<std::string> from;
+  for (const std::string& dir : shard_dirs) {
+    const fs::path p = fs::path(dir) / "shard.json";
+    const nlohmann::ordered_json j = ReadJsonFile(p);
+    try {
+      if (j.at("format") != "gnbench-eval shard 1")
+        throw std::invalid_argument("format is " + j.at("format").dump());
+      const nlohmann::ordered_json& s = j.at("spec");
+      if (spec_from.empty()) {
+        spec = s;
+        spec_from = p.string();
+        yaml = j.at("area_yaml").get<std::string>();
+        tasks_text = Slurp(fs::path(dir) / "tasks.json");
+        results.resize(spec.at("tasks").get<size_t>());
+        from.resize(results.size());
+      } else {
+        for (auto& [k, v] : spec.items()) {
+          if (!s.contains(k) || s.at(k) != v) {
+            throw std::invalid_argument("field '" + k + "' is " +
+                                        (s.contains(k) ? s.at(k).dump() : "missing") + ", " +
+                                        spec_from + " has " + v.dump() + ": not one run's shards");
+          }
+        }
+      }
+      std::string bytes = Slurp(fs::path(dir) / "episodes.pb");
+      proto::EpisodeShard episodes;
+      if (!episodes.ParseFromString(bytes))
+        throw std::invalid_argument("episodes.pb does not parse");
+      for (proto::EpisodeResult& r : *episodes.mutable_episodes()) {
+        const int i = r.index();
+        if (i < 0 || i >= static_cast<int>(results.size()))
+          throw std::invalid_argument("episode at task position " + std::to_string(i) +
+                                      " is beyond the " + std::to_string(results.size()) +
+                                      " tasks");
+        if (results[i]) {
+          throw std::invalid_argument("task position " + std::to_string(i) + " is also in " +
+                                      from[i] + " (doubled)");
+        }
+        results[i] = std::move(r);
+        from[i] = dir;
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("merge: " + p.string() + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("merge: " + p.string() + ": " + e.what());
+    }
+  }
+  const std::string area_name = spec.at("area").get<std::string>();
+  if (!maps_dirs.empty()) {
+    maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
+    yaml = FindAreaYaml(maps_dirs, area_name, "--maps");
+  }
+  const Area area = LoadArea(yaml);
+  if (FilesDigest(BundleFiles(area, yaml)) != spec.at("area_digest")) {
+    throw std::invalid_argument("merge: " + yaml + ": the area's files differ from those the " +
+                                "shards ran on (area_digest of " + spec_from + ")");
+  }
+  std::vector<NavTask> tasks = TasksFromJson(tasks_text, spec_from + " tasks.json");
+  {  // a list's ids are its positions; the run's tasks keep the ids they had
+    const auto j = nlohmann::json::parse(tasks_text);
+    for (size_t i = 0; i < tasks.size(); ++i) tasks[i].id = j["tasks"][i].value("id", tasks[i].id);
+  }
+  std::vector<EpisodeRecord> records;
+  std::string missing;
+  int n_missing = 0;
+  for (size_t i = 0; i < results.size(); ++i) {
+    if (!results[i]) {
+      if (++n_missing <= 20)
+        missing +=
+            (missing.empty() ? "" : ", ") + std::to_string(i < tasks.size() ? tasks[i].id : i);
+      continue;
+    }
+    records.push_back(DecodeEpisode(*results[i]));
+  }
+  if (n_missing) {
+    throw std::invalid_argument("merge: " + std::to_string(n_missing) + " of " +
+                                std::to_string(results.size()) +
+                                " tasks are in no shard given (task ids " + missing +
+                                (n_missing > 20 ? ", ..." : "") + ")");
+  }
+  const RunSummary summary =
+      WriteReports(out_dir, area, tasks, records, spec.at("seed").get<unsigned>(),
+                   spec.at("tasks_spec").get<std::string>(), spec.at("protocol").get<std::string>(),
+                   pictures, traces);
+  std::printf("merged %zu shards: %d episodes of %s, reports in %s\n", shard_dirs.size(),
+              summary.episodes, area.name.c_str(), out_dir.c_str());
+  return 0;
 }
 
 }  // namespace
@@ -68,8 +239,24 @@ int main(int argc, char** argv) {
   app.add_option("--workers", workers, "worker threads")->check(CLI::Range(1, 256));
   app.add_option("--max-steps", max_steps, "step limit per episode (default: by plan length)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--out", out_dir, "output folder for report.json, report.md, episodes.csv")
-      ->required();
+  app.add_option("--out", out_dir,
+                 "output folder for report.json, report.md, episodes.csv (required); with --shard "
+                 "the shard folder");
+  std::string shard_text;
+  app.add_option("--shard", shard_text,
+                 "I/N: run only the I-th of N parts of the task list (by position; e.g. "
+                 "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT) into a shard folder for merge");
+  CLI::App* merge = app.add_subcommand(
+      "merge", "merge the shard folders of one --shard run: reports byte-identical to one run");
+  std::vector<std::string> shard_dirs, merge_maps;
+  std::string merge_out;
+  bool merge_no_pictures = false, merge_traces = false;
+  merge->add_option("--out", merge_out, "output folder")->required();
+  merge->add_option("--maps", merge_maps,
+                    "where the area's bundle is now (default: the path the shards recorded)");
+  merge->add_flag("--no-pictures", merge_no_pictures, "skip the pictures");
+  merge->add_flag("--traces", merge_traces, "also write traces.csv");
+  merge->add_option("shards", shard_dirs, "the shard folders, every I of one N")->required();
   app.add_option("--protocol", protocol,
                  "authors (the authors' evaluation code, the default), neighbour (authors plus the "
                  "dataset annotator's neighbour rule), gnbench (exact rooms, the start unjudged, "
@@ -84,6 +271,18 @@ int main(int argc, char** argv) {
   app.add_flag("--traces", traces,
                "also write traces.csv: every step's pose, command, node and behaviours");
   CLI11_PARSE(app, argc, argv);
+  if (merge->parsed()) {
+    try {
+      return Merge(shard_dirs, merge_out, merge_maps, !merge_no_pictures, merge_traces);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gnbench-eval: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (out_dir.empty()) {
+    std::fprintf(stderr, "gnbench-eval: --out is required\n");
+    return 2;
+  }
   const AgentRegistry registry = BuiltinAgents(models);
   try {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
@@ -122,7 +321,12 @@ int main(int argc, char** argv) {
       tasks = RandomTasks(area, n, seed, filter);
       tasks_spec = RandomTaskSpec(n, filter.start);
     } else {
-      const std::string text = Slurp(tasks_spec);
+      std::string text;
+      try {
+        text = Slurp(tasks_spec);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--tasks: ") + e.what());
+      }
       if (text.find("\"start_px\"") != std::string::npos) {
         tasks = AuthorsTasks(area, tasks_spec);
       } else {
@@ -138,6 +342,24 @@ int main(int argc, char** argv) {
     options.seed = seed;
     options.episode.max_steps = max_steps;
     options.episode.protocol = ProtocolFromName(protocol);
+    Shard shard;
+    if (!shard_text.empty()) shard = Shard::Parse(shard_text);
+    const auto [first, last] = shard.Range(static_cast<int>(tasks.size()));
+    nlohmann::ordered_json shard_spec;
+    if (shard.count > 1) {  // what every shard of one run agrees on
+      shard_spec["area"] = area.name;
+      shard_spec["area_digest"] = FilesDigest(BundleFiles(area, yaml));
+      shard_spec["agent"] = agent;
+      shard_spec["models_digest"] = FolderDigest(models);
+      shard_spec["tasks_spec"] = tasks_spec;
+      shard_spec["tasks_digest"] = Sha256Hex({TasksToJson(tasks)});
+      shard_spec["tasks"] = tasks.size();
+      shard_spec["seed"] = seed;
+      shard_spec["protocol"] = protocol;
+      shard_spec["max_steps"] = max_steps;
+    }
+    const std::vector<NavTask> all_tasks = tasks;
+    tasks = std::vector<NavTask>(all_tasks.begin() + first, all_tasks.begin() + last);
     const bool tty = isatty(2);
     const auto t0 = std::chrono::steady_clock::now();
     options.progress = [&](int done, int total, const EpisodeRecord& e) {
@@ -155,30 +377,15 @@ int main(int argc, char** argv) {
       }
     };
     const std::vector<EpisodeRecord> records = RunSuite({&area, scene}, tasks, make_agent, options);
-    const RunSummary summary = Summarize(area, tasks, records);
-    fs::create_directories(out_dir);
-    Write(fs::path(out_dir) / "report.json",
-          JsonReport(summary, tasks, records, seed, tasks_spec, protocol));
-    Write(fs::path(out_dir) / "report.md", MarkdownReport(summary, tasks, records));
-    Write(fs::path(out_dir) / "episodes.csv", CsvReport(tasks, records));
-    Write(fs::path(out_dir) / "tasks.json", TasksToJson(tasks));
-    Write(fs::path(out_dir) / "timings.json", TimingsJson(records));
-    if (traces) Write(fs::path(out_dir) / "traces.csv", TraceCsv(area, records));
-    if (!no_pictures) {
-      const EpisodePainter painter(area);
-      std::vector<RgbImage> pictures;
-      fs::create_directories(fs::path(out_dir) / "pictures");
-      for (size_t i = 0; i < tasks.size(); ++i) {
-        if (records[i].outcome == Outcome::kNoPlan || records[i].outcome == Outcome::kInvalid)
-          continue;
-        pictures.push_back(painter.Paint(tasks[i], records[i]));
-        WritePngRgb(
-            (fs::path(out_dir) / "pictures" / ("episode_" + std::to_string(tasks[i].id) + ".png"))
-                .string(),
-            pictures.back());
-      }
-      WritePngRgb((fs::path(out_dir) / "episodes.png").string(), PictureGrid(pictures));
+    if (shard.count > 1) {
+      WriteShard(out_dir, shard, shard_spec, yaml, all_tasks, records, first);
+      std::printf("%s on %s: shard %d/%d, tasks %d to %d of %zu, written to %s\n", agent.c_str(),
+                  area.name.c_str(), shard.index, shard.count, first, last - 1, all_tasks.size(),
+                  out_dir.c_str());
+      return 0;
     }
+    const RunSummary summary = WriteReports(out_dir, area, tasks, records, seed, tasks_spec,
+                                            protocol, !no_pictures, traces);
     const auto sr = summary.success.value();
     const auto ceiling = summary.ceiling.value();
     std::printf(

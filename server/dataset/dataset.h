@@ -25,6 +25,7 @@
 #include "server/agents/registry.h"
 #include "server/agents/relabel_agent.h"
 #include "server/area/area.h"
+#include "server/eval/shard.h"
 #include "server/eval/task.h"
 #include "server/sim/camera.h"
 
@@ -54,6 +55,9 @@ struct DatasetOptions {
   std::string learner_models;
   const AgentRegistry* registry = nullptr;  // needed with a learner
   RelabelOptions relabel;
+  // Of `trajectories`, only this shard's (trajectory i keeps the seed of i); the folder then has
+  // shard.json in place of manifest.json, for MergeDatasetShards.
+  Shard shard;
   DatasetOptions() {
     camera.width = 80;
     camera.height = 60;
@@ -79,5 +83,12 @@ struct DatasetSummary {
 DatasetSummary GenerateDataset(const std::vector<const Area*>& areas, const std::string& out_dir,
                                const DatasetOptions& options,
                                const std::function<void(int, int)>& progress = {});
+
+// Merges the shard folders of one dataset (gnbench-dataset --shard I/N, every I once) into
+// `out_dir`: the trajectory files copied and the manifest written, file for file what one
+// unsharded run writes. Throws std::invalid_argument naming the shard and the field that differs,
+// or the trajectories that are missing or given twice.
+DatasetSummary MergeDatasetShards(const std::vector<std::string>& shard_dirs,
+                                  const std::string& out_dir);
 
 }  // namespace gnbench

@@ -232,4 +232,36 @@ std::string Sha256Hex(const std::vector<std::string>& parts) {
   return out;
 }
 
+namespace {
+std::string ReadWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+std::string FilesDigest(const std::vector<std::string>& paths) {
+  std::vector<std::string> parts;
+  for (const std::string& p : paths) parts.push_back(ReadWhole(p));
+  return Sha256Hex(parts);
+}
+
+std::string FolderDigest(const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.is_regular_file()) names.push_back(e.path().filename().string());
+  }
+  if (ec) throw std::invalid_argument(dir + ": cannot list: " + ec.message());
+  std::sort(names.begin(), names.end());
+  std::vector<std::string> parts;
+  for (const std::string& n : names) {
+    parts.push_back(n);
+    parts.push_back(ReadWhole((std::filesystem::path(dir) / n).string()));
+  }
+  return Sha256Hex(parts);
+}
+
 }  // namespace gnbench

@@ -46,5 +46,11 @@ std::string DescribeTasks(const proto::TaskSpec& spec);
 // The hex sha256 of the parts, each prefixed with its length (so that no two lists of parts
 // give the same bytes).
 std::string Sha256Hex(const std::vector<std::string>& parts);
+// Sha256Hex of the files' contents, in the order given; throws std::invalid_argument naming an
+// unreadable file.
+std::string FilesDigest(const std::vector<std::string>& paths);
+// Sha256Hex of (name, contents) of each regular file of `dir` (not its subfolders), by name: a
+// weight set's or a models folder's digest. Throws std::invalid_argument for an unreadable folder.
+std::string FolderDigest(const std::string& dir);
 
 }  // namespace gnbench

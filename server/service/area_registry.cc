@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "server/area/bundle.h"
+#include "server/leaderboard/suite.h"
 
 namespace gnbench {
 namespace fs = std::filesystem;
@@ -54,13 +55,19 @@ std::vector<std::string> AreaRegistry::HiddenNames() const {
 std::vector<std::string> AreaRegistry::BundleFiles(const std::string& name) const {
   const Area* area = Find(name);
   if (!area) return {};
-  const fs::path yaml = yaml_files_.at(name);
-  std::set<std::string> files = {yaml.string()};
-  for (const std::string& f : {area->meta.image, area->meta.mat_file, area->meta.graph_file}) {
-    if (!f.empty()) files.insert((yaml.parent_path() / f).string());
-  }
-  if (const std::string t = AuthorsTasksFile(name); !t.empty()) files.insert(t);
-  return {files.begin(), files.end()};
+  std::vector<std::string> files = gnbench::BundleFiles(*area, yaml_files_.at(name));
+  if (const std::string t = AuthorsTasksFile(name); !t.empty()) files.push_back(t);
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string AreaRegistry::Digest(const std::string& name) const {
+  const Area* area = Find(name);
+  if (!area) return "";
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& d = digests_[name];
+  if (d.empty()) d = FilesDigest(gnbench::BundleFiles(*area, yaml_files_.at(name)));
+  return d;
 }
 
 const Area* AreaRegistry::Find(const std::string& name) const {

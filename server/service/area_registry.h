@@ -29,6 +29,9 @@ class AreaRegistry {
   // The area's bundle files (yaml, picture, .mat, graph, authors' tasks when present), sorted,
   // for a suite's digest.
   std::vector<std::string> BundleFiles(const std::string& name) const;
+  // Sha256 of the bundle's files (gnbench::BundleFiles: no tasks file), computed once: what a
+  // worker checks its own copy of the area against.
+  std::string Digest(const std::string& name) const;
   // nullptr when unknown.
   const Area* Find(const std::string& name) const;
   // The area's compiled scene (compiled on first use, then shared).
@@ -43,6 +46,7 @@ class AreaRegistry {
   std::set<std::string> hidden_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<const CompiledScene>> scenes_;
+  mutable std::map<std::string, std::string> digests_;
 };
 
 }  // namespace gnbench

@@ -17,9 +17,9 @@ bool SameSecret(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-TokenTable TokenTable::Load(const std::string& path) {
+TokenTable TokenTable::Load(const std::string& path, const std::string& flag) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--tokens: cannot read " + path);
+  if (!in) throw std::invalid_argument(flag + ": cannot read " + path);
   TokenTable t;
   t.enabled_ = true;
   std::string line;
@@ -31,31 +31,56 @@ TokenTable TokenTable::Load(const std::string& path) {
     std::string name, token, extra;
     if (!(fields >> name)) continue;
     if (!(fields >> token) || (fields >> extra)) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+      throw std::invalid_argument(flag + " " + path + ": line " + std::to_string(n) +
                                   ": expected 'NAME TOKEN'");
     }
     if (token.size() < 8) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+      throw std::invalid_argument(flag + " " + path + ": line " + std::to_string(n) +
                                   ": token shorter than 8 characters");
     }
     if (t.names_by_token_.count(token)) {
-      throw std::invalid_argument("--tokens " + path + ": line " + std::to_string(n) +
+      throw std::invalid_argument(flag + " " + path + ": line " + std::to_string(n) +
                                   ": token given twice");
     }
     t.names_by_token_[token] = name;
   }
-  if (t.names_by_token_.empty()) throw std::invalid_argument("--tokens " + path + ": no tokens");
+  if (t.names_by_token_.empty()) throw std::invalid_argument(flag + " " + path + ": no tokens");
   return t;
+}
+
+void TokenTable::Add(const std::string& name, const std::string& token) {
+  enabled_ = true;
+  names_by_token_[token] = name;
+}
+
+void TokenTable::Refuse(const TokenTable& other, const std::string& why) {
+  for (const auto& [token, name] : other.names_by_token_) refused_[token] = why;
+}
+
+std::string TokenTable::SharedName(const TokenTable& other) const {
+  for (const auto& [token, name] : names_by_token_) {
+    if (other.names_by_token_.count(token)) return name;
+  }
+  return "";
 }
 
 grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
                                       std::string* owner) const {
+  const auto& md = context.client_metadata();
+  auto it = md.find("authorization");
+  if (!refused_.empty() && it != md.end()) {
+    const std::string value(it->second.data(), it->second.size());
+    if (value.rfind("Bearer ", 0) == 0) {
+      const std::string token = value.substr(7);
+      for (const auto& [known, why] : refused_) {
+        if (SameSecret(token, known)) return {grpc::StatusCode::PERMISSION_DENIED, why};
+      }
+    }
+  }
   if (!enabled_) {
     *owner = "anonymous";
     return grpc::Status::OK;
   }
-  const auto& md = context.client_metadata();
-  auto it = md.find("authorization");
   if (it == md.end()) {
     return {grpc::StatusCode::UNAUTHENTICATED,
             "authorization: missing (send 'authorization: Bearer TOKEN')"};

@@ -12,7 +12,15 @@ class TokenTable {
  public:
   TokenTable() = default;  // open server
   // Throws std::invalid_argument naming the file and line for a malformed file.
-  static TokenTable Load(const std::string& path);
+  // `flag`: the option that named the file, for messages.
+  static TokenTable Load(const std::string& path, const std::string& flag = "--tokens");
+  // Adds a token (the server's own Slurm workers' one); enables the table.
+  void Add(const std::string& name, const std::string& token);
+  // Tokens of `other` are refused here with PERMISSION_DENIED and `why` (users' tokens on the
+  // worker service, workers' tokens on every other), even on an open server.
+  void Refuse(const TokenTable& other, const std::string& why);
+  // A token of this table that `other` also holds (they must not share one), or "".
+  std::string SharedName(const TokenTable& other) const;
   bool enabled() const { return enabled_; }
   // The caller's name from "authorization: Bearer TOKEN", or UNAUTHENTICATED naming what is wrong.
   grpc::Status Authenticate(const grpc::ServerContext& context, std::string* owner) const;
@@ -31,6 +39,7 @@ class TokenTable {
  private:
   bool enabled_ = false;
   std::map<std::string, std::string> names_by_token_;
+  std::map<std::string, std::string> refused_;  // token -> why
 };
 
 }  // namespace gnbench

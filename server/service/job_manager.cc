@@ -3,10 +3,13 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <map>
+#include <random>
 
 #include "server/eval/executor.h"
+#include "server/eval/task.h"
 #include "server/service/episode_codec.h"
 #include "server/service/job_report.h"
 #include "server/service/quote.h"
@@ -115,8 +118,11 @@ bool JobManager::SaveStateLocked(const std::shared_ptr<Job>& job) {
 void JobManager::StorageWatcher() {
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
-    storage_cv_.wait_for(lock, std::chrono::seconds(1), [&] { return stopping_; });
+    storage_cv_.wait_for(
+        lock, std::min<std::chrono::milliseconds>(std::chrono::seconds(1), lease_time_ / 4),
+        [&] { return stopping_; });
     if (stopping_) return;
+    ExpireLeasesLocked();
     if (trim_memory_) {  // a job has ended: give the heap its freed pages back
       trim_memory_ = false;
       malloc_trim(0);
@@ -168,6 +174,7 @@ void JobManager::Resume() {
   for (StoredJob& stored : store_.LoadActive()) {
     auto job = std::make_shared<Job>();
     job->info = stored.info;
+    job->info.clear_running();  // whatever ran when the server stopped runs again
     job->quota_key = job->info.owner();
     if (job->info.remote()) {
       const size_t kept = stored.episodes.size();
@@ -328,7 +335,50 @@ void JobManager::ReleaseRemoteSlot(const std::string& quota_key) {
   if (--remote_by_key_[quota_key] <= 0) remote_by_key_.erase(quota_key);
 }
 
-void JobManager::WorkerLoop(int) {
+void JobManager::TakeLocked(std::shared_ptr<Job>* out, int* index, const std::string& where) {
+  // Round robin over the queued jobs: one episode of each in turn.
+  next_job_ %= queue_.size();
+  std::shared_ptr<Job> job = queue_[next_job_];
+  *index = job->pending.front();
+  job->pending.pop_front();
+  job->in_flight++;
+  if (job->pending.empty()) {
+    queue_.erase(queue_.begin() + static_cast<long>(next_job_));
+  } else {
+    ++next_job_;
+  }
+  if (job->info.state() == proto::JOB_QUEUED) {
+    job->info.set_state(proto::JOB_RUNNING);
+    job->started = std::chrono::steady_clock::now();
+    log_("job " + job->info.id() + " running");
+  }
+  SetRunningLocked(job, *index, where);
+  *out = std::move(job);
+}
+
+void JobManager::RequeueLocked(const std::shared_ptr<Job>& job, int index) {
+  job->pending.push_front(index);
+  if (std::find(queue_.begin(), queue_.end(), job) == queue_.end()) queue_.push_back(job);
+  work_cv_.notify_all();
+}
+
+void JobManager::SetRunningLocked(const std::shared_ptr<Job>& job, int index,
+                                  const std::string& where) {
+  if (where.empty()) {
+    job->running.erase(index);
+  } else {
+    job->running[index] = where;
+  }
+  job->info.clear_running();
+  for (const auto& [i, w] : job->running) {
+    proto::Placement* p = job->info.add_running();
+    p->set_index(i);
+    p->set_where(w);
+  }
+}
+
+void JobManager::WorkerLoop(int worker) {
+  const std::string where = "local worker " + std::to_string(worker + 1);
   EpisodeExecutor executor;
   std::map<std::string, std::unique_ptr<Agent>> agents;
   for (;;) {
@@ -338,22 +388,7 @@ void JobManager::WorkerLoop(int) {
       std::unique_lock<std::mutex> lock(mu_);
       work_cv_.wait(lock, [&] { return stopping_ || (!queue_.empty() && storage_fault_.empty()); });
       if (stopping_) return;
-      // Round robin over the queued jobs: one episode of each in turn.
-      next_job_ %= queue_.size();
-      job = queue_[next_job_];
-      index = job->pending.front();
-      job->pending.pop_front();
-      job->in_flight++;
-      if (job->pending.empty()) {
-        queue_.erase(queue_.begin() + static_cast<long>(next_job_));
-      } else {
-        ++next_job_;
-      }
-      if (job->info.state() == proto::JOB_QUEUED) {
-        job->info.set_state(proto::JOB_RUNNING);
-        job->started = std::chrono::steady_clock::now();
-        log_("job " + job->info.id() + " running");
-      }
+      TakeLocked(&job, &index, where);
     }
     proto::EpisodeResult result;
     std::string error;
@@ -377,13 +412,7 @@ void JobManager::WorkerLoop(int) {
           executor.Run({at.area, areas_.Scene(at.area->name)}, task, *agent,
                        EpisodeSeed(job->info.spec().seed(), task.id), job->expanded.episode);
       result = EncodeEpisode(rec, index);
-      // Committed before it is reported; a cancelled job keeps no more episodes.
-      bool cancelled;
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        cancelled = !Active(job->info.state());
-      }
-      if (!cancelled) store_.SaveEpisode(job->info.id(), result);
+      SaveUnlessEnded(job, result);
     } catch (const StoreError& e) {
       fault.emplace(e);
     } catch (const std::exception& e) {
@@ -391,10 +420,10 @@ void JobManager::WorkerLoop(int) {
     }
     std::lock_guard<std::mutex> lock(mu_);
     job->in_flight--;
+    SetRunningLocked(job, index, "");
     if (!Active(job->info.state())) continue;
     if (fault) {  // not stored: the episode waits, first in line, for the store to take it
-      job->pending.push_front(index);
-      if (std::find(queue_.begin(), queue_.end(), job) == queue_.end()) queue_.push_back(job);
+      RequeueLocked(job, index);
       StorageFaultLocked(*fault);
       continue;
     }
@@ -404,6 +433,149 @@ void JobManager::WorkerLoop(int) {
     }
     Finish(job, index, std::move(result));
   }
+}
+
+void JobManager::ConfigureLeases(double lease_s, std::string models_digest) {
+  std::lock_guard<std::mutex> lock(mu_);
+  lease_time_ = std::chrono::milliseconds(std::max<long>(100, std::lround(lease_s * 1000)));
+  models_digest_ = std::move(models_digest);
+  std::random_device rd;
+  char b[32];
+  std::snprintf(b, sizeof b, "%08x%08x", rd(), rd());
+  lease_prefix_ = b;
+}
+
+grpc::Status JobManager::Lease(const std::string& worker, std::chrono::milliseconds wait,
+                               proto::EpisodeLease* out) {
+  std::unique_lock<std::mutex> lock(mu_);
+  ExpireLeasesLocked();
+  work_cv_.wait_for(lock, wait,
+                    [&] { return stopping_ || (!queue_.empty() && storage_fault_.empty()); });
+  if (stopping_ || shutting_down_)
+    return {grpc::StatusCode::UNAVAILABLE, "lease: the server is stopping"};
+  if (queue_.empty() || !storage_fault_.empty()) return grpc::Status::OK;  // nothing yet
+  std::shared_ptr<Job> job;
+  int index = -1;
+  TakeLocked(&job, &index, worker);
+  const std::string id = lease_prefix_ + "-" + std::to_string(++lease_serial_);
+  leases_[id] = {job, index, worker, std::chrono::steady_clock::now() + lease_time_};
+  lease_counts_.leased++;
+  int t = 0;
+  const AreaTasks& at = job->AreaOf(index, &t);
+  out->set_lease(id);
+  out->set_job(job->info.id());
+  out->set_index(index);
+  *out->mutable_spec() = job->info.spec();
+  out->set_area(at.area->name);
+  out->set_area_digest(areas_.Digest(at.area->name));
+  out->set_task_json(TasksToJson({at.tasks[t]}));
+  out->set_seed(EpisodeSeed(job->info.spec().seed(), at.tasks[t].id));
+  out->set_weights(job->info.weights());
+  out->set_models_digest(models_digest_);
+  out->set_lease_s(std::chrono::duration<double>(lease_time_).count());
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Renew(const std::string& lease) {
+  std::lock_guard<std::mutex> lock(mu_);
+  ExpireLeasesLocked();
+  auto it = leases_.find(lease);
+  if (it == leases_.end())
+    return {grpc::StatusCode::NOT_FOUND, "lease: " + Quote(lease) + " has expired or ended"};
+  it->second.deadline = std::chrono::steady_clock::now() + lease_time_;
+  return grpc::Status::OK;
+}
+
+void JobManager::ExpireLeasesLocked() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = leases_.begin(); it != leases_.end();) {
+    if (it->second.deadline > now) {
+      ++it;
+      continue;
+    }
+    const LeaseEntry& e = it->second;
+    lease_counts_.expired++;
+    e.job->in_flight--;
+    SetRunningLocked(e.job, e.index, "");
+    log_("job " + e.job->info.id() + ": episode " + std::to_string(e.index) + " on " + e.worker +
+         ": lease expired; it runs again");
+    if (Active(e.job->info.state())) RequeueLocked(e.job, e.index);
+    it = leases_.erase(it);
+  }
+}
+
+grpc::Status JobManager::Complete(const std::string& lease, const proto::EpisodeResult& result,
+                                  const std::string& error) {
+  std::shared_ptr<Job> job;
+  int index = -1;
+  std::string worker;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ExpireLeasesLocked();
+    auto it = leases_.find(lease);
+    if (it == leases_.end()) {
+      lease_counts_.dropped++;
+      log_("lease " + lease + ": a late result (episode " + std::to_string(result.index()) +
+           "), dropped: the lease expired or its job ended");
+      return {grpc::StatusCode::ABORTED,
+              "lease: " + Quote(lease) + " has expired or its job ended; the result is dropped"};
+    }
+    job = it->second.job;
+    index = it->second.index;
+    worker = it->second.worker;
+    leases_.erase(it);
+    job->in_flight--;
+    SetRunningLocked(job, index, "");
+    if (!Active(job->info.state())) return grpc::Status::OK;
+    if (!error.empty() || result.index() != index) {
+      RequeueLocked(job, index);
+      const std::string why = error.empty()
+                                  ? "the result is of episode " + std::to_string(result.index()) +
+                                        ", not " + std::to_string(index)
+                                  : error;
+      log_("job " + job->info.id() + ": episode " + std::to_string(index) + " on " + worker +
+           " did not run: " + why + "; it runs again");
+      return error.empty() ? grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "complete: " + why)
+                           : grpc::Status::OK;
+    }
+  }
+  try {
+    DecodeEpisode(result);  // a record the report can be built from, else it runs again
+  } catch (const std::exception& e) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (Active(job->info.state())) RequeueLocked(job, index);
+    return {grpc::StatusCode::INVALID_ARGUMENT, std::string("complete: result: ") + e.what()};
+  }
+  std::optional<StoreError> fault;
+  try {
+    SaveUnlessEnded(job, result);
+  } catch (const StoreError& e) {
+    fault.emplace(e);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!Active(job->info.state())) return grpc::Status::OK;
+  if (fault) {
+    RequeueLocked(job, index);
+    StorageFaultLocked(*fault);
+    return grpc::Status::OK;  // not the worker's fault: the episode waits for the store
+  }
+  Finish(job, index, result);
+  return grpc::Status::OK;
+}
+
+JobManager::LeaseCounts JobManager::Leases() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return lease_counts_;
+}
+
+void JobManager::SaveUnlessEnded(const std::shared_ptr<Job>& job,
+                                 const proto::EpisodeResult& result) {
+  bool ended;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ended = !Active(job->info.state());
+  }
+  if (!ended) store_.SaveEpisode(job->info.id(), result);
 }
 
 void JobManager::Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result) {
@@ -460,6 +632,9 @@ void JobManager::End(const std::shared_ptr<Job>& job, proto::JobState state,
   }
   job->results.clear();
   job->results.shrink_to_fit();
+  job->running.clear();
+  job->info.clear_running();
+  std::erase_if(leases_, [&](const auto& kv) { return kv.second.job == job; });
   ++ended_count_;
   job->info.set_state(state);
   job->info.set_error(error);

@@ -37,6 +37,7 @@ struct Job {
   std::vector<int> successes_after;  // successes counted after each of them
   std::optional<std::chrono::steady_clock::time_point> started;
   std::string quota_key;  // whom it counts against (its owner for jobs resumed from the store)
+  std::map<int, std::string> running;  // episodes started and where (mirrored in info.running)
   std::shared_ptr<const proto::JobReport> report;
   // The task of episode `index`.
   const AreaTasks& AreaOf(int index, int* task_index) const;
@@ -85,6 +86,25 @@ class JobManager {
   // Ends a remote run (done, cancelled or failed).
   void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
   bool IsCancelled(const std::shared_ptr<Job>& job);
+  // Workers outside the server (gnbench-worker, server/service/worker_service.h) lease episodes
+  // from the same queue as the server's own threads. A lease lasts `lease_s` unless renewed; an
+  // expired one goes back to the queue, first in line, and its late result is dropped.
+  void ConfigureLeases(double lease_s, std::string models_digest);
+  // Waits up to `wait` for an episode to start; OK with an empty lease when none came.
+  grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
+                     proto::EpisodeLease* out);
+  // NOT_FOUND once the lease has expired (or its job ended).
+  grpc::Status Renew(const std::string& lease);
+  // Stores the leased episode's result (as the server's threads store theirs), or with `error`
+  // puts it back in the queue. ABORTED for an expired lease: the result is dropped.
+  grpc::Status Complete(const std::string& lease, const proto::EpisodeResult& result,
+                        const std::string& error);
+  // Leases handed out, expired, and late results dropped, since the server started.
+  struct LeaseCounts {
+    uint64_t leased = 0, expired = 0, dropped = 0;
+  };
+  LeaseCounts Leases();
+
   // Called when the server begins to stop (SIGTERM): remote runs cut by it are recorded as such.
   void BeginShutdown();
   // OK, or why no work can be stored now (RESOURCE_EXHAUSTED for a full disk, retried each
@@ -111,6 +131,15 @@ class JobManager {
                      const proto::JobSpec& spec, bool remote, const proto::JobInfo* tag,
                      std::shared_ptr<Job>* out);
   void WorkerLoop(int worker);
+  // With mu_ held and work to start: the next episode, round robin over the queued jobs.
+  void TakeLocked(std::shared_ptr<Job>* job, int* index, const std::string& where);
+  // With mu_ held: an episode that was started comes back unfinished (first in line).
+  void RequeueLocked(const std::shared_ptr<Job>& job, int index);
+  void SetRunningLocked(const std::shared_ptr<Job>& job, int index, const std::string& where);
+  void ExpireLeasesLocked();
+  // Commits a finished episode before anyone is told of it; a job that has ended (cancelled)
+  // keeps no more. Throws StoreError.
+  void SaveUnlessEnded(const std::shared_ptr<Job>& job, const proto::EpisodeResult& result);
   // With mu_ held: records a finished episode, ends the job when it was the last.
   void Finish(const std::shared_ptr<Job>& job, int index, proto::EpisodeResult result);
   void End(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
@@ -149,6 +178,18 @@ class JobManager {
   bool storage_lost_ = false;
   std::vector<std::shared_ptr<Job>> unsaved_states_;  // job states to store when space returns
   std::condition_variable storage_cv_;
+  struct LeaseEntry {
+    std::shared_ptr<Job> job;
+    int index = 0;
+    std::string worker;
+    std::chrono::steady_clock::time_point deadline;
+  };
+  std::map<std::string, LeaseEntry> leases_;
+  std::chrono::milliseconds lease_time_{60000};
+  std::string models_digest_;
+  uint64_t lease_serial_ = 0;
+  std::string lease_prefix_;  // random per server start: no lease id outlives its server
+  LeaseCounts lease_counts_;
   std::vector<std::thread> workers_;
   std::thread storage_watcher_;
 };

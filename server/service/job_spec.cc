@@ -110,6 +110,25 @@ grpc::Status CheckTaskSpec(const proto::TaskSpec& ts, const std::string& field, 
 
 }  // namespace
 
+EpisodeOptions EpisodeOptionsOf(const proto::JobSpec& spec) {
+  EpisodeOptions o;
+  o.max_steps = spec.max_steps();
+  switch (spec.protocol()) {
+    case proto::PROTOCOL_NEIGHBOUR:
+      o.protocol = EpisodeOptions::Protocol::kNeighbour;
+      break;
+    case proto::PROTOCOL_GNBENCH:
+      o.protocol = EpisodeOptions::Protocol::kGnbench;
+      break;
+    case proto::PROTOCOL_GNBENCH_NEIGHBOUR:
+      o.protocol = EpisodeOptions::Protocol::kGnbenchNeighbour;
+      break;
+    default:
+      o.protocol = EpisodeOptions::Protocol::kAuthors;
+  }
+  return o;
+}
+
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
                        const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
                        bool allow_hidden) {
@@ -135,20 +154,7 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
   if (spec.max_steps() < 0) return Invalid("max_steps: negative");
   if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
   if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
-  out->episode.max_steps = spec.max_steps();
-  switch (spec.protocol()) {
-    case proto::PROTOCOL_NEIGHBOUR:
-      out->episode.protocol = EpisodeOptions::Protocol::kNeighbour;
-      break;
-    case proto::PROTOCOL_GNBENCH:
-      out->episode.protocol = EpisodeOptions::Protocol::kGnbench;
-      break;
-    case proto::PROTOCOL_GNBENCH_NEIGHBOUR:
-      out->episode.protocol = EpisodeOptions::Protocol::kGnbenchNeighbour;
-      break;
-    default:
-      out->episode.protocol = EpisodeOptions::Protocol::kAuthors;
-  }
+  out->episode = EpisodeOptionsOf(spec);
   const bool per_area = spec.area_tasks_size() > 0;
   if (per_area && spec.has_tasks())
     return Invalid("area_tasks: give either tasks or area_tasks, not both");

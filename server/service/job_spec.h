@@ -41,6 +41,10 @@ struct ExpandedJob {
   EpisodeOptions episode;
 };
 
+// The episodes' options of a spec: its step limit and protocol (a server's worker thread and a
+// gnbench-worker derive them alike).
+EpisodeOptions EpisodeOptionsOf(const proto::JobSpec& spec);
+
 // Checks every field (unknown area or agent, bad counts, non-finite poses, unknown nodes, empty
 // specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
 // `agents`: the server's agents, one of which the spec must name (nullptr for remote runs, whose

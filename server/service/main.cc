@@ -1,5 +1,6 @@
 // gnbench-server: hosts the areas and runs benchmark jobs over gRPC: the Areas, Benchmark and
-// RemoteAgent services, standard health checking and server reflection. Prints
+// RemoteAgent services, the Workers service for gnbench-worker (--executor slurm, --worker-tokens),
+// standard health checking and server reflection. Prints
 // "listening on HOST:PORT (N areas)" once it serves; --port 0 picks a free port. One log line per
 // job event goes to stderr.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
@@ -21,9 +22,12 @@
 #include <thread>
 
 #include "server/agents/builtin.h"
+#include "server/leaderboard/suite.h"
 #include "server/service/areas_service.h"
 #include "server/service/benchmark_service.h"
 #include "server/service/leaderboard_service.h"
+#include "server/service/slurm_pool.h"
+#include "server/service/worker_service.h"
 #include "server/web/web_server.h"
 
 namespace {
@@ -73,8 +77,39 @@ int main(int argc, char** argv) {
                  "folder of the built-in agents' weight files (default: $GNBENCH_MODELS, else "
                  "models/compact)");
   app.add_option("--db", db, "SQLite file of jobs and episodes (default: in memory, lost at exit)");
-  app.add_option("--workers", workers, "episode workers (default: the number of cores)")
-      ->check(CLI::Range(1, 256));
+  app.add_option("--workers", workers,
+                 "episode worker threads (default: the number of cores; 0: none, the episodes "
+                 "run on gnbench-worker processes only)")
+      ->check(CLI::Range(0, 256));
+  std::string executor = "local", worker_tokens_file, slurm_partition, slurm_extra, slurm_address,
+              slurm_log_dir;
+  int slurm_workers = 1;
+  double lease_s = 60;
+  app.add_option("--executor", executor,
+                 "local: the episodes run on the server's threads only; slurm: also on "
+                 "--slurm-workers gnbench-worker jobs the server keeps submitted with sbatch")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  app.add_option("--slurm-workers", slurm_workers, "gnbench-worker jobs to keep on the cluster")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--slurm-partition", slurm_partition, "their partition (default: the cluster's)");
+  app.add_option("--slurm-extra", slurm_extra,
+                 "more sbatch options for them, split at spaces (e.g. '--time=12:00:00 --mem=4G')");
+  app.add_option("--slurm-server-address", slurm_address,
+                 "HOST:PORT the workers dial (default: --host and the bound port; give the "
+                 "server's name when the workers run on other nodes)");
+  app.add_option("--slurm-log-dir", slurm_log_dir,
+                 "folder of the workers' output files (default: --db PATH.slurm, else a "
+                 "temporary folder)");
+  app.add_option("--worker-tokens", worker_tokens_file,
+                 "file of 'NAME TOKEN' lines for gnbench-worker processes started by hand; these "
+                 "tokens only lease episodes, users' tokens (--tokens) cannot");
+  app.add_option("--lease-s", lease_s,
+                 "seconds a worker's episode lease lasts unless renewed; an expired episode runs "
+                 "again and its late result is dropped")
+      ->check(CLI::Range(0.5, 86400.0))
+      ->capture_default_str();
   app.add_option("--tokens", tokens_file,
                  "file of 'NAME TOKEN' lines; calls that start or stop work need a Bearer token");
   app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS");
@@ -149,17 +184,41 @@ int main(int argc, char** argv) {
         tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
     if (private_reads && !tokens.enabled())
       throw std::invalid_argument("--private-reads needs --tokens (reads are by token name)");
-    gnbench::JobStore store(db);
-    std::filesystem::path scratch;  // the weights folder of a server without a database
-    if (weights_dir.empty()) {
-      if (store.path() == ":memory:" || store.path().empty()) {
-        scratch = std::filesystem::temp_directory_path() /
-                  ("gnbench-weights-" + std::to_string(::getpid()));
-        weights_dir = scratch.string();
-      } else {
-        weights_dir = store.path() + ".weights";
-      }
+    const bool slurm = executor == "slurm";
+    gnbench::TokenTable worker_tokens =
+        worker_tokens_file.empty()
+            ? gnbench::TokenTable()
+            : gnbench::TokenTable::Load(worker_tokens_file, "--worker-tokens");
+    if (const std::string n = worker_tokens.SharedName(tokens); !n.empty()) {
+      throw std::invalid_argument("--worker-tokens: the token of " + n +
+                                  " is also a user's token in --tokens; give workers their own");
     }
+    gnbench::JobStore store(db);
+    std::string slurm_token;
+    if (slurm) {
+      // The server's own workers' token: derived from the secret kept in --db, so a server
+      // restarted on its database is the one its running workers know; never written anywhere.
+      slurm_token = gnbench::Sha256Hex({"gnbench-worker token", store.Secret()}).substr(0, 32);
+      worker_tokens.Add("slurm", slurm_token);
+    }
+    if (workers == 0 && !worker_tokens.enabled()) {
+      throw std::invalid_argument(
+          "--workers 0 runs no episode here: give --executor slurm or --worker-tokens");
+    }
+    gnbench::TokenTable user_tokens = tokens;
+    user_tokens.Refuse(worker_tokens,
+                       "authorization: a worker token (--worker-tokens) can only lease episodes");
+    worker_tokens.Refuse(tokens, "authorization: a user's token (--tokens) cannot lease episodes");
+    // A folder beside --db (PATH.NAME), or without a database a temporary one (`scratch`,
+    // removed at exit).
+    auto beside_db = [&](const std::string& name, std::filesystem::path* scratch_out) {
+      if (store.path() != ":memory:" && !store.path().empty()) return store.path() + "." + name;
+      *scratch_out = std::filesystem::temp_directory_path() /
+                     ("gnbench-" + name + "-" + std::to_string(::getpid()));
+      return scratch_out->string();
+    };
+    std::filesystem::path scratch;  // the weights folder of a server without a database
+    if (weights_dir.empty()) weights_dir = beside_db("weights", &scratch);
     std::filesystem::create_directories(weights_dir);
     board.weights_dir = weights_dir;
     struct RemoveScratch {
@@ -170,6 +229,7 @@ int main(int argc, char** argv) {
       }
     } remove_scratch{scratch};
     gnbench::JobManager jobs(areas, agents, store, limits, workers, Log, weights_dir);
+    jobs.ConfigureLeases(lease_s, gnbench::FolderDigest(models));
     jobs.Resume();
     g_jobs = &jobs;
     if (!secret_file.empty()) {
@@ -178,12 +238,14 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--leaderboard-secret: " + secret_file + " is empty");
     }
     gnbench::Submissions submissions(gnbench::LoadSuites(suites_dir), areas, agents, jobs, store,
-                                     tokens, limits, board);
-    const gnbench::ServiceContext context{areas, jobs, tokens, limits, private_reads, &submissions};
+                                     user_tokens, limits, board);
+    const gnbench::ServiceContext context{areas,  jobs,          user_tokens,
+                                          limits, private_reads, &submissions};
     gnbench::AreasService areas_service(areas, limits.max_image_side);
     gnbench::BenchmarkService benchmark_service(context);
     gnbench::RemoteAgentService remote_service(context);
     gnbench::LeaderboardService leaderboard_service(context, submissions);
+    gnbench::WorkerService worker_service(jobs, worker_tokens);
     grpc::EnableDefaultHealthCheckService(true);
     grpc::reflection::InitProtoReflectionServerBuilderPlugin();
     std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
@@ -206,6 +268,7 @@ int main(int argc, char** argv) {
     builder.RegisterService(&benchmark_service);
     builder.RegisterService(&remote_service);
     builder.RegisterService(&leaderboard_service);
+    builder.RegisterService(&worker_service);
     g_server = builder.BuildAndStart();
     if (!g_server || bound == 0) {
       std::fprintf(stderr, "gnbench-server: cannot listen on %s:%d\n", host.c_str(), port);
@@ -216,16 +279,55 @@ int main(int argc, char** argv) {
       const int http_bound = web.Start(host, http_port);
       std::printf("http on %s:%d\n", host.c_str(), http_bound);
     }
+    std::unique_ptr<gnbench::SlurmPool> pool;
+    std::filesystem::path slurm_scratch;
+    if (slurm) {
+      gnbench::SlurmOptions so;
+      so.workers = slurm_workers;
+      so.partition = slurm_partition;
+      std::istringstream extra(slurm_extra);
+      for (std::string w; extra >> w;) so.extra.push_back(w);
+      char hostname[256] = {0};
+      gethostname(hostname, sizeof hostname - 1);
+      so.job_name = "gnbench-worker-" + std::string(hostname) + "-" + std::to_string(bound);
+      if (slurm_log_dir.empty()) slurm_log_dir = beside_db("slurm", &slurm_scratch);
+      std::filesystem::create_directories(slurm_log_dir);
+      so.log_dir = std::filesystem::absolute(slurm_log_dir).string();
+      const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+      so.worker_argv = {(std::filesystem::path(self).parent_path() / "gnbench-worker").string(),
+                        "--server",
+                        slurm_address.empty() ? host + ":" + std::to_string(bound) : slurm_address,
+                        "--models",
+                        std::filesystem::absolute(models).string(),
+                        "--weights-dir",
+                        std::filesystem::absolute(weights_dir).string()};
+      for (const std::string& m : maps) {
+        so.worker_argv.push_back("--maps");
+        so.worker_argv.push_back(std::filesystem::absolute(m).string());
+      }
+      for (const std::string& m : hidden_maps) {
+        so.worker_argv.push_back("--hidden-maps");
+        so.worker_argv.push_back(std::filesystem::absolute(m).string());
+      }
+      so.token = slurm_token;
+      pool = std::make_unique<gnbench::SlurmPool>(so, Log);
+    }
     std::signal(SIGTERM, Stop);
     std::signal(SIGINT, Stop);
-    std::printf("listening on %s:%d (%zu areas%s, %d workers%s%s)\n", host.c_str(), bound,
+    std::printf("listening on %s:%d (%zu areas%s, %d workers%s%s%s)\n", host.c_str(), bound,
                 areas.Names().size(),
                 areas.HiddenNames().empty()
                     ? ""
                     : (" + " + std::to_string(areas.HiddenNames().size()) + " hidden").c_str(),
-                workers, tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
+                workers, slurm ? (", " + std::to_string(slurm_workers) + " on slurm").c_str() : "",
+                tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
     std::fflush(stdout);
     g_server->Wait();
+    if (pool) pool->CancelAll();
+    if (!slurm_scratch.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(slurm_scratch, ec);
+    }
     g_server.reset();
     g_jobs = nullptr;
   } catch (const std::exception& e) {

@@ -421,16 +421,12 @@ grpc::Status Submissions::UploadWeights(const std::function<bool(proto::WeightCh
   }
   file.close();
   if (names.empty()) return Invalid("weights: no file sent");
-  std::vector<std::string> parts;
-  for (const std::string& n : names) {  // sorted
-    std::ifstream in(staging / n, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    parts.push_back(n);
-    parts.push_back(ss.str());
-    out->add_files(n);
+  for (const std::string& n : names) out->add_files(n);  // sorted
+  try {
+    out->set_digest(FolderDigest(staging.string()));
+  } catch (const std::invalid_argument& e) {
+    return {grpc::StatusCode::UNAVAILABLE, std::string("weights: ") + e.what()};
   }
-  out->set_digest(Sha256Hex(parts));
   out->set_bytes(total);
   if (grpc::Status s = CheckWeights(agent, staging.string()); !s.ok()) return s;
   const fs::path dir = fs::path(options_.weights_dir) / out->digest();

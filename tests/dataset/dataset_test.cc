@@ -253,6 +253,64 @@ print(json.dumps({'expert': m['collection']['expert'], 'frames': frames, 'in_pla
   EXPECT_FALSE(fs::exists(tmp.path() / "never"));
 }
 
+// --shard I/N and merge: two shards (of 1 and 2 workers) merge into the unsharded dataset, file
+// for file; a missing shard or one of another seed is refused by name, and nothing is written.
+TEST(Dataset, ShardsMergeFileForFile) {
+  testing::TempDir tmp;
+  const Area demo = LoadArea(testing::DemoYaml());
+  DatasetOptions o;
+  o.trajectories = 5;
+  o.seed = 8;
+  o.camera.width = 32;
+  o.camera.height = 24;
+  o.workers = 2;
+  const fs::path full = tmp.path() / "full";
+  GenerateDataset({&demo}, full.string(), o);
+  std::vector<std::string> shards;
+  for (int i = 0; i < 2; ++i) {
+    DatasetOptions s = o;
+    s.shard = Shard{i, 2};
+    s.workers = 1 + i;
+    shards.push_back((tmp.path() / ("s" + std::to_string(i))).string());
+    const DatasetSummary part = GenerateDataset({&demo}, shards.back(), s);
+    EXPECT_EQ(part.trajectories, i == 0 ? 2 : 3);
+    EXPECT_FALSE(fs::exists(fs::path(shards.back()) / "manifest.json"));
+  }
+  const fs::path merged = tmp.path() / "merged";
+  const DatasetSummary m = MergeDatasetShards({shards[1], shards[0]}, merged.string());
+  EXPECT_EQ(m.trajectories, 5);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(full)) {
+    ++files;
+    EXPECT_EQ(testing::ReadFile(e.path()), testing::ReadFile(merged / e.path().filename()))
+        << e.path().filename();
+  }
+  EXPECT_EQ(files, 6);  // manifest.json and 5 trajectories
+  const fs::path never = tmp.path() / "never";
+  try {
+    MergeDatasetShards({shards[0]}, never.string());
+    ADD_FAILURE() << "a missing shard was merged";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 of 5 trajectories are in no shard given: 2, 3, 4"),
+              std::string::npos)
+        << e.what();
+  }
+  DatasetOptions other = o;
+  other.seed = 9;
+  other.shard = Shard{1, 2};
+  const std::string other_dir = (tmp.path() / "other").string();
+  GenerateDataset({&demo}, other_dir, other);
+  try {
+    MergeDatasetShards({shards[0], other_dir}, never.string());
+    ADD_FAILURE() << "shards of two seeds were merged";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("other/shard.json: spec field 'seed' is 9"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(never));
+}
+
 TEST(Dataset, UnknownAreaAndBadCountsAreRefused) {
   const auto r =
       testing::RunCommand((testing::BinaryDir() / "gnbench-dataset").string() +

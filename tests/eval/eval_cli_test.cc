@@ -125,6 +125,86 @@ TEST(EvalCli, TracesHoldEveryStepAndRoomStartsMoveTheStart) {
   EXPECT_EQ(rows, steps);
 }
 
+// --shard I/N and merge: any split of the task list merges into the bytes of one run, in any
+// order of the shard folders; 3 and 5 shards of 24 tasks (uneven parts), pictures included.
+TEST(EvalCli, ShardsMergeIntoTheBytesOfOneRun) {
+  testing::TempDir tmp;
+  const fs::path full = tmp.path() / "full";
+  const std::string run = Tool() + " --area demo --agent expert --tasks authors --seed 6 ";
+  auto r = testing::RunCommand(run + "--workers 2 --out " + full.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (int n : {3, 5}) {
+    std::string shards;
+    for (int i = n - 1; i >= 0; --i) {  // the merge takes them in any order
+      const fs::path d = tmp.path() / ("n" + std::to_string(n) + "_" + std::to_string(i));
+      r = testing::RunCommand(run + "--shard " + std::to_string(i) + "/" + std::to_string(n) +
+                              " --out " + d.string());
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_FALSE(fs::exists(d / "report.json")) << "a shard writes no report of its own";
+      shards += " " + d.string();
+    }
+    const fs::path merged = tmp.path() / ("merged" + std::to_string(n));
+    r = testing::RunCommand(Tool() + " merge --out " + merged.string() + shards);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("merged " + std::to_string(n) + " shards: 24 episodes of demo"),
+              std::string::npos)
+        << r.output;
+    for (const char* f : {"report.json", "report.md", "episodes.csv", "tasks.json", "episodes.png"})
+      EXPECT_EQ(Slurp(full / f), Slurp(merged / f)) << f << " differs with " << n << " shards";
+    int pictures = 0;
+    for (const auto& e : fs::directory_iterator(full / "pictures")) {
+      ++pictures;
+      EXPECT_EQ(Slurp(e.path()), Slurp(merged / "pictures" / e.path().filename()))
+          << e.path().filename();
+    }
+    EXPECT_EQ(pictures, 24);
+  }
+}
+
+// The merge refuses what is not one run's shards, exactly once each, naming the shard and field
+// or the task ids; --shard takes I/N only.
+TEST(EvalCli, MergeRefusesOtherRunsGapsAndDoubles) {
+  testing::TempDir tmp;
+  const std::string run = Tool() + " --area demo --tasks authors --no-pictures ";
+  auto shard = [&](const std::string& name, const std::string& args) {
+    const auto r = testing::RunCommand(run + args + " --out " + (tmp.path() / name).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  };
+  shard("a0", "--seed 1 --shard 0/2");
+  shard("a1", "--seed 1 --shard 1/2");
+  shard("b1", "--seed 2 --shard 1/2");
+  shard("c1", "--seed 1 --agent gtl --shard 1/2");
+  const std::string a0 = (tmp.path() / "a0").string(), a1 = (tmp.path() / "a1").string();
+  const std::string merge = Tool() + " merge --out " + (tmp.path() / "m").string() + " ";
+  auto r = testing::RunCommand(merge + a0);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("12 of 24 tasks are in no shard given (task ids 12, 13, 14, 15, 16"),
+            std::string::npos)
+      << r.output;
+  r = testing::RunCommand(merge + a0 + " " + a1 + " " + a1);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("task position 12 is also in " + a1 + " (doubled)"), std::string::npos)
+      << r.output;
+  r = testing::RunCommand(merge + a0 + " " + (tmp.path() / "b1").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("b1/shard.json: field 'seed' is 2, " + a0 + "/shard.json has 1"),
+            std::string::npos)
+      << r.output;
+  r = testing::RunCommand(merge + a0 + " " + (tmp.path() / "c1").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("c1/shard.json: field 'agent' is \"gtl\""), std::string::npos)
+      << r.output;
+  r = testing::RunCommand(merge + (tmp.path() / "nowhere").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("nowhere/shard.json: cannot read"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp.path() / "m" / "report.json"));
+  for (const char* bad : {"2/2", "1", "a/b", "0/0", "1/2x"}) {
+    r = testing::RunCommand(run + "--shard " + bad + " --out " + (tmp.path() / "x").string());
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.output.find("--shard: "), std::string::npos) << r.output;
+  }
+}
+
 TEST(EvalCli, BadInputIsOneClearLine) {
   testing::TempDir tmp;
   const std::string out = " --out " + (tmp.path() / "x").string();

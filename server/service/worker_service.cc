@@ -1,0 +1,47 @@
+#include "server/service/worker_service.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace gnbench {
+
+grpc::Status WorkerService::Check(const grpc::ServerContext& context, std::string* name) const {
+  if (!tokens_.enabled()) {
+    return {grpc::StatusCode::PERMISSION_DENIED,
+            "workers: this server takes no workers (start it with --worker-tokens FILE or "
+            "--executor slurm)"};
+  }
+  return tokens_.Authenticate(context, name);
+}
+
+grpc::Status WorkerService::Lease(grpc::ServerContext* context, const proto::LeaseRequest* request,
+                                  proto::EpisodeLease* response) {
+  std::string name;
+  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
+  if (request->worker().size() > 200)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: worker: longer than 200 characters"};
+  if (!(request->wait_s() >= 0 && request->wait_s() <= 30))
+    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: wait_s: must be 0 to 30 seconds"};
+  const std::string where = request->worker().empty() ? "worker " + name : request->worker();
+  const auto wait = std::chrono::milliseconds(static_cast<long>(request->wait_s() * 1000));
+  return jobs_.Lease(where, wait, response);
+}
+
+grpc::Status WorkerService::Renew(grpc::ServerContext* context, const proto::RenewRequest* request,
+                                  proto::RenewResponse*) {
+  std::string name;
+  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
+  return jobs_.Renew(request->lease());
+}
+
+grpc::Status WorkerService::Complete(grpc::ServerContext* context,
+                                     const proto::CompleteRequest* request,
+                                     proto::CompleteResponse*) {
+  std::string name;
+  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
+  if (request->error().size() > 4000)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "complete: error: longer than 4000 characters"};
+  return jobs_.Complete(request->lease(), request->result(), request->error());
+}
+
+}  // namespace gnbench
