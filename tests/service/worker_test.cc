@@ -6,6 +6,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
 #include <thread>
 
@@ -222,6 +223,24 @@ TEST(Workers, AServerThatCannotRunItsEpisodesDoesNotStart) {
                           (f.tmp.path() / "shared").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--worker-tokens: the token of rig is also a user's token in --tokens"),
+            std::string::npos)
+      << r.output;
+}
+
+// A worker that cannot reach its server retries for --retry-s, then exits 3 saying so.
+TEST(Workers, AnUnreachableServerEndsTheWorkerAfterItsRetries) {
+  Files f;
+  testing::RunningServer server =
+      testing::StartServer({"--workers", "1", "--worker-tokens", f.workers.string()});
+  ASSERT_FALSE(server.address.empty());
+  const std::string address = server.address;
+  server.process->Kill(SIGKILL);
+  server.process->Wait();
+  const auto r =
+      testing::RunCommand((testing::BinaryDir() / "gnbench-worker").string() + " --server " +
+                          address + " --token-file " + f.token.string() + " --retry-s 1");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("the server " + address + " cannot be reached for 1 s"),
             std::string::npos)
       << r.output;
 }

@@ -5,7 +5,8 @@
 #      job is byte-identical to the unsharded run, on the demo area and on area_3;
 #   2. gnbench-dataset likewise (scripts/slurm/dataset.sbatch), file for file;
 #   3. gnbench-server --executor slurm --workers 0 runs a job on two Slurm workers while one is
-#      killed mid-episode (kill -9) and the other stalls past its lease (SIGSTOP, then SIGCONT):
+#      killed mid-episode (kill -9, later scancel) and the other stalls past its lease (SIGSTOP,
+#      then SIGCONT):
 #      the report is byte-identical to the local pool's, every episode is stored once, the late
 #      result is dropped, and the killed worker is replaced;
 #   4. a user's token is refused as a worker and a worker token cannot submit;
@@ -187,15 +188,33 @@ echo "tokens: a user's token cannot lease, a worker token cannot submit"
 
 # 5. The server killed mid-job (kill -9) and restarted on its port and database: it resumes the
 #    job and re-uses the worker jobs still running (none submitted), with the same report.
-job2=$(GNBENCH_TOKEN=alice-token-0123 "$bin/gnbench" --server "$slurm_address" submit "${job_args[@]}")
+job2_args=(--area demo --agent expert --tasks random:600 --seed 9)  # long enough to cut
+local_job2=$(GNBENCH_TOKEN=alice-token-0123 "$bin/gnbench" --server "$local_address" submit "${job2_args[@]}")
+"$bin/gnbench" --server "$local_address" watch "$local_job2" >/dev/null 2>&1 || fail "the local pool's job 2"
+"$bin/gnbench" --server "$local_address" report "$local_job2" --format json >"$work/local2.json"
+job2=$(GNBENCH_TOKEN=alice-token-0123 "$bin/gnbench" --server "$slurm_address" submit "${job2_args[@]}")
 for _ in $(seq 600); do
   done_now=$("$bin/gnbench" --server "$slurm_address" jobs | awk -v j="$job2" '$1 == j {split($6, a, "/"); print a[1]}')
   [[ -n "$done_now" && "$done_now" -ge 30 ]] && break
   sleep 0.05
 done
+# One worker scancelled mid-episode: Slurm ends it, the pool replaces it, the episode runs again.
+mapfile -t jobs < <(squeue -h -n "$name" -t RUNNING -o %i | sort -n)
+stop_mid_episode "${jobs[0]}" >/dev/null
+scancel "${jobs[0]}"
+for _ in $(seq 300); do
+  now=$(squeue -h -n "$name" -t RUNNING -o %i | sort -n | tr '\n' ' ')
+  [[ "$now" != *"${jobs[0]} "* && $(wc -w <<<"$now") == 2 ]] && break
+  sleep 0.1
+done
+[[ "$now" != *"${jobs[0]} "* && $(wc -w <<<"$now") == 2 ]] \
+  || fail "the scancelled worker job ${jobs[0]} was not replaced (running: $now)"
+echo "scancelled worker job ${jobs[0]} mid-episode; running now: $now"
 kill -9 "${servers[1]}"
 wait "${servers[1]}" 2>/dev/null || true
-echo "killed the server at $done_now/150 episodes of $job2"
+done_now=$(/usr/bin/python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute('select count(*) from episodes where job=?', (sys.argv[2],)).fetchone()[0])" "$work/slurm.db" "$job2")
+[[ "$done_now" -lt 600 ]] || fail "job 2 ended before the server was killed"
+echo "killed the server at $done_now/600 episodes of $job2"
 [[ $(squeue -h -n "$name" -t RUNNING -o %i | wc -l) == 2 ]] || fail "the worker jobs did not outlive the server"
 start_server slurm2 "${slurm_address##*:}" --workers 0 --executor slurm --slurm-workers 2 \
   --lease-s 2 --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db"
@@ -204,7 +223,7 @@ grep -q "job $job2 resumed" "$work/slurm2.err" || fail "the job was not resumed"
 GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" watch "$job2" \
   >"$work/watch2.log" 2>&1 || fail "the resumed job did not finish"
 "$bin/gnbench" --server "$slurm_address" report "$job2" --format json >"$work/slurm2.json"
-cmp -s "$work/local.json" "$work/slurm2.json" || fail "the resumed job's report differs from the local pool's"
+cmp -s "$work/local2.json" "$work/slurm2.json" || fail "the resumed job's report differs from the local pool's"
 sleep 4  # past a count of the pool
 if grep -q "slurm: submitted worker job" "$work/slurm2.err"; then
   fail "the restarted server submitted workers instead of re-using the running ones"
