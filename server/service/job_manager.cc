@@ -459,20 +459,22 @@ grpc::Status JobManager::Lease(const std::string& worker, std::chrono::milliseco
   TakeLocked(&job, &index, worker);
   const std::string id = lease_prefix_ + "-" + std::to_string(++lease_serial_);
   leases_[id] = {job, index, worker, std::chrono::steady_clock::now() + lease_time_};
-  lease_counts_.leased++;
-  int t = 0;
-  const AreaTasks& at = job->AreaOf(index, &t);
   out->set_lease(id);
   out->set_job(job->info.id());
   out->set_index(index);
   *out->mutable_spec() = job->info.spec();
-  out->set_area(at.area->name);
-  out->set_area_digest(areas_.Digest(at.area->name));
-  out->set_task_json(TasksToJson({at.tasks[t]}));
-  out->set_seed(EpisodeSeed(job->info.spec().seed(), at.tasks[t].id));
   out->set_weights(job->info.weights());
   out->set_models_digest(models_digest_);
   out->set_lease_s(std::chrono::duration<double>(lease_time_).count());
+  // The rest outside mu_: a job's tasks do not change once admitted, and an area's digest
+  // (hashing its bundle files) is computed on its first lease.
+  lock.unlock();
+  int t = 0;
+  const AreaTasks& at = job->AreaOf(index, &t);
+  out->set_area(at.area->name);
+  out->set_area_digest(areas_.Digest(at.area->name));
+  out->set_task_json(TasksToJson({at.tasks[t]}));
+  out->set_seed(EpisodeSeed(out->spec().seed(), at.tasks[t].id));
   return grpc::Status::OK;
 }
 
@@ -494,7 +496,6 @@ void JobManager::ExpireLeasesLocked() {
       continue;
     }
     const LeaseEntry& e = it->second;
-    lease_counts_.expired++;
     e.job->in_flight--;
     SetRunningLocked(e.job, e.index, "");
     log_("job " + e.job->info.id() + ": episode " + std::to_string(e.index) + " on " + e.worker +
@@ -514,7 +515,6 @@ grpc::Status JobManager::Complete(const std::string& lease, const proto::Episode
     ExpireLeasesLocked();
     auto it = leases_.find(lease);
     if (it == leases_.end()) {
-      lease_counts_.dropped++;
       log_("lease " + lease + ": a late result (episode " + std::to_string(result.index()) +
            "), dropped: the lease expired or its job ended");
       return {grpc::StatusCode::ABORTED,
@@ -561,11 +561,6 @@ grpc::Status JobManager::Complete(const std::string& lease, const proto::Episode
   }
   Finish(job, index, result);
   return grpc::Status::OK;
-}
-
-JobManager::LeaseCounts JobManager::Leases() {
-  std::lock_guard<std::mutex> lock(mu_);
-  return lease_counts_;
 }
 
 void JobManager::SaveUnlessEnded(const std::shared_ptr<Job>& job,

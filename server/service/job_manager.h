@@ -99,11 +99,6 @@ class JobManager {
   // puts it back in the queue. ABORTED for an expired lease: the result is dropped.
   grpc::Status Complete(const std::string& lease, const proto::EpisodeResult& result,
                         const std::string& error);
-  // Leases handed out, expired, and late results dropped, since the server started.
-  struct LeaseCounts {
-    uint64_t leased = 0, expired = 0, dropped = 0;
-  };
-  LeaseCounts Leases();
 
   // Called when the server begins to stop (SIGTERM): remote runs cut by it are recorded as such.
   void BeginShutdown();
@@ -189,7 +184,6 @@ class JobManager {
   std::string models_digest_;
   uint64_t lease_serial_ = 0;
   std::string lease_prefix_;  // random per server start: no lease id outlives its server
-  LeaseCounts lease_counts_;
   std::vector<std::thread> workers_;
   std::thread storage_watcher_;
 };

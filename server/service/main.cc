@@ -229,7 +229,9 @@ int main(int argc, char** argv) {
       }
     } remove_scratch{scratch};
     gnbench::JobManager jobs(areas, agents, store, limits, workers, Log, weights_dir);
-    jobs.ConfigureLeases(lease_s, gnbench::FolderDigest(models));
+    // What workers check their models folder against (read only when there are workers).
+    jobs.ConfigureLeases(lease_s,
+                         worker_tokens.enabled() ? gnbench::FolderDigest(models) : std::string());
     jobs.Resume();
     g_jobs = &jobs;
     if (!secret_file.empty()) {

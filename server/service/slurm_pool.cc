@@ -174,7 +174,6 @@ void SlurmPool::Loop() {
       const std::vector<std::string> jobs = Jobs();
       for (int i = static_cast<int>(jobs.size()); i < options_.workers; ++i) {
         const std::string id = Submit();
-        ++submitted_;
         log_("slurm: submitted worker job " + id + " (" + std::to_string(i + 1) + " of " +
              std::to_string(options_.workers) + ", " + options_.job_name + ")");
       }

@@ -5,7 +5,6 @@
 // server with the same job name finds and re-uses the workers still running. The workers reach
 // the server over gRPC (server/service/worker_service.h) with the token passed to sbatch in the
 // environment (GNBENCH_WORKER_TOKEN), never on a command line.
-#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -36,7 +35,6 @@ class SlurmPool {
   // The pool's job ids now in Slurm's queue, pending or running (throws std::runtime_error
   // naming squeue's complaint).
   std::vector<std::string> Jobs() const;
-  int Submitted() const { return submitted_.load(); }
 
  private:
   void Loop();
@@ -44,7 +42,6 @@ class SlurmPool {
   std::string Submit();  // sbatch of one worker: its job id
   SlurmOptions options_;
   Log log_;
-  std::atomic<int> submitted_{0};
   std::mutex mu_;
   std::condition_variable cv_;
   bool stopping_ = false;
