@@ -69,6 +69,7 @@ protobuf_generate(TARGET gnbench_proto LANGUAGE grpc GENERATE_EXTENSIONS .grpc.p
 target_include_directories(gnbench_proto PUBLIC ${PROJECT_BINARY_DIR})
 target_link_libraries(gnbench_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 add_subdirectory(server/area)
+add_subdirectory(server/floorgen)
 add_subdirectory(server/sim)
 add_subdirectory(server/eval)
 add_subdirectory(server/expert)

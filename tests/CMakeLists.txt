@@ -24,6 +24,7 @@ function(gnbench_script_test name)
 endfunction()
 
 add_subdirectory(area)
+add_subdirectory(floorgen)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(expert)

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -35,7 +36,7 @@ T YamlScalar(const YAML::Node& root, const std::string& key, const std::string& 
   }
 }
 
-MapYaml ReadYaml(const std::string& file, YAML::Node& root) {
+MapYaml ReadYaml(const std::string& file, YAML::Node& root, bool need_graph) {
   try {
     root = YAML::LoadFile(file);
   } catch (const YAML::BadFile&) {
@@ -73,7 +74,9 @@ MapYaml ReadYaml(const std::string& file, YAML::Node& root) {
     throw BundleError(file, "occupied_thresh", "need 0 <= free_thresh <= occupied_thresh <= 1");
   }
   m.mat_file = YamlScalar<std::string>(root, "mat_filepath", file);
-  m.graph_file = YamlScalar<std::string>(root, "graph_filepath", file);
+  if (root["graph_filepath"] || need_graph) {
+    m.graph_file = YamlScalar<std::string>(root, "graph_filepath", file);
+  }
   return m;
 }
 
@@ -408,14 +411,70 @@ void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::strin
   }
 }
 
+// The graph's nodes named as rooms become those rooms' nodes.
+void LinkRoomsAndNodes(Area& area) {
+  for (Node& n : area.topo.nodes) {
+    if (const Room* r = area.FindRoom(n.room)) n.room_id = r->id;
+  }
+  for (Room& room : area.rooms) {
+    room.node = -1;
+    const int n = area.topo.FindNode(room.name);
+    if (n >= 0 && area.topo.nodes[n].kind == NodeKind::kRoom) room.node = n;
+  }
+}
+
 }  // namespace
 
-Area LoadArea(const std::string& yaml_path) {
+void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes) {
+  area.topo = TopoMap{};
+  YAML::Node yaml;
+  if (sizes == NodeSizes::kFromYaml) ReadYaml(area.yaml_path, yaml, false);
+  ReadGraph(graph_json, yaml, area.yaml_path, area);
+  LinkRoomsAndNodes(area);
+}
+
+void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json,
+                   const std::map<std::string, double>& node_sizes) {
+  const fs::path folder = fs::absolute(fs::path(out_yaml)).parent_path();
+  auto rel = [&](const std::string& file) {
+    return fs::relative(fs::absolute(fs::path(file)), folder).generic_string();
+  };
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);  // the decimals the yaml was written with, not binary noise
+  out << YAML::BeginMap;
+  out << YAML::Key << "image" << YAML::Value << rel(Beside(area.yaml_path, area.meta.image));
+  out << YAML::Key << "resolution" << YAML::Value << area.meta.resolution;
+  out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginSeq << area.meta.origin_x
+      << area.meta.origin_y << area.meta.origin_yaw << YAML::EndSeq;
+  out << YAML::Key << "negate" << YAML::Value << area.meta.negate;
+  out << YAML::Key << "occupied_thresh" << YAML::Value << area.meta.occupied_thresh;
+  out << YAML::Key << "free_thresh" << YAML::Value << area.meta.free_thresh;
+  out << YAML::Key << "mat_filepath" << YAML::Value
+      << rel(Beside(area.yaml_path, area.meta.mat_file));
+  out << YAML::Key << "graph_filepath" << YAML::Value << rel(graph_json);
+  if (!area.invalid_rooms.empty()) {
+    out << YAML::Key << "invalid_rooms" << YAML::Value << YAML::BeginSeq;
+    for (const std::string& r : area.invalid_rooms) out << r;
+    out << YAML::EndSeq;
+  }
+  if (!node_sizes.empty()) {
+    out << YAML::Key << "node_sizes" << YAML::Value << YAML::BeginMap;
+    for (const auto& [name, size] : node_sizes) out << YAML::Key << name << YAML::Value << size;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  std::ofstream f(out_yaml);
+  f << out.c_str() << "\n";
+  f.close();
+  if (!f) throw BundleError(out_yaml, "yaml", "cannot write the file");
+}
+
+Area LoadArea(const std::string& yaml_path, GraphLoad graph) {
   Area area;
   area.yaml_path = yaml_path;
   area.name = fs::path(yaml_path).stem().string();
   YAML::Node yaml;
-  area.meta = ReadYaml(yaml_path, yaml);
+  area.meta = ReadYaml(yaml_path, yaml, graph == GraphLoad::kRead);
   area.png = ReadPngGray(Beside(yaml_path, area.meta.image));
   area.rows = area.png.rows;
   area.cols = area.png.cols;
@@ -470,14 +529,9 @@ Area LoadArea(const std::string& yaml_path) {
     }
     if (twice_area < 0) std::reverse(room.polygon.begin(), room.polygon.end());
   }
+  if (graph == GraphLoad::kSkip) return area;
   ReadGraph(Beside(yaml_path, area.meta.graph_file), yaml, yaml_path, area);
-  for (Node& n : area.topo.nodes) {
-    if (const Room* r = area.FindRoom(n.room)) n.room_id = r->id;
-  }
-  for (Room& room : area.rooms) {
-    const int n = area.topo.FindNode(room.name);
-    if (n >= 0 && area.topo.nodes[n].kind == NodeKind::kRoom) room.node = n;
-  }
+  LinkRoomsAndNodes(area);
   return area;
 }
 

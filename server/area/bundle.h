@@ -1,5 +1,6 @@
 #pragma once
 // Import of an upstream GraphNav map bundle: area_X.yaml and the png, mat and graph json it names.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -7,8 +8,25 @@
 
 namespace gnbench {
 
+enum class GraphLoad {
+  kRead,  // the graph json the yaml names (graph_filepath is required)
+  kSkip,  // metric and semantic layers only, an empty TopoMap (graph_filepath may be absent)
+};
+
 // Loads and validates a bundle. Throws BundleError naming the file and the item on any defect.
-Area LoadArea(const std::string& yaml_path);
+Area LoadArea(const std::string& yaml_path, GraphLoad graph = GraphLoad::kRead);
+
+// Replaces the area's topological map by the graph json at `graph_json` (node sizes 1.0), with
+// the checks of LoadArea; rooms are linked to their nodes again.
+// With kFromYaml the node_sizes of the area's yaml apply to the nodes they name.
+enum class NodeSizes { kNone, kFromYaml };
+void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes = NodeSizes::kNone);
+
+// Writes a bundle yaml at `out_yaml` for the area's image and .mat and the graph `graph_json`
+// (each named relative to the new yaml's folder), with the area's metadata, invalid_rooms and
+// `node_sizes`. Throws BundleError naming `out_yaml` when it cannot be written.
+void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json,
+                   const std::map<std::string, double>& node_sizes = {});
 
 // The path of NAME.yaml in the first of `folders` that holds one. Throws std::invalid_argument
 // "FLAG: unknown area 'NAME' (no NAME.yaml in any --maps folder)" when none does.

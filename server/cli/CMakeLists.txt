@@ -34,3 +34,6 @@ target_link_libraries(bench_workers PRIVATE gnbench_service CLI11::CLI11 nlohman
 target_compile_definitions(bench_workers PRIVATE GNBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(bench_workers PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(bench_workers gnbench-server gnbench-worker)
+add_executable(gnbench-make-floor gnbench_make_floor.cc)
+target_link_libraries(gnbench-make-floor PRIVATE gnbench_floorgen CLI11::CLI11
+  nlohmann_json::nlohmann_json)

@@ -1,7 +1,10 @@
-// gnbench-maps: look at a map bundle. info, plan, tasks, draw.
+// gnbench-maps: look at a map bundle. info, plan, tasks, draw; topo builds a topological map from
+// the png and .mat, compare-topo scores one against another.
 // Exit codes: 0 success, 1 a plan asked for does not exist, 2 bad input (message on stderr).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 
@@ -11,6 +14,8 @@
 #include "server/area/errors.h"
 #include "server/area/planner.h"
 #include "server/area/tasks.h"
+#include "server/area/topo_builder.h"
+#include "server/area/topo_compare.h"
 
 namespace {
 using namespace gnbench;
@@ -77,6 +82,86 @@ void PrintPlan(const Area& area, const Plan& plan) {
   }
 }
 
+int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::string& yaml_out) {
+  const Area area = LoadArea(yaml, GraphLoad::kSkip);
+  const TopoBuildResult built = BuildTopoMap(area);
+  {
+    std::ofstream f(graph_out);
+    f << built.graph.dump() << "\n";
+    f.close();
+    if (!f) throw BundleError(graph_out, "graph", "cannot write the file");
+  }
+  // Read back through the importer: the file must load as any authors' graph does.
+  Area check = area;
+  ReadGraphFile(check, graph_out);
+  const TopoBuildStats& s = built.stats;
+  std::printf("wrote %s: %zu nodes, %zu edges (", graph_out.c_str(), check.topo.nodes.size(),
+              check.topo.edges.size());
+  const char* sep = "";
+  for (Behavior b : kAllBehaviors) {
+    std::printf("%s%s %d", sep, BehaviorName(b), check.topo.CountBehavior(b));
+    sep = ", ";
+  }
+  std::printf(
+      ")\nrooms with a node: %d, doors: %d, stations: %d, junctions: %d, corners: %d, "
+      "dead ends: %d\n",
+      s.rooms_with_node, s.doors, s.stations, s.junctions, s.corners, s.dead_ends);
+  if (!s.rooms_without_door.empty()) {
+    std::printf("rooms without a door to a corridor (no node):");
+    for (const auto& r : s.rooms_without_door) std::printf(" %s", r.c_str());
+    std::printf("\n");
+  }
+  if (!yaml_out.empty()) {
+    WriteAreaYaml(area, yaml_out, graph_out, built.node_sizes);
+    LoadArea(yaml_out);
+    std::printf("wrote %s\n", yaml_out.c_str());
+  }
+  return 0;
+}
+
+int CompareTopo(const std::string& yaml, const std::string& auto_json,
+                const std::string& authors_json, std::string tasks_json, double radius,
+                bool as_json) {
+  const Area base = LoadArea(yaml, GraphLoad::kSkip);
+  Area built = base, reference = base;
+  ReadGraphFile(built, auto_json);
+  // The authors' node_sizes belong to their own graph.
+  const bool own =
+      !base.meta.graph_file.empty() &&
+      std::filesystem::exists(std::filesystem::path(yaml).parent_path() / base.meta.graph_file) &&
+      std::filesystem::equivalent(std::filesystem::path(yaml).parent_path() / base.meta.graph_file,
+                                  authors_json);
+  ReadGraphFile(reference, authors_json, own ? NodeSizes::kFromYaml : NodeSizes::kNone);
+  if (tasks_json.empty()) {
+    tasks_json = (std::filesystem::path(yaml).parent_path() / (base.name + "_tasks.json")).string();
+  }
+  const TopoComparison c = CompareTopoMaps(built, reference, LoadAuthorTasks(tasks_json), radius);
+  if (as_json) {
+    std::printf("%s\n", ToJson(c).dump(2).c_str());
+    return 0;
+  }
+  std::printf("area %s: %s against %s, nodes matched by kind within %.2f m\n", base.name.c_str(),
+              auto_json.c_str(), authors_json.c_str(), c.radius_m);
+  std::printf("%-9s %6s %8s %8s %12s\n", "nodes", "built", "authors", "matched", "mean dist m");
+  for (const NodeKindScore& s : c.nodes) {
+    std::printf("%-9s %6d %8d %8d %12.2f\n", s.kind.c_str(), s.built, s.reference, s.matched,
+                s.mean_distance_m);
+  }
+  std::printf(
+      "edges: built %d, authors %d; of the authors' edges between matched nodes (%d), "
+      "built too: %d, same behaviour: %d\n",
+      c.built_edges, c.reference_edges, c.comparable_edges, c.edges_found, c.behaviors_equal);
+  std::printf(
+      "plans: %d of %d tasks have the authors' behaviour sequence (%.1f%%); without a "
+      "plan on the built map: %d\n",
+      c.plans_agree, c.tasks, 100.0 * c.plan_agreement, c.tasks_without_built_plan);
+  for (const PlanDifference& d : c.differences) {
+    std::printf("  task %d %s -> %s: authors '%s', built '%s'\n", d.task, d.start_room.c_str(),
+                d.end_room.c_str(), d.reference.c_str(), d.built.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,9 +187,31 @@ int main(int argc, char** argv) {
   draw->add_option("--scale", scale, "image pixels per map cell")->check(CLI::Range(1, 8));
   std::vector<std::string> draw_plan;
   draw->add_option("--plan", draw_plan, "START GOAL: highlight their plan")->expected(2);
+  std::string graph_out, yaml_out, auto_json, authors_json;
+  auto* topo = app.add_subcommand(
+      "topo", "build a topological map (authors' json) from the area's png and .mat alone");
+  topo->add_option("AREA_YAML", yaml)->required();
+  topo->add_option("-o,--output", graph_out, "output graph json")->required();
+  topo->add_option("--yaml", yaml_out,
+                   "also write a bundle yaml for the area's png and .mat with this graph");
+  auto* compare = app.add_subcommand(
+      "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
+  compare->add_option("AREA_YAML", yaml)->required();
+  compare->add_option("AUTO_JSON", auto_json, "the built graph json")->required();
+  compare->add_option("AUTHORS_JSON", authors_json, "the hand-made graph json")->required();
+  compare->add_option("--tasks", tasks_json,
+                      "tasks json (default: AREA_tasks.json beside the yaml)");
+  double radius = 1.0;
+  compare->add_option("--radius", radius, "metres within which nodes of a kind match")
+      ->check(CLI::PositiveNumber);
+  bool compare_json = false;
+  compare->add_flag("--json", compare_json, "print one JSON object (plan_agreement: a fraction)");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*topo) return BuildTopo(yaml, graph_out, yaml_out);
+    if (*compare)
+      return CompareTopo(yaml, auto_json, authors_json, tasks_json, radius, compare_json);
     const Area area = LoadArea(yaml);
     if (*info) {
       if (json) {

@@ -10,6 +10,7 @@
 #include "server/area/bundle.h"
 #include "server/area/planner.h"
 #include "tests/support/test_support.h"
+#include "tests/support/topo_rules.h"
 
 namespace gnbench {
 namespace {
@@ -75,24 +76,8 @@ TEST_F(DemoArea, ObeysTheSixRules) {
       EXPECT_EQ(t.edges[e].behavior, Behavior::kFindDoor);
     }
   }
-  for (const Edge& e : t.edges) {
-    const Node& a = N(e.source);
-    const Node& b = N(e.target);
-    if (e.behavior == Behavior::kFindDoor) {
-      EXPECT_TRUE(a.kind == NodeKind::kRoom && b.kind == NodeKind::kDoor && a.room == b.room)
-          << e.tag;
-    }
-    const bool a_in_room = a.category == PlaceCategory::kRoom;
-    const bool b_in_room = b.category == PlaceCategory::kRoom;
-    // 5. edges that enter a room end at its room node
-    if (b_in_room && (!a_in_room || a.room != b.room)) {
-      EXPECT_EQ(b.kind, NodeKind::kRoom) << a.name << " -> " << b.name;
-    }
-    // 6. exits from a room start at a door node
-    if (a_in_room && (!b_in_room || a.room != b.room)) {
-      EXPECT_EQ(a.kind, NodeKind::kDoor) << a.name << " -> " << b.name;
-    }
-  }
+  // 3, 5 and 6 on the edges
+  testing::ExpectRoomEntryAndExitRules(t);
   // 4. corridors have two sets of nodes, one per direction: every corridor node has a twin, and
   // the cf edges of a set all run one way.
   for (const Node& n : t.nodes) {

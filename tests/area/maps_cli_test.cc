@@ -46,6 +46,39 @@ TEST(MapsCli, PlanAndItsErrors) {
   EXPECT_NE(r.output.find("no/such/area.yaml"), std::string::npos) << r.output;
 }
 
+TEST(MapsCli, TopoBuildsABundleThatLoadsAndComparesAsJson) {
+  testing::TempDir dir;
+  const std::string graph = (dir.path() / "demo_graph_auto.json").string();
+  const std::string yaml = (dir.path() / "demo.yaml").string();
+  auto r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " + graph +
+                               " --yaml " + yaml);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The demo's own map has 52 edges: its 6 s edges straight across the corridor are not built.
+  EXPECT_NE(r.output.find("34 nodes, 46 edges (cf 14, fd 8, tl 12, tr 12, s 0)"), std::string::npos)
+      << r.output;
+  // The written yaml names the demo's png and .mat relative to itself, and the built graph.
+  const Area area = LoadArea(yaml);
+  EXPECT_EQ(area.topo.nodes.size(), 34u);
+  EXPECT_EQ(area.meta.graph_file, "demo_graph_auto.json");
+  EXPECT_EQ(area.rows, LoadArea(testing::DemoYaml()).rows);
+  const std::string own = (testing::SourceDir() / "maps" / "demo" / "demo_graph_v1.json").string();
+  r = testing::RunCommand(
+      Tool() + " compare-topo " + testing::DemoYaml() + " " + graph + " " + own + " --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_GE(j["plan_agreement"].get<double>(), 0.9);  // the target
+  EXPECT_EQ(j["tasks"], 24);
+  EXPECT_EQ(j["nodes"]["door"]["matched"], 8);
+  // Bad input names the file.
+  r = testing::RunCommand(Tool() + " compare-topo " + testing::DemoYaml() + " no/such.json " + own);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no/such.json: graph: file not found"), std::string::npos) << r.output;
+  r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o no/such/dir/g.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no/such/dir/g.json: graph: cannot write the file"), std::string::npos)
+      << r.output;
+}
+
 TEST(MapsCli, TasksOnTheDemo) {
   const auto r =
       testing::RunCommand(Tool() + " tasks " + testing::DemoYaml() + " " + testing::DemoTasks());

@@ -1,0 +1,143 @@
+// Procedural floors (server/floorgen/floor.h): every floor loads, obeys the paper's rules, has
+// its tasks, is the same bytes for the same seed, the layouts all occur, and the expert succeeds
+// on at least 95% of the generated tasks (the target), run through gnbench-eval as a user
+// runs it.
+#include "server/floorgen/floor.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "server/area/bundle.h"
+#include "server/area/tasks.h"
+#include "tests/support/test_support.h"
+#include "tests/support/topo_rules.h"
+
+namespace gnbench {
+namespace {
+namespace fs = std::filesystem;
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(Floor, LoadsObeysTheRulesAndHasItsTasks) {
+  testing::TempDir dir;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE(seed);
+    const FloorResult r = MakeFloor(seed, dir.path().string());
+    EXPECT_EQ(r.name, "floor_" + std::to_string(seed));
+    const Area area = LoadArea(r.yaml_path);
+    EXPECT_TRUE(area.warnings.empty());
+    testing::ExpectRoomEntryAndExitRules(area.topo);
+    int rooms = 0;
+    for (const Room& room : area.rooms) {
+      if (room.category != PlaceCategory::kRoom) continue;
+      ++rooms;
+      // 1-3: each room its node, inside it, with fd to each of its door nodes.
+      ASSERT_GE(room.node, 0) << room.name;
+      EXPECT_EQ(area.RoomAt(area.topo.nodes[room.node].world), &room) << room.name;
+      int doors = 0;
+      for (int e : area.topo.out_edges[room.node]) {
+        doors += area.topo.edges[e].behavior == Behavior::kFindDoor;
+      }
+      EXPECT_GE(doors, 1) << room.name;
+    }
+    EXPECT_EQ(rooms, r.rooms);
+    EXPECT_GE(rooms, 4);
+    // 4: corridor nodes in twins.
+    for (const Node& n : area.topo.nodes) {
+      if (n.kind == NodeKind::kCorridor) {
+        EXPECT_GE(area.topo.Partner(n.index), 0) << n.name;
+      }
+    }
+    const auto tasks = LoadAuthorTasks((dir.path() / (r.name + "_tasks.json")).string());
+    EXPECT_EQ(static_cast<int>(tasks.size()), r.tasks);
+    EXPECT_GE(r.tasks, 15);
+    for (const AuthorTask& t : tasks) {
+      const ConvertedTask c = ConvertAuthorTask(area, t);
+      EXPECT_TRUE(c.plan.has_value()) << t.start_room << " -> " << t.end_room;
+      const Room* start = area.RoomAt(Eigen::Vector2d(c.start_pose.x, c.start_pose.y));
+      ASSERT_NE(start, nullptr);
+      EXPECT_EQ(start->name, t.start_room);
+    }
+  }
+}
+
+TEST(Floor, TheSameSeedGivesTheSameBytes) {
+  testing::TempDir a, b;
+  MakeFloor(7, a.path().string());
+  MakeFloor(7, b.path().string());
+  MakeFloor(8, b.path().string());
+  for (const char* suffix : {".yaml", ".png", ".mat", "_graph_auto.json", "_tasks.json"}) {
+    const std::string file = std::string("floor_7") + suffix;
+    EXPECT_EQ(Bytes(a.path() / file), Bytes(b.path() / file)) << file;
+    EXPECT_FALSE(Bytes(a.path() / file).empty()) << file;
+  }
+  EXPECT_NE(Bytes(b.path() / "floor_7.png"), Bytes(b.path() / "floor_8.png"));
+}
+
+TEST(Floor, EveryLayoutOccurs) {
+  testing::TempDir dir;
+  std::set<std::string> layouts;
+  for (uint64_t seed = 1; seed <= 40 && layouts.size() < 6; ++seed) {
+    layouts.insert(FloorLayoutName(MakeFloor(seed, dir.path().string(), {.tasks = 0}).layout));
+  }
+  EXPECT_EQ(layouts, (std::set<std::string>{"straight", "L", "T", "loop", "open space", "lobby"}));
+}
+
+TEST(Floor, TheExpertSucceedsOnItsTasks) {
+  testing::TempDir dir;
+  const std::string tool = (testing::BinaryDir() / "gnbench-make-floor").string();
+  auto r = testing::RunCommand(tool + " --seeds 1-10 --out " + dir.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int tasks = 0, successes = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const std::string name = "floor_" + std::to_string(seed);
+    const fs::path out = dir.path() / ("eval_" + name);
+    r = testing::RunCommand((testing::BinaryDir() / "gnbench-eval").string() + " --maps " +
+                            dir.path().string() + " --area " + name + " --agent expert --tasks " +
+                            (dir.path() / (name + "_tasks.json")).string() +
+                            " --workers 2 --no-pictures --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream f(out / "report.json");
+    const auto report = nlohmann::json::parse(f);
+    const int n = report["summary"]["episodes"].get<int>();
+    tasks += n;
+    successes += static_cast<int>(std::lround(report["summary"]["success_rate"].get<double>() * n));
+  }
+  EXPECT_GE(tasks, 150);
+  EXPECT_GE(successes, 0.95 * tasks) << successes << " of " << tasks;
+}
+
+TEST(Floor, StatsOfTheDemoArea) {
+  const FloorStats s = MeasureFloor(LoadArea(testing::DemoYaml(), GraphLoad::kSkip));
+  EXPECT_EQ(s.rooms, 8);
+  EXPECT_EQ(s.doors, 8);
+  EXPECT_NEAR(s.door_width_median_m, 1.0, 0.15);
+  EXPECT_GT(s.room_furniture, 0.0);
+  EXPECT_GT(s.overhead_clutter, 0.0);
+  EXPECT_NEAR(s.corridor_width_m, 2.0, 0.4);
+}
+
+TEST(FloorCli, BadInputIsNamed) {
+  const std::string tool = (testing::BinaryDir() / "gnbench-make-floor").string();
+  auto r = testing::RunCommand(tool + " --seeds 5-2 --out /tmp/x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--seeds: '5-2' is not A-B with A <= B"), std::string::npos) << r.output;
+  r = testing::RunCommand(tool + " --seed 3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--out: required"), std::string::npos) << r.output;
+  r = testing::RunCommand(tool + " stats no/such.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no/such.yaml"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace gnbench
