@@ -10,7 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -433,8 +432,7 @@ void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes) {
   LinkRoomsAndNodes(area);
 }
 
-void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json,
-                   const std::map<std::string, double>& node_sizes) {
+void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json) {
   const fs::path folder = fs::absolute(fs::path(out_yaml)).parent_path();
   auto rel = [&](const std::string& file) {
     return fs::relative(fs::absolute(fs::path(file)), folder).generic_string();
@@ -456,11 +454,6 @@ void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::str
     out << YAML::Key << "invalid_rooms" << YAML::Value << YAML::BeginSeq;
     for (const std::string& r : area.invalid_rooms) out << r;
     out << YAML::EndSeq;
-  }
-  if (!node_sizes.empty()) {
-    out << YAML::Key << "node_sizes" << YAML::Value << YAML::BeginMap;
-    for (const auto& [name, size] : node_sizes) out << YAML::Key << name << YAML::Value << size;
-    out << YAML::EndMap;
   }
   out << YAML::EndMap;
   std::ofstream f(out_yaml);

@@ -1,6 +1,5 @@
 #pragma once
 // Import of an upstream GraphNav map bundle: area_X.yaml and the png, mat and graph json it names.
-#include <map>
 #include <string>
 #include <vector>
 
@@ -23,10 +22,9 @@ enum class NodeSizes { kNone, kFromYaml };
 void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes = NodeSizes::kNone);
 
 // Writes a bundle yaml at `out_yaml` for the area's image and .mat and the graph `graph_json`
-// (each named relative to the new yaml's folder), with the area's metadata, invalid_rooms and
-// `node_sizes`. Throws BundleError naming `out_yaml` when it cannot be written.
-void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json,
-                   const std::map<std::string, double>& node_sizes = {});
+// (each named relative to the new yaml's folder), with the area's metadata and invalid_rooms.
+// Throws BundleError naming `out_yaml` when it cannot be written.
+void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json);
 
 // The path of NAME.yaml in the first of `folders` that holds one. Throws std::invalid_argument
 // "FLAG: unknown area 'NAME' (no NAME.yaml in any --maps folder)" when none does.

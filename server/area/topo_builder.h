@@ -5,7 +5,6 @@
 // every transition (a junction, a corner, a door), entering a room into the room node, exiting a
 // room from the door node, and each edge labelled cf, fd, tl, tr or s from the turn it makes.
 // docs/topo.md describes the steps and their parameters.
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -73,9 +72,6 @@ struct TopoBuildStats {
 struct TopoBuildResult {
   // The authors' Tk canvas format (maps README "Topological map json"): oval, text and line.
   nlohmann::json graph;
-  // node_sizes for the bundle's yaml: the nodes whose size is not 1.0 (none so far: see
-  // docs/topo.md on node sizes).
-  std::map<std::string, double> node_sizes;
   TopoBuildStats stats;
 };
 

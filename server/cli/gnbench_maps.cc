@@ -112,7 +112,7 @@ int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::
     std::printf("\n");
   }
   if (!yaml_out.empty()) {
-    WriteAreaYaml(area, yaml_out, graph_out, built.node_sizes);
+    WriteAreaYaml(area, yaml_out, graph_out);
     LoadArea(yaml_out);
     std::printf("wrote %s\n", yaml_out.c_str());
   }

@@ -507,7 +507,7 @@ class FloorBuilder {
       g << built.graph.dump() << "\n";
       if (!g) throw std::runtime_error((dir / graph).string() + ": cannot write the file");
       g.close();
-      WriteAreaYaml(layers, yaml, (dir / graph).string(), built.node_sizes);
+      WriteAreaYaml(layers, yaml, (dir / graph).string());
     }
     const Area area = LoadArea(yaml);
     result.yaml_path = yaml;
