@@ -61,17 +61,25 @@ std::string SuitesTable(const proto::ListSuitesResponse& r) {
   o += line;
   for (const proto::Suite& s : r.suites()) {
     for (const proto::SuiteSplit& p : s.splits()) {
+      // Up to four areas by name; more (a procgen split's floors) as the first, the last and
+      // their count.
       std::string areas;
-      for (const std::string& a : p.areas()) areas += (areas.empty() ? "" : ",") + a;
+      const int n = p.areas_size();
+      if (n > 4) {
+        areas = p.areas(0) + ",...," + p.areas(n - 1) + " (" + std::to_string(n) + " areas)";
+      } else {
+        for (const std::string& a : p.areas()) areas += (areas.empty() ? "" : ",") + a;
+      }
       const std::string limit =
           p.daily_submissions() > 0 ? std::to_string(p.daily_submissions()) + "/day" : "none";
-      std::snprintf(line, sizeof line, "%-14s %-6s %-7s %8d %-14s %-12s %s; %s%s%s\n",
+      std::snprintf(line, sizeof line, "%-14s %-6s %-7s %8d %-14s %-12s ",
                     (s.name() + " v" + std::to_string(s.version())).c_str(), p.name().c_str(),
                     p.hidden() ? "yes" : "no", p.episodes(),
-                    p.available() ? p.digest().substr(0, 12).c_str() : "-", limit.c_str(),
-                    areas.empty() ? "(none)" : areas.c_str(), p.tasks().c_str(),
-                    p.available() ? "" : "; unavailable: ", p.unavailable().c_str());
+                    p.available() ? p.digest().substr(0, 12).c_str() : "-", limit.c_str());
       o += line;
+      o += (areas.empty() ? "(none)" : areas) + "; " + p.tasks();
+      if (!p.available()) o += "; unavailable: " + p.unavailable();
+      o += "\n";
     }
   }
   return o;

@@ -466,7 +466,7 @@ class FloorBuilder {
   // ------------------------------------------------------------------ files
   FloorResult Files(const std::string& out_dir) {
     FloorResult result;
-    result.name = "floor_" + std::to_string(seed_);
+    result.name = options_.name.empty() ? "floor_" + std::to_string(seed_) : options_.name;
     result.layout = layout_;
     fs::create_directories(out_dir);
     const fs::path dir(out_dir);

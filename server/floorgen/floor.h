@@ -17,7 +17,8 @@ enum class FloorLayout { kStraight, kL, kT, kLoop, kOpenSpace, kLobby };
 const char* FloorLayoutName(FloorLayout l);
 
 struct FloorOptions {
-  int tasks = 20;  // room-to-room tasks written to the tasks json
+  int tasks = 20;    // room-to-room tasks written to the tasks json
+  std::string name;  // the area's name and the files' stem; "" gives "floor_<seed>"
 };
 
 struct FloorResult {
@@ -28,8 +29,9 @@ struct FloorResult {
   int tasks = 0;
 };
 
-// Writes floor_<seed>.yaml, .png, .mat, _graph_auto.json and _tasks.json into `out_dir` (made when
-// missing). Throws std::runtime_error naming the file on a write failure.
+// Writes NAME.yaml, .png, .mat, _graph_auto.json and _tasks.json into `out_dir` (made when
+// missing), NAME being options.name or floor_<seed>; the floor itself depends on the seed alone.
+// Throws std::runtime_error naming the file on a write failure.
 FloorResult MakeFloor(uint64_t seed, const std::string& out_dir, const FloorOptions& options = {});
 
 // What a floor looks like in numbers, for comparing generated floors with real areas.

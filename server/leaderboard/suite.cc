@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -96,6 +97,30 @@ proto::TaskSpec ParseTasks(const YAML::Node& n, const fs::path& dir, const std::
   Bad(file, field, "must be 'authors', {random: {...}} or {list: FILE}");
 }
 
+// A split's procgen map: {floors: N, tasks: K} and, public splits only, first_seed. The floors
+// bring their tasks and areas: the split names neither.
+ProcgenSpec ParseProcgen(const YAML::Node& s, bool hidden, const std::string& file,
+                         const std::string& field) {
+  const std::string f = field + ".procgen";
+  const YAML::Node p = s["procgen"];
+  if (!p.IsMap()) Bad(file, f, "must be a map of floors, tasks (and first_seed when public)");
+  CheckKeys(p, {"floors", "tasks", "first_seed"}, file, f);
+  for (const char* k : {"areas", "tasks", "otherwise", "seed"}) {
+    if (s[k]) Bad(file, field + "." + k, "a procgen split's floors bring their areas and tasks");
+  }
+  ProcgenSpec spec;
+  spec.floors = Int(p["floors"], file, f + ".floors", 1, 10000);
+  spec.tasks = Int(p["tasks"], file, f + ".tasks", 1, 1000);
+  if (hidden && p["first_seed"])
+    Bad(file, f + ".first_seed", "a hidden split's seeds are drawn from the server's secret");
+  if (!hidden) {
+    if (!p["first_seed"]) Bad(file, f + ".first_seed", "missing (a public split's first seed)");
+    spec.first_seed = static_cast<uint64_t>(
+        Int(p["first_seed"], file, f + ".first_seed", 0, std::numeric_limits<int>::max()));
+  }
+  return spec;
+}
+
 }  // namespace
 
 const SuiteSplit* Suite::FindSplit(const std::string& name) const {
@@ -133,7 +158,7 @@ Suite LoadSuite(const std::string& path) {
     if (!s.IsMap()) Bad(path, f, "not a map");
     CheckKeys(s,
               {"name", "description", "hidden", "areas", "tasks", "otherwise", "seed", "protocol",
-               "max_steps"},
+               "max_steps", "procgen"},
               path, f);
     SuiteSplit split;
     split.name = Scalar(s["name"], path, f + ".name");
@@ -141,16 +166,20 @@ Suite LoadSuite(const std::string& path) {
     if (suite.FindSplit(split.name)) Bad(path, f + ".name", "'" + split.name + "' given twice");
     if (s["description"]) split.description = s["description"].as<std::string>();
     split.hidden = s["hidden"] && s["hidden"].as<bool>();
-    if (split.hidden && s["areas"])
+    if (s["procgen"]) {
+      split.procgen = ParseProcgen(s, split.hidden, path, f);
+      split.tasks.set_authors(true);  // the tasks each floor is written with
+    } else if (split.hidden && s["areas"]) {
       Bad(path, f + ".areas", "a hidden split runs on every --hidden-maps area; name none");
-    if (!split.hidden) {
+    }
+    if (!split.hidden && !split.procgen) {
       const YAML::Node a = s["areas"];
       if (!a || !a.IsSequence() || a.size() == 0)
         Bad(path, f + ".areas", "missing or empty (a list of area names)");
       for (size_t k = 0; k < a.size(); ++k)
         split.areas.push_back(Scalar(a[k], path, f + ".areas[" + std::to_string(k) + "]"));
     }
-    split.tasks = ParseTasks(s["tasks"], dir, path, f + ".tasks");
+    if (!split.procgen) split.tasks = ParseTasks(s["tasks"], dir, path, f + ".tasks");
     if (s["otherwise"]) {
       if (!split.tasks.has_authors())
         Bad(path, f + ".otherwise", "only after 'tasks: authors' (for areas without them)");

@@ -10,10 +10,14 @@ namespace gnbench {
 namespace fs = std::filesystem;
 
 AreaRegistry::AreaRegistry(const std::vector<std::string>& folders,
-                           const std::vector<std::string>& hidden_folders) {
-  for (const bool hidden : {false, true}) {
-    const char* flag = hidden ? "--hidden-maps" : "--maps";
-    for (const std::string& folder : hidden ? hidden_folders : folders) {
+                           const std::vector<std::string>& hidden_folders,
+                           const std::vector<std::string>& split_folders) {
+  for (const int kind : {0, 1, 2}) {  // public, --hidden-maps, procgen splits'
+    const bool hidden = kind > 0;
+    const char* flag = kind == 0 ? "--maps" : kind == 1 ? "--hidden-maps" : "a procgen split";
+    for (const std::string& folder : kind == 0   ? folders
+                                     : kind == 1 ? hidden_folders
+                                                 : split_folders) {
       if (!fs::is_directory(folder))
         throw std::invalid_argument(std::string(flag) + ": " + folder + " is not a folder");
       std::vector<fs::path> yamls;
@@ -28,11 +32,16 @@ AreaRegistry::AreaRegistry(const std::vector<std::string>& folders,
             throw std::invalid_argument(std::string(flag) + ": " + y.string() + ": area '" + name +
                                         "' is also a public area (--maps)");
           }
+          if (kind == 2) {
+            throw std::invalid_argument(std::string(flag) + ": " + y.string() + ": area '" + name +
+                                        "' is also a --hidden-maps area");
+          }
           continue;
         }
         areas_[name] = std::make_unique<Area>(LoadArea(y.string()));
         yaml_files_[name] = y.string();
         if (hidden) hidden_.insert(name);
+        if (kind == 1) operator_hidden_.insert(name);
         const fs::path tasks = y.parent_path() / (name + "_tasks.json");
         if (fs::exists(tasks)) tasks_files_[name] = tasks.string();
       }
@@ -49,7 +58,7 @@ std::vector<std::string> AreaRegistry::Names() const {
 }
 
 std::vector<std::string> AreaRegistry::HiddenNames() const {
-  return {hidden_.begin(), hidden_.end()};
+  return {operator_hidden_.begin(), operator_hidden_.end()};
 }
 
 std::vector<std::string> AreaRegistry::BundleFiles(const std::string& name) const {

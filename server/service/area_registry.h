@@ -17,15 +17,20 @@ class AreaRegistry {
  public:
   // Loads every *.yaml bundle of the folders (later folders do not replace earlier names), and
   // the hidden ones of `hidden_folders` (--hidden-maps: a leaderboard's test areas, which no
-  // participant gets; a hidden name may not also be public). Throws BundleError for a malformed
-  // bundle, naming it, and std::invalid_argument for a name both hidden and public.
+  // participant gets; a hidden name may not also be public) and of `split_folders` (hidden as
+  // well, the floors of hidden procgen splits: each split names its own, so they are not among
+  // HiddenNames()). Throws BundleError for a malformed bundle, naming it, and
+  // std::invalid_argument for a name both hidden and public or given twice.
   explicit AreaRegistry(const std::vector<std::string>& folders,
-                        const std::vector<std::string>& hidden_folders = {});
+                        const std::vector<std::string>& hidden_folders = {},
+                        const std::vector<std::string>& split_folders = {});
 
   // The public areas, by name (hidden ones are listed only as a suite's split).
   std::vector<std::string> Names() const;
+  // The --hidden-maps areas: those of the hidden splits that run on every such area.
   std::vector<std::string> HiddenNames() const;
   bool IsHidden(const std::string& name) const { return hidden_.count(name) > 0; }
+  size_t HiddenCount() const { return hidden_.size(); }  // of either kind
   // The area's bundle files (yaml, picture, .mat, graph, authors' tasks when present), sorted,
   // for a suite's digest.
   std::vector<std::string> BundleFiles(const std::string& name) const;
@@ -44,6 +49,7 @@ class AreaRegistry {
   std::map<std::string, std::string> tasks_files_;
   std::map<std::string, std::string> yaml_files_;
   std::set<std::string> hidden_;
+  std::set<std::string> operator_hidden_;  // of --hidden-maps
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<const CompiledScene>> scenes_;
   mutable std::map<std::string, std::string> digests_;

@@ -133,7 +133,7 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
                        const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
                        bool allow_hidden) {
   if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
-  if (spec.areas_size() > limits.max_areas_per_job) {
+  if (!allow_hidden && spec.areas_size() > limits.max_areas_per_job) {
     return {grpc::StatusCode::RESOURCE_EXHAUSTED, "areas: " + std::to_string(spec.areas_size()) +
                                                       " areas, the limit is " +
                                                       std::to_string(limits.max_areas_per_job)};

@@ -49,7 +49,8 @@ EpisodeOptions EpisodeOptionsOf(const proto::JobSpec& spec);
 // specs) and returns INVALID_ARGUMENT naming the field, or RESOURCE_EXHAUSTED over a limit.
 // `agents`: the server's agents, one of which the spec must name (nullptr for remote runs, whose
 // agent name is the client's label). A hidden area (--hidden-maps) is PERMISSION_DENIED unless
-// `allow_hidden` (a leaderboard submission of its suite).
+// `allow_hidden` (a leaderboard submission of its suite, whose areas the operator's suite file
+// fixed: the limit of areas per job, a bound on requests, is then not applied).
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& areas,
                        const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
                        bool allow_hidden = false);

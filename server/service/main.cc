@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "server/agents/builtin.h"
+#include "server/leaderboard/procgen.h"
 #include "server/leaderboard/suite.h"
 #include "server/service/areas_service.h"
 #include "server/service/benchmark_service.h"
@@ -143,6 +144,14 @@ int main(int argc, char** argv) {
                  "folder of area bundles for the suites' hidden splits: they run only as "
                  "leaderboard submissions and nothing metric of them leaves the server "
                  "(repeatable)");
+  bool procgen = false;
+  app.add_flag("--procgen", procgen,
+               "write the floors of the suites' procgen splits into --procgen-dir (or keep those "
+               "written there before) and host them; without it those splits are unavailable");
+  std::string procgen_dir;
+  app.add_option("--procgen-dir", procgen_dir,
+                 "where --procgen keeps the floors, a folder per suite and split (default: --db "
+                 "PATH.procgen; a temporary folder, removed at exit, without --db)");
   std::string suites_dir = GNBENCH_SUITES_DIR;
   app.add_option("--suites", suites_dir, "folder of benchmark suites (NAME.yaml)")
       ->capture_default_str();
@@ -179,7 +188,47 @@ int main(int argc, char** argv) {
     if (tls_cert.empty() != tls_key.empty())
       throw std::invalid_argument("--tls-cert and --tls-key go together");
     maps.push_back(GNBENCH_DEMO_MAPS_DIR);
-    const gnbench::AreaRegistry areas(maps, hidden_maps);
+    const std::vector<gnbench::Suite> suites = gnbench::LoadSuites(suites_dir);
+    gnbench::JobStore store(db);
+    if (!secret_file.empty()) {
+      board.secret = Slurp(secret_file, "--leaderboard-secret");
+      if (board.secret.empty())
+        throw std::invalid_argument("--leaderboard-secret: " + secret_file + " is empty");
+    }
+    if (board.secret.empty()) board.secret = store.Secret();
+    // A folder beside --db (PATH.NAME), or without a database a temporary one (`scratch`,
+    // removed at exit).
+    auto beside_db = [&](const std::string& name, std::filesystem::path* scratch_out) {
+      if (store.path() != ":memory:" && !store.path().empty()) return store.path() + "." + name;
+      *scratch_out = std::filesystem::temp_directory_path() /
+                     ("gnbench-" + name + "-" + std::to_string(::getpid()));
+      return scratch_out->string();
+    };
+    struct RemoveScratch {
+      std::filesystem::path dir;
+      ~RemoveScratch() {
+        std::error_code ec;
+        if (!dir.empty()) std::filesystem::remove_all(dir, ec);
+      }
+    };
+    // The procgen splits' floors: public ones join --maps, hidden ones are each their split's.
+    std::vector<std::string> split_maps;
+    RemoveScratch remove_procgen;
+    if (procgen) {
+      if (procgen_dir.empty()) procgen_dir = beside_db("procgen", &remove_procgen.dir);
+      for (const gnbench::Suite& suite : suites) {
+        for (const gnbench::SuiteSplit& split : suite.splits) {
+          if (!split.procgen) continue;
+          const gnbench::ProcgenFloors floors =
+              gnbench::WriteProcgenFloors(suite, split, board.secret, procgen_dir, Log);
+          (split.hidden ? split_maps : maps).push_back(floors.folder);
+          board.procgen_areas[suite.name + "/" + split.name] = floors.areas;
+          Log(suite.name + "/" + split.name + ": " + std::to_string(floors.areas.size()) +
+              " floors " + (floors.written ? "written to " : "kept in ") + floors.folder);
+        }
+      }
+    }
+    const gnbench::AreaRegistry areas(maps, hidden_maps, split_maps);
     const gnbench::TokenTable tokens =
         tokens_file.empty() ? gnbench::TokenTable() : gnbench::TokenTable::Load(tokens_file);
     if (private_reads && !tokens.enabled())
@@ -193,7 +242,6 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--worker-tokens: the token of " + n +
                                   " is also a user's token in --tokens; give workers their own");
     }
-    gnbench::JobStore store(db);
     std::string slurm_token;
     if (slurm) {
       // The server's own workers' token: derived from the secret kept in --db, so a server
@@ -209,38 +257,19 @@ int main(int argc, char** argv) {
     user_tokens.Refuse(worker_tokens,
                        "authorization: a worker token (--worker-tokens) can only lease episodes");
     worker_tokens.Refuse(tokens, "authorization: a user's token (--tokens) cannot lease episodes");
-    // A folder beside --db (PATH.NAME), or without a database a temporary one (`scratch`,
-    // removed at exit).
-    auto beside_db = [&](const std::string& name, std::filesystem::path* scratch_out) {
-      if (store.path() != ":memory:" && !store.path().empty()) return store.path() + "." + name;
-      *scratch_out = std::filesystem::temp_directory_path() /
-                     ("gnbench-" + name + "-" + std::to_string(::getpid()));
-      return scratch_out->string();
-    };
     std::filesystem::path scratch;  // the weights folder of a server without a database
     if (weights_dir.empty()) weights_dir = beside_db("weights", &scratch);
     std::filesystem::create_directories(weights_dir);
     board.weights_dir = weights_dir;
-    struct RemoveScratch {
-      std::filesystem::path dir;
-      ~RemoveScratch() {
-        std::error_code ec;
-        if (!dir.empty()) std::filesystem::remove_all(dir, ec);
-      }
-    } remove_scratch{scratch};
+    RemoveScratch remove_scratch{scratch};
     gnbench::JobManager jobs(areas, agents, store, limits, workers, Log, weights_dir);
     // What workers check their models folder against (read only when there are workers).
     jobs.ConfigureLeases(lease_s,
                          worker_tokens.enabled() ? gnbench::FolderDigest(models) : std::string());
     jobs.Resume();
     g_jobs = &jobs;
-    if (!secret_file.empty()) {
-      board.secret = Slurp(secret_file, "--leaderboard-secret");
-      if (board.secret.empty())
-        throw std::invalid_argument("--leaderboard-secret: " + secret_file + " is empty");
-    }
-    gnbench::Submissions submissions(gnbench::LoadSuites(suites_dir), areas, agents, jobs, store,
-                                     user_tokens, limits, board);
+    gnbench::Submissions submissions(suites, areas, agents, jobs, store, user_tokens, limits,
+                                     board);
     const gnbench::ServiceContext context{areas,  jobs,          user_tokens,
                                           limits, private_reads, &submissions};
     gnbench::AreasService areas_service(areas, limits.max_image_side);
@@ -307,7 +336,9 @@ int main(int argc, char** argv) {
         so.worker_argv.push_back("--maps");
         so.worker_argv.push_back(std::filesystem::absolute(m).string());
       }
-      for (const std::string& m : hidden_maps) {
+      std::vector<std::string> worker_hidden = hidden_maps;
+      worker_hidden.insert(worker_hidden.end(), split_maps.begin(), split_maps.end());
+      for (const std::string& m : worker_hidden) {
         so.worker_argv.push_back("--hidden-maps");
         so.worker_argv.push_back(std::filesystem::absolute(m).string());
       }
@@ -318,9 +349,9 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, Stop);
     std::printf("listening on %s:%d (%zu areas%s, %d workers%s%s%s)\n", host.c_str(), bound,
                 areas.Names().size(),
-                areas.HiddenNames().empty()
+                areas.HiddenCount() == 0
                     ? ""
-                    : (" + " + std::to_string(areas.HiddenNames().size()) + " hidden").c_str(),
+                    : (" + " + std::to_string(areas.HiddenCount()) + " hidden").c_str(),
                 workers, slurm ? (", " + std::to_string(slurm_workers) + " on slurm").c_str() : "",
                 tokens.enabled() ? ", tokens" : "", tls_cert.empty() ? "" : ", TLS");
     std::fflush(stdout);

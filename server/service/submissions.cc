@@ -117,9 +117,16 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
       std::string tasks = DescribeTasks(split.tasks);
       if (split.otherwise) tasks += ", else " + DescribeTasks(*split.otherwise);
       info.set_tasks(tasks);
-      const std::vector<std::string> names = split.hidden ? areas_.HiddenNames() : split.areas;
+      const std::string key = suite.name + "/" + split.name;
+      std::vector<std::string> names = split.hidden ? areas_.HiddenNames() : split.areas;
       std::string why;
-      if (names.empty()) why = "no hidden areas on this server (--hidden-maps)";
+      if (split.procgen) {
+        const auto it = options_.procgen_areas.find(key);
+        names = it == options_.procgen_areas.end() ? std::vector<std::string>() : it->second;
+        if (names.empty()) why = options_.procgen_unavailable;
+      } else if (names.empty()) {
+        why = "no hidden areas on this server (--hidden-maps)";
+      }
       for (const std::string& a : names) {
         info.add_areas(a);
         if (why.empty() && (!areas_.Find(a) || areas_.IsHidden(a) != split.hidden))
@@ -173,7 +180,7 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
       info.set_available(why.empty());
       info.set_unavailable(why);
       spec.clear_agent();
-      splits_[suite.name + "/" + split.name] = std::move(st);
+      splits_[key] = std::move(st);
     }
   }
 }

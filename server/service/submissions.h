@@ -21,6 +21,11 @@ struct LeaderboardOptions {
   int daily_hidden = 5;  // submissions per owner, hidden split and rolling 24 hours (0: unlimited)
   int daily_public = 0;  // the same for public splits
   std::string secret;    // seeds hidden splits' random tasks (default: the database's own)
+  // The floors of each procgen split ("SUITE/SPLIT"), written by the server (--procgen); a split
+  // without them is unavailable with `procgen_unavailable` as the reason.
+  std::map<std::string, std::vector<std::string>> procgen_areas;
+  std::string procgen_unavailable =
+      "its floors are generated only by a server started with --procgen";
   std::string weights_dir;               // where uploaded weight sets are kept, by digest
   int64_t max_weights_bytes = 32 << 20;  // an uploaded set's total size
 };

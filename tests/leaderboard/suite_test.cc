@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 
 TEST(Suite, TheShippedSuites) {
   const std::vector<Suite> suites = LoadSuites((testing::SourceDir() / "maps/suites").string());
-  ASSERT_EQ(suites.size(), 2u);
+  ASSERT_EQ(suites.size(), 3u);
   const Suite& demo = suites[0];
   EXPECT_EQ(demo.name, "demo-v1");
   EXPECT_EQ(demo.version, 1);
@@ -35,6 +35,26 @@ TEST(Suite, TheShippedSuites) {
             (std::vector<std::string>{"area_1", "area_3", "area_5b", "area_6"}));
   EXPECT_EQ(gn.FindSplit("val")->protocol, proto::PROTOCOL_AUTHORS);
   EXPECT_EQ(gn.FindSplit("nope"), nullptr);
+  EXPECT_FALSE(gn.FindSplit("val")->procgen.has_value());
+  // procgen-v1: the 50 public validation floors and 100 hidden ones.
+  const Suite& pg = suites[2];
+  EXPECT_EQ(pg.name, "procgen-v1");
+  const SuiteSplit* pval = pg.FindSplit("val");
+  ASSERT_NE(pval, nullptr);
+  ASSERT_TRUE(pval->procgen.has_value());
+  EXPECT_FALSE(pval->hidden);
+  EXPECT_EQ(pval->procgen->floors, 50);
+  EXPECT_EQ(pval->procgen->tasks, 8);
+  EXPECT_EQ(pval->procgen->first_seed, 100001u);
+  EXPECT_TRUE(pval->areas.empty());
+  EXPECT_TRUE(pval->tasks.authors()) << "the tasks each floor is written with";
+  const SuiteSplit* ptest = pg.FindSplit("test");
+  ASSERT_NE(ptest, nullptr);
+  ASSERT_TRUE(ptest->procgen.has_value());
+  EXPECT_TRUE(ptest->hidden);
+  EXPECT_EQ(ptest->procgen->floors, 100);
+  EXPECT_EQ(ptest->procgen->tasks, 4);
+  EXPECT_EQ(ptest->protocol, proto::PROTOCOL_AUTHORS);
 }
 
 std::string Refusal(const std::string& name, const std::string& text) {
@@ -92,6 +112,28 @@ TEST(Suite, BadFilesAreRefusedNamingTheField) {
   EXPECT_EQ(Refusal("s", head + "splits: [{name: a, areas: [demo], tasks: {random: {count: 2}}, "
                                 "otherwise: {random: {count: 1}}}]\n"),
             "splits[0].otherwise: only after 'tasks: authors' (for areas without them)");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, procgen: {floors: 3, tasks: 2}}]\n"),
+            "splits[0].procgen.first_seed: missing (a public split's first seed)");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, procgen: {floors: 3, tasks: 2, "
+                                "first_seed: 7}}]\n"),
+            "splits[0].procgen.first_seed: a hidden split's seeds are drawn from the server's "
+            "secret");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, procgen: {floors: 0, tasks: "
+                                "2}}]\n"),
+            "splits[0].procgen.floors: must be in 1..10000");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, procgen: {floors: 2}}]\n"),
+            "splits[0].procgen.tasks: missing");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, tasks: authors, procgen: "
+                                "{floors: 2, tasks: 2}}]\n"),
+            "splits[0].tasks: a procgen split's floors bring their areas and tasks");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, areas: [demo], procgen: {floors: 2, tasks: "
+                                "2, first_seed: 1}}]\n"),
+            "splits[0].areas: a procgen split's floors bring their areas and tasks");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, procgen: {floors: 2, tasks: 2, "
+                                "size: 9}}]\n"),
+            "splits[0].procgen.size: unknown key");
+  EXPECT_EQ(Refusal("s", head + "splits: [{name: a, hidden: true, procgen: 100}]\n"),
+            "splits[0].procgen: must be a map of floors, tasks (and first_seed when public)");
   EXPECT_EQ(Refusal("s", "{{{"), Refusal("s", "{{{"));  // a yaml syntax error names "yaml"
   EXPECT_EQ(Refusal("s", "{{{").rfind("yaml: ", 0), 0u);
 }

@@ -11,7 +11,8 @@
 #      result is dropped, and the killed worker is replaced;
 #   4. a user's token is refused as a worker and a worker token cannot submit;
 #   5. the server killed mid-job and restarted resumes the job on the worker jobs still running;
-#   6. the server's SIGTERM cancels its worker jobs.
+#   6. a submission to a hidden procgen split runs on the workers, which get its floors;
+#   7. the server's SIGTERM cancels its worker jobs.
 # It stops everything it started, the daemons by their pids (local-cluster stop).
 set -euo pipefail
 bin=${GNBENCH_BINARY_DIR:?}
@@ -100,8 +101,14 @@ local_job=$(GNBENCH_TOKEN=alice-token-0123 "$bin/gnbench" --server "$local_addre
 "$bin/gnbench" --server "$local_address" watch "$local_job" >/dev/null 2>&1 || fail "the local pool's job"
 "$bin/gnbench" --server "$local_address" report "$local_job" --format json >"$work/local.json"
 
+# The shipped suites but procgen-v1, and a hidden procgen split of two floors (section 6).
+mkdir -p "$work/suites"
+cp "$src/maps/suites/demo-v1.yaml" "$work/suites/"
+printf 'name: pg\nversion: 1\nsplits:\n  - {name: test, hidden: true, procgen: {floors: 2, tasks: 3}}\n' \
+  >"$work/suites/pg.yaml"
 start_server slurm 0 --workers 0 --executor slurm --slurm-workers 2 --lease-s 2 \
-  --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db"
+  --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db" \
+  --suites "$work/suites" --procgen
 slurm_address=$address
 grep -q "2 on slurm" "$work/slurm.out" || fail "the server does not say it runs 2 workers on slurm"
 name=
@@ -217,7 +224,8 @@ done_now=$(/usr/bin/python3 -c "import sqlite3,sys; print(sqlite3.connect(sys.ar
 echo "killed the server at $done_now/600 episodes of $job2"
 [[ $(squeue -h -n "$name" -t RUNNING -o %i | wc -l) == 2 ]] || fail "the worker jobs did not outlive the server"
 start_server slurm2 "${slurm_address##*:}" --workers 0 --executor slurm --slurm-workers 2 \
-  --lease-s 2 --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db"
+  --lease-s 2 --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db" \
+  --suites "$work/suites" --procgen
 [[ "$address" == "$slurm_address" ]] || fail "the restarted server is on $address, not $slurm_address"
 grep -q "job $job2 resumed" "$work/slurm2.err" || fail "the job was not resumed"
 GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" watch "$job2" \
@@ -230,7 +238,18 @@ if grep -q "slurm: submitted worker job" "$work/slurm2.err"; then
 fi
 echo "server restarted mid-job: resumed on the same 2 worker jobs, byte-identical"
 
-# 6. SIGTERM: the server cancels its worker jobs.
+# 6. A hidden procgen split's floors (written beside the database) reach the workers: its
+#    submission runs there, every episode judged (the expert, which succeeds on 96 % of floors'
+#    tasks: at least 4 of 6 here).
+grep -q "pg/test: 2 floors kept in $work/slurm.db.procgen/pg/test" "$work/slurm2.err" \
+  || fail "the restarted server did not keep the split's floors"
+GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" run --suite pg \
+  --split test --name Expert --agent expert --min-success 0.66 >"$work/procgen.log" 2>&1 \
+  || fail "the procgen submission on the workers: $(tail -3 "$work/procgen.log")"
+grep -q "success [456]/6 " "$work/procgen.log" || fail "procgen: $(tail -3 "$work/procgen.log")"
+echo "procgen: $(grep -o 'success [0-9]*/6[^.]*' "$work/procgen.log") on the Slurm workers"
+
+# 7. SIGTERM: the server cancels its worker jobs.
 kill -TERM "${servers[2]}"
 wait "${servers[2]}" || fail "the Slurm server did not stop cleanly"
 for _ in $(seq 100); do
