@@ -384,4 +384,27 @@ for bad in "--average 3-2" "--average 2-4" "--average two" "--average 1-2 --keep
   grep -q -- "--average" "$tmp/bad.txt" || { echo "train_gln.py $bad: no error naming --average"; cat "$tmp/bad.txt"; exit 1; }
   [[ ! -e "$tmp/badavg" ]] || { echo "train_gln.py $bad: wrote $tmp/badavg"; exit 1; }
 done
+# Procedural floors as training data, as a real area is (scripts/train --floors): a floor's
+# dataset, behaviours and the GLN on it beside the demo area's, and the C++ loader matches.
+"$bin/gnbench-make-floor" --seeds 3-4 --tasks 1 --out "$tmp/floors" >/dev/null
+"$bin/gnbench-dataset" --maps "$tmp/floors" --areas floor_3,floor_4 --trajectories 4 --seed 13 --starts room \
+  --out "$tmp/floor_train" --workers 2 >/dev/null
+grep -q '"area": "floor_4"' "$tmp/floor_train/manifest.json" || { echo "no floor_4 trajectory"; exit 1; }
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --train "$tmp/floor_train" \
+  --val "$tmp/val" --out "$tmp/floormodels" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 \
+  --behaviors cf,fd --mirror >/dev/null
+/usr/bin/python3 "$src/scripts/nn/train_gln.py" --profile compact --train "$tmp/train" --train "$tmp/floor_train" \
+  --val "$tmp/val" --out "$tmp/floormodels" --maps "$src/maps/demo" --maps "$tmp/floors" \
+  --gnbench-maps "$bin/gnbench-maps" --epochs 1 --max-steps 3 --val-samples 64 --threads 1 >/dev/null
+/usr/bin/python3 - "$tmp/floormodels/manifest.json" <<'PY'
+import json, sys
+n = json.load(open(sys.argv[1]))["networks"]
+for k in ("cf", "fd"):
+    areas = n[k]["dataset"]["train"]["areas"]
+    assert "floor_3" in areas and "floor_4" in areas and "demo" in areas, (k, areas)
+t = n["gln"]["training"]
+assert t["train_seeds"] == [11, 13] and t["train_trajectories"] == 8, t
+PY
+"$bin/bench_nn" --parity --dir "$tmp/floormodels" | tee "$tmp/floorparity.txt"
+[[ $(grep -c "relative error" "$tmp/floorparity.txt") -ge 3 ]] || { echo "no parity check of the floor-trained networks"; exit 1; }
 echo "training smoke test: ok"
