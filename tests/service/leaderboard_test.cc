@@ -1000,12 +1000,7 @@ TEST(LeaderboardShared, GraphNavV1ValOnTheSharedAreas) {
   ASSERT_TRUE(val);
   EXPECT_TRUE(val->available()) << val->unavailable();
   int authors = 0;
-  for (const std::string& a : testing::kSharedAreas) {
-    const std::string t = testing::ReadFile(testing::SharedTasks(a));
-    for (size_t at = t.find("start_room"); at != std::string::npos;
-         at = t.find("start_room", at + 1))
-      ++authors;
-  }
+  for (const std::string& a : testing::kSharedAreas) authors += CountTasks(testing::SharedTasks(a));
   EXPECT_EQ(val->episodes(), authors) << "every authors' task of the four areas";
   const proto::SuiteSplit* test = FindSplit(suites, "graphnav-v1", "test");
   ASSERT_TRUE(test);
