@@ -413,10 +413,14 @@ class Builder {
   }
 
   // Open spaces (lounge, openspace) are hubs: their medial axis wanders among their furniture and
-  // corners, so they are crossed in straight lines between their openings instead.
+  // corners, so they are crossed in straight lines between their openings instead. So is a
+  // corridor room that thins to no branch at all (a lobby about as wide as it is long thins to a
+  // point): without it the corridors that open onto it would not meet.
   bool IsHub(int region) const {
-    return region >= 0 && area_.rooms[region].category == PlaceCategory::kOpenSpace;
+    return region >= 0 &&
+           (area_.rooms[region].category == PlaceCategory::kOpenSpace || branchless_.count(region));
   }
+  std::set<int> branchless_;  // corridor rooms whose skeleton has no branch (ConnectRegions)
 
   int SkeletonDegree(int r, int c) const {
     int n = 0;
@@ -580,6 +584,16 @@ class Builder {
   // Where two corridor rooms meet (an opening between their cells), a branch joins the nearest
   // points of their centre lines through the opening's middle.
   void ConnectRegions() {
+    std::set<int> with_branch;
+    for (const Branch& b : branches_) {
+      if (b.alive)
+        with_branch.insert(
+            region_.at(b.path[b.path.size() / 2].row, b.path[b.path.size() / 2].col));
+    }
+    for (size_t i = 0; i < area_.rooms.size(); ++i) {
+      if (kind_[i] == Kind::kCorridor && !with_branch.count(static_cast<int>(i)))
+        branchless_.insert(static_cast<int>(i));
+    }
     Grid<int> portal(rows_, cols_, -1);  // index of the (a, b) pair
     std::vector<std::pair<int, int>> pairs;
     std::map<std::pair<int, int>, int> pair_index;

@@ -205,7 +205,9 @@ class FloorBuilder {
             at += Cells(rng_.Uniform(1.0, 3.0));
             continue;
           }
-          int along = Cells(rng_.Uniform(2.4, 4.0));
+          // At least 2.5 m along: a shorter draw is widened. Only the corridor's end is too
+          // short for a room (a short draw used to end the side: floors without rooms).
+          int along = std::max(Cells(rng_.Uniform(2.4, 4.0)), Cells(2.5));
           if (rng_.Chance(0.12)) along = Cells(rng_.Uniform(5.0, 8.0));
           along = std::min(along, s.b - at);
           if (along < Cells(2.5)) break;

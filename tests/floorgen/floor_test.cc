@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "server/area/bundle.h"
+#include "server/area/planner.h"
 #include "server/area/tasks.h"
 #include "tests/support/test_support.h"
 #include "tests/support/topo_rules.h"
@@ -59,7 +61,7 @@ TEST(Floor, LoadsObeysTheRulesAndHasItsTasks) {
     }
     const auto tasks = LoadAuthorTasks((dir.path() / (r.name + "_tasks.json")).string());
     EXPECT_EQ(static_cast<int>(tasks.size()), r.tasks);
-    EXPECT_GE(r.tasks, 15);
+    EXPECT_EQ(r.tasks, 20);
     for (const AuthorTask& t : tasks) {
       const ConvertedTask c = ConvertAuthorTask(area, t);
       EXPECT_TRUE(c.plan.has_value()) << t.start_room << " -> " << t.end_room;
@@ -68,6 +70,40 @@ TEST(Floor, LoadsObeysTheRulesAndHasItsTasks) {
       EXPECT_EQ(start->name, t.start_room);
     }
   }
+}
+
+// Every room of every floor reaches every other, so a floor has as many tasks as asked for, even
+// one (a procgen split's floors: floors times tasks episodes). Seeds 1-60 hold every layout, six
+// lobbies among them: a lobby that thinned to no centre line once cut its corridors apart, and a
+// short room drawn at a corridor's start once left floor 166 without rooms (checked too).
+TEST(Floor, EveryRoomReachesEveryOtherAndEveryTaskIsWritten) {
+  testing::TempDir dir;
+  std::vector<uint64_t> seeds;
+  for (uint64_t seed = 1; seed <= 60; ++seed) seeds.push_back(seed);
+  seeds.push_back(166);
+  std::map<std::string, int> layouts;
+  for (uint64_t seed : seeds) {
+    SCOPED_TRACE(seed);
+    const FloorResult r = MakeFloor(seed, dir.path().string(), {.tasks = 1, .name = ""});
+    ++layouts[FloorLayoutName(r.layout)];
+    EXPECT_EQ(r.tasks, 1);
+    EXPECT_GE(r.rooms, 4);
+    const Area area = LoadArea(r.yaml_path);
+    std::vector<const Room*> rooms;
+    for (const Room& room : area.rooms) {
+      if (room.category == PlaceCategory::kRoom && room.node >= 0) rooms.push_back(&room);
+    }
+    EXPECT_EQ(static_cast<int>(rooms.size()), r.rooms);
+    int missing = 0;
+    for (const Room* a : rooms) {
+      for (const Room* b : rooms) {
+        if (a != b && !PlanPath(area.topo, a->node, b->node)) ++missing;
+      }
+    }
+    EXPECT_EQ(missing, 0) << "room pairs without a plan, of " << rooms.size() * (rooms.size() - 1);
+  }
+  EXPECT_GE(layouts["lobby"], 5);
+  EXPECT_EQ(layouts.size(), 6u);
 }
 
 TEST(Floor, TheSameSeedGivesTheSameBytes) {
@@ -87,7 +123,8 @@ TEST(Floor, EveryLayoutOccurs) {
   testing::TempDir dir;
   std::set<std::string> layouts;
   for (uint64_t seed = 1; seed <= 40 && layouts.size() < 6; ++seed) {
-    layouts.insert(FloorLayoutName(MakeFloor(seed, dir.path().string(), {.tasks = 0}).layout));
+    layouts.insert(
+        FloorLayoutName(MakeFloor(seed, dir.path().string(), {.tasks = 0, .name = ""}).layout));
   }
   EXPECT_EQ(layouts, (std::set<std::string>{"straight", "L", "T", "loop", "open space", "lobby"}));
 }
