@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -240,18 +241,51 @@ std::string DescribeTasks(const proto::TaskSpec& spec) {
   }
 }
 
-std::string Sha256Hex(const std::vector<std::string>& parts) {
+struct PartsDigest::Impl {
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
-  for (const std::string& p : parts) {
-    const std::string len = std::to_string(p.size()) + ":";
-    EVP_DigestUpdate(ctx, len.data(), len.size());
-    EVP_DigestUpdate(ctx, p.data(), p.size());
+  void Update(const void* data, size_t n) { EVP_DigestUpdate(ctx, data, n); }
+  void Length(uint64_t n) {
+    const std::string len = std::to_string(n) + ":";
+    Update(len.data(), len.size());
   }
+};
+
+PartsDigest::PartsDigest() : impl_(new Impl) {
+  EVP_DigestInit_ex(impl_->ctx, EVP_sha256(), nullptr);
+}
+
+PartsDigest::~PartsDigest() {
+  EVP_MD_CTX_free(impl_->ctx);
+  delete impl_;
+}
+
+void PartsDigest::Add(const std::string& part) {
+  impl_->Length(part.size());
+  impl_->Update(part.data(), part.size());
+}
+
+void PartsDigest::AddFile(const std::string& path) {
+  std::error_code ec;
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in) throw std::invalid_argument(path + ": cannot read");
+  impl_->Length(size);
+  std::vector<char> buf(1 << 16);
+  uintmax_t read = 0;
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const std::streamsize n = in.gcount();
+    if (n <= 0) break;
+    impl_->Update(buf.data(), static_cast<size_t>(n));
+    read += static_cast<uintmax_t>(n);
+  }
+  if (read != size) throw std::invalid_argument(path + ": cannot read (changed while read)");
+}
+
+std::string PartsDigest::Hex() {
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int n = 0;
-  EVP_DigestFinal_ex(ctx, md, &n);
-  EVP_MD_CTX_free(ctx);
+  EVP_DigestFinal_ex(impl_->ctx, md, &n);
   static const char* hex = "0123456789abcdef";
   std::string out;
   for (unsigned int i = 0; i < n; ++i) {
@@ -261,20 +295,16 @@ std::string Sha256Hex(const std::vector<std::string>& parts) {
   return out;
 }
 
-namespace {
-std::string ReadWhole(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string Sha256Hex(const std::vector<std::string>& parts) {
+  PartsDigest d;
+  for (const std::string& p : parts) d.Add(p);
+  return d.Hex();
 }
-}  // namespace
 
 std::string FilesDigest(const std::vector<std::string>& paths) {
-  std::vector<std::string> parts;
-  for (const std::string& p : paths) parts.push_back(ReadWhole(p));
-  return Sha256Hex(parts);
+  PartsDigest d;
+  for (const std::string& p : paths) d.AddFile(p);
+  return d.Hex();
 }
 
 std::string FolderDigest(const std::string& dir) {
@@ -285,12 +315,12 @@ std::string FolderDigest(const std::string& dir) {
   }
   if (ec) throw std::invalid_argument(dir + ": cannot list: " + ec.message());
   std::sort(names.begin(), names.end());
-  std::vector<std::string> parts;
+  PartsDigest d;
   for (const std::string& n : names) {
-    parts.push_back(n);
-    parts.push_back(ReadWhole((std::filesystem::path(dir) / n).string()));
+    d.Add(n);
+    d.AddFile((std::filesystem::path(dir) / n).string());
   }
-  return Sha256Hex(parts);
+  return d.Hex();
 }
 
 }  // namespace gnbench

@@ -26,13 +26,6 @@ constexpr int64_t kDay = 24 * 3600;
 
 grpc::Status Invalid(const std::string& m) { return {grpc::StatusCode::INVALID_ARGUMENT, m}; }
 
-std::string FileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string Num(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", v);
@@ -160,21 +153,27 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
         if (!s.ok()) {
           why = s.error_message();
         } else {
-          std::vector<std::string> parts = {suite.text, split.name};
-          for (const AreaTasks& at : ex.areas) {
-            parts.push_back(at.area->name);
-            for (const std::string& f : areas_.BundleFiles(at.area->name))
-              parts.push_back(FileBytes(f));
-            for (const NavTask& t : at.tasks) {
-              std::string line = std::to_string(t.id) + " " + Num(t.start.x) + " " +
-                                 Num(t.start.y) + " " + Num(t.start.yaw) + " " + t.start_node +
-                                 " " + t.goal_node;
-              for (const std::string& n : t.plan) line += " " + n;
-              parts.push_back(line);
+          // One file at a time: a hundred floors' files would be half a gigabyte held at once.
+          PartsDigest digest;
+          digest.Add(suite.text);
+          digest.Add(split.name);
+          try {
+            for (const AreaTasks& at : ex.areas) {
+              digest.Add(at.area->name);
+              for (const std::string& f : areas_.BundleFiles(at.area->name)) digest.AddFile(f);
+              for (const NavTask& t : at.tasks) {
+                std::string line = std::to_string(t.id) + " " + Num(t.start.x) + " " +
+                                   Num(t.start.y) + " " + Num(t.start.yaw) + " " + t.start_node +
+                                   " " + t.goal_node;
+                for (const std::string& n : t.plan) line += " " + n;
+                digest.Add(line);
+              }
             }
+            info.set_digest(digest.Hex());
+            info.set_episodes(ex.total);
+          } catch (const std::invalid_argument& e) {
+            why = e.what();
           }
-          info.set_digest(Sha256Hex(parts));
-          info.set_episodes(ex.total);
         }
       }
       info.set_available(why.empty());

@@ -143,6 +143,32 @@ TEST(Suite, DigestsSeparateTheirParts) {
   EXPECT_NE(Sha256Hex({"ab", "c"}), Sha256Hex({"a", "bc"}));
   EXPECT_EQ(Sha256Hex({"ab", "c"}), Sha256Hex({"ab", "c"}));
   EXPECT_EQ(Sha256Hex({"x"}).size(), 64u);
+  EXPECT_EQ(Sha256Hex({"ab", "c"}),
+            "430fb1b4ac43316eca81fab27a1930ab8eff8fef6a1dc7903dce44bbc2790dc5")
+      << "each part prefixed with its length and ':'";
+}
+
+// A split's digest reads its floors' files one at a time, in pieces: the same digest as the
+// parts held whole, and an unreadable file named.
+TEST(Suite, DigestsOfFilesAreThoseOfTheirBytes) {
+  testing::TempDir tmp;
+  std::string bytes;
+  for (int i = 0; i < 200000; ++i) bytes += static_cast<char>(i * 7 % 251);  // past 64 KiB reads
+  const std::string path = (tmp.path() / "floor.mat").string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  PartsDigest d;
+  d.Add("floor_7");
+  d.AddFile(path);
+  d.Add("0 1.5 2 0 a b");
+  EXPECT_EQ(d.Hex(), Sha256Hex({"floor_7", bytes, "0 1.5 2 0 a b"}));
+  EXPECT_EQ(FilesDigest({path, path}), Sha256Hex({bytes, bytes}));
+  PartsDigest missing;
+  try {
+    missing.AddFile((tmp.path() / "gone.mat").string());
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), (tmp.path() / "gone.mat").string() + ": cannot read");
+  }
 }
 
 TEST(Suite, DescribesTaskSpecs) {
