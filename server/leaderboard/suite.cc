@@ -243,6 +243,10 @@ std::string DescribeTasks(const proto::TaskSpec& spec) {
 
 struct PartsDigest::Impl {
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  ~Impl() { EVP_MD_CTX_free(ctx); }
   void Update(const void* data, size_t n) { EVP_DigestUpdate(ctx, data, n); }
   void Length(uint64_t n) {
     const std::string len = std::to_string(n) + ":";
@@ -250,14 +254,11 @@ struct PartsDigest::Impl {
   }
 };
 
-PartsDigest::PartsDigest() : impl_(new Impl) {
+PartsDigest::PartsDigest() : impl_(std::make_unique<Impl>()) {
   EVP_DigestInit_ex(impl_->ctx, EVP_sha256(), nullptr);
 }
 
-PartsDigest::~PartsDigest() {
-  EVP_MD_CTX_free(impl_->ctx);
-  delete impl_;
-}
+PartsDigest::~PartsDigest() = default;
 
 void PartsDigest::Add(const std::string& part) {
   impl_->Length(part.size());

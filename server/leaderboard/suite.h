@@ -3,6 +3,7 @@
 // areas, the tasks of each area, the protocol and the step limit. Scores are compared only within
 // one digest of a split (sha256 of the suite's text, the areas' bundle files and the expanded
 // tasks), so a changed suite is a new version. Format: docs/leaderboard.md.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,7 +76,7 @@ class PartsDigest {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 // Sha256Hex of the files' contents, in the order given; throws std::invalid_argument naming an
 // unreadable file.
