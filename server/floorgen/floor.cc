@@ -239,7 +239,7 @@ class FloorBuilder {
     const Rect& r = regions_[room].rect;
     const int n = along >= Cells(5.0) && rng_.Chance(0.25) ? 2 : 1;
     for (int k = 0; k < n; ++k) {
-      const int dw = Cells(rng_.Uniform(0.8, 0.95));
+      const int dw = Cells(rng_.Uniform(0.7, 0.85));
       const int lo = Cells(0.35) + (along * k) / n;
       const int hi = (along * (k + 1)) / n - Cells(0.35) - dw;
       if (hi < lo) continue;
@@ -389,26 +389,39 @@ class FloorBuilder {
         }
         const bool horizontal = g.rect.cols() > g.rect.rows();
         const int len = horizontal ? in.cols() : in.rows();
+        // A box against the wall of `side`, `at` to `at + l` along the corridor and `d` deep, from
+        // `inset` cells off the wall; only where the wall runs its whole length (not across a
+        // junction or an opening into an open space) and not within `door_pad` of a door.
+        auto against_wall = [&](int side, int at, int d, int l, int inset, int door_pad) {
+          const int r0 = in.r0 - inset, c0 = in.c0 - inset, r1 = in.r1 + inset, c1 = in.c1 + inset;
+          const Rect b =
+              horizontal ? Rect{side ? r1 - d : r0, in.c0 + at, side ? r1 : r0 + d, in.c0 + at + l}
+                         : Rect{in.r0 + at, side ? c1 - d : c0, in.r0 + at + l, side ? c1 : c0 + d};
+          for (const Door& door : doors_) {
+            if (door.span.Overlaps(b, door_pad)) return;
+          }
+          for (int k = 0; k < l; ++k) {
+            const int r = horizontal ? (side ? in.r1 + 1 : in.r0 - 2) : in.r0 + at + k;
+            const int c = horizontal ? in.c0 + at + k : (side ? in.c1 + 1 : in.c0 - 2);
+            if (!walls_.contains(r, c) || !walls_.at(r, c)) return;
+          }
+          Block(b);
+        };
         // Cabinets, radiators and pillars along both walls, none in front of a door.
         for (int side = 0; side < 2; ++side) {
           for (int at = Cells(rng_.Uniform(0.5, 3)); at < len - Cells(1.3);
                at += Cells(rng_.Uniform(1.5, 3.5))) {
             const int d = Cells(rng_.Uniform(0.15, 0.35)), l = Cells(rng_.Uniform(0.3, 1.2));
-            const Rect b = horizontal ? Rect{side ? in.r1 - d : in.r0, in.c0 + at,
-                                             side ? in.r1 : in.r0 + d, in.c0 + at + l}
-                                      : Rect{in.r0 + at, side ? in.c1 - d : in.c0, in.r0 + at + l,
-                                             side ? in.c1 : in.c0 + d};
-            bool near_door = false;
-            for (const Door& door : doors_)
-              near_door = near_door || door.span.Overlaps(b, Cells(1.0));
-            // Only against a wall: not across a junction or an opening into an open space.
-            bool walled = true;
-            for (int k = 0; k < l && walled; ++k) {
-              const int r = horizontal ? (side ? in.r1 + 1 : in.r0 - 2) : in.r0 + at + k;
-              const int c = horizontal ? in.c0 + at + k : (side ? in.c1 + 1 : in.c0 - 2);
-              walled = walls_.contains(r, c) && walls_.at(r, c);
-            }
-            if (!near_door && walled) Block(b);
+            against_wall(side, at, d, l, 0, Cells(1.0));
+          }
+        }
+        // The walls' own irregularities, which the real areas' scans show (docs/floors.md):
+        // shallow bumps, 0.05-0.2 m off the wall, along both walls.
+        for (int side = 0; side < 2; ++side) {
+          for (int at = Cells(rng_.Uniform(0, 1)); at < len - Cells(0.2);
+               at += Cells(rng_.Uniform(0.7, 2.3))) {
+            const int d = Cells(rng_.Uniform(0.05, 0.2)), l = Cells(rng_.Uniform(0.2, 1.0));
+            against_wall(side, at, d + 1, l, 1, Cells(0.3));
           }
         }
         if (rng_.Chance(0.3)) {
@@ -424,7 +437,7 @@ class FloorBuilder {
         const bool across = wall < 2;  // top/bottom walls run along columns
         const int len = across ? in.cols() : in.rows();
         for (int piece = 0; piece < 2; ++piece) {
-          if (!rng_.Chance(0.2)) continue;
+          if (!rng_.Chance(0.17)) continue;
           const int depth = Cells(rng_.Uniform(0.5, 0.8));
           const int l = std::min(len - Cells(0.6), Cells(rng_.Uniform(1.0, 2.2)));
           if (l < Cells(0.6)) continue;

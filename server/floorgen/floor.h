@@ -12,6 +12,10 @@
 
 namespace gnbench {
 
+// The generator's version: raised whenever a seed's floor changes (docs/floors.md, "Versions"),
+// so that floors written by an older generator are known for what they are and written anew.
+inline constexpr int kFloorGenerator = 2;
+
 // Layouts the floors are drawn from.
 enum class FloorLayout { kStraight, kL, kT, kLoop, kOpenSpace, kLobby };
 const char* FloorLayoutName(FloorLayout l);

@@ -43,7 +43,7 @@ ProcgenFloors WriteProcgenFloors(const Suite& suite, const SuiteSplit& split,
   out.folder = (fs::path(root) / suite.name / split.name).string();
   const std::vector<uint64_t> seeds = ProcgenSeeds(suite, split, secret);
   // What the set was written for: its seeds (a hash: the secret's draws stay unreadable), names
-  // and tasks per floor.
+  // and tasks per floor, and by which generator (an older one's floors for the same seeds differ).
   std::vector<std::string> key_parts = {"procgen set", std::to_string(split.procgen->tasks)};
   for (size_t i = 0; i < seeds.size(); ++i) {
     out.areas.push_back(ProcgenAreaName(suite, split, seeds[i], static_cast<int>(i)));
@@ -55,7 +55,8 @@ ProcgenFloors WriteProcgenFloors(const Suite& suite, const SuiteSplit& split,
   if (fs::exists(manifest)) {
     std::ifstream in(manifest);
     const nlohmann::json m = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    bool whole = m.is_object() && m.value("key", "") == key;
+    bool whole =
+        m.is_object() && m.value("key", "") == key && m.value("generator", 0) == kFloorGenerator;
     for (const std::string& a : out.areas)
       whole = whole && fs::exists(fs::path(out.folder) / (a + ".yaml"));
     if (whole) return out;
@@ -80,6 +81,7 @@ ProcgenFloors WriteProcgenFloors(const Suite& suite, const SuiteSplit& split,
     m["split"] = split.name;
     m["floors"] = split.procgen->floors;
     m["tasks"] = split.procgen->tasks;
+    m["generator"] = kFloorGenerator;
     m["key"] = key;
     std::ofstream f(fresh / "procgen.json");
     f << m.dump(1) << "\n";

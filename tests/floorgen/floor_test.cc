@@ -1,11 +1,12 @@
 // Procedural floors (server/floorgen/floor.h): every floor loads, obeys the paper's rules, has
-// its tasks, is the same bytes for the same seed, the layouts all occur, and the expert succeeds
-// on at least 95% of the generated tasks (the target), run through gnbench-eval as a user
-// runs it.
+// its tasks, is the same bytes for the same seed, the layouts all occur, its statistics lie within
+// the shared areas', and the expert succeeds on at least 95% of the generated tasks (the issue's
+// target), run through gnbench-eval as a user runs it.
 #include "server/floorgen/floor.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -161,6 +162,56 @@ TEST(Floor, StatsOfTheDemoArea) {
   EXPECT_GT(s.room_furniture, 0.0);
   EXPECT_GT(s.overhead_clutter, 0.0);
   EXPECT_NEAR(s.corridor_width_m, 2.0, 0.4);
+}
+
+double MedianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+// The "as the real areas do": for room size and count, corridor width, door width and the
+// densities of furniture and clutter, the median over floors 1-30 lies within the range of the
+// shared areas (every area_*.yaml there, measured the same way). Floor size and the corridors'
+// share are not claimed (docs/floors.md, "Measured").
+TEST(Floor, TheirStatisticsLieWithinTheSharedAreas) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  std::vector<FloorStats> real, floors;
+  for (const auto& e : fs::directory_iterator(testing::SharedMapsDir())) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("area_", 0) == 0 && e.path().extension() == ".yaml")
+      real.push_back(MeasureFloor(LoadArea(e.path().string(), GraphLoad::kSkip)));
+  }
+  ASSERT_GE(real.size(), 2u);
+  testing::TempDir dir;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    const FloorResult r = MakeFloor(seed, dir.path().string(), FloorOptions{1, ""});
+    floors.push_back(MeasureFloor(LoadArea(r.yaml_path, GraphLoad::kSkip)));
+  }
+  const std::vector<std::pair<std::string, double FloorStats::*>> stats = {
+      {"room_area_median_m2", &FloorStats::room_area_median_m2},
+      {"corridor_width_m", &FloorStats::corridor_width_m},
+      {"door_width_median_m", &FloorStats::door_width_median_m},
+      {"room_furniture", &FloorStats::room_furniture},
+      {"corridor_furniture", &FloorStats::corridor_furniture},
+      {"overhead_clutter", &FloorStats::overhead_clutter}};
+  auto range_check = [&](const std::string& name, const std::vector<double>& of_real,
+                         const std::vector<double>& of_floors) {
+    const double lo = *std::min_element(of_real.begin(), of_real.end());
+    const double hi = *std::max_element(of_real.begin(), of_real.end());
+    const double m = MedianOf(of_floors);
+    EXPECT_GE(m, lo) << name << ": the floors' median " << m << ", the areas' " << lo << "-" << hi;
+    EXPECT_LE(m, hi) << name << ": the floors' median " << m << ", the areas' " << lo << "-" << hi;
+  };
+  for (const auto& [name, field] : stats) {
+    std::vector<double> a, f;
+    for (const FloorStats& s : real) a.push_back(s.*field);
+    for (const FloorStats& s : floors) f.push_back(s.*field);
+    range_check(name, a, f);
+  }
+  std::vector<double> a, f;
+  for (const FloorStats& s : real) a.push_back(s.rooms);
+  for (const FloorStats& s : floors) f.push_back(s.rooms);
+  range_check("rooms", a, f);
 }
 
 TEST(FloorCli, BadInputIsNamed) {

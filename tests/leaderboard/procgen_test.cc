@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "server/area/bundle.h"
@@ -117,6 +118,31 @@ TEST(Procgen, AWrittenSetIsKeptAndADamagedOneWrittenAnew) {
   EXPECT_TRUE(WriteProcgenFloors(suite, test, "k", root).written);
   EXPECT_EQ(testing::ReadFile(png), bytes);
   EXPECT_TRUE(fs::exists(fs::path(first.folder) / "pg_test_003.yaml"));
+}
+
+TEST(Procgen, ASetOfAnotherGeneratorIsWrittenAnew) {
+  const Suite suite = TwoSplits();
+  const SuiteSplit& val = suite.splits[0];
+  testing::TempDir tmp;
+  const std::string root = (tmp.path() / "root").string();
+  const ProcgenFloors first = WriteProcgenFloors(suite, val, "k", root);
+  ASSERT_TRUE(first.written);
+  const fs::path manifest = fs::path(first.folder) / "procgen.json";
+  nlohmann::json m = nlohmann::json::parse(testing::ReadFile(manifest));
+  EXPECT_EQ(m.at("generator"), kFloorGenerator);
+  // The same seeds, names and tasks, but floors of an older generator (or of none recorded).
+  m["generator"] = kFloorGenerator - 1;
+  std::ofstream(manifest) << m.dump();
+  const fs::path png = fs::path(first.folder) / "floor_42.png";
+  std::ofstream(png, std::ios::trunc) << "an older generator's floor";
+  EXPECT_TRUE(WriteProcgenFloors(suite, val, "k", root).written);
+  testing::TempDir made;
+  MakeFloor(42, made.path().string(), FloorOptions{2, ""});
+  EXPECT_EQ(testing::ReadFile(png), testing::ReadFile(made.path() / "floor_42.png"));
+  m.erase("generator");
+  std::ofstream(manifest) << m.dump();
+  EXPECT_TRUE(WriteProcgenFloors(suite, val, "k", root).written);
+  EXPECT_FALSE(WriteProcgenFloors(suite, val, "k", root).written);
 }
 
 }  // namespace
