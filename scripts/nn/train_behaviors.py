@@ -155,6 +155,27 @@ def evaluate(model, data, items, recurrent, bs=64):
     return total / max(n, 1)
 
 
+def sampling_weights(items, folder_of, folders, share_of, name):
+    """--share: each item's probability of being drawn, so that each named folder's items make up its
+    share of a draw and the others' the rest, in proportion to their numbers."""
+    counts = np.bincount([folder_of[it[0]] for it in items], minlength=len(folders))
+    rest = sum(c for k, c in enumerate(counts) if folders[k] not in share_of)
+    left = 1 - sum(share_of.values())
+    weight = []
+    for k, folder in enumerate(folders):
+        if folder in share_of:
+            weight.append(share_of[folder] / counts[k] if counts[k] else 0.0)
+        else:
+            weight.append(left / rest if rest else 0.0)
+    p = np.array([weight[folder_of[it[0]]] for it in items])
+    if p.sum() <= 0:
+        raise SystemExit(f"train_behaviors: --share: {name} has no samples to draw")
+    for k, folder in enumerate(folders):
+        print(f"{name}: {folder}: {counts[k]} samples ({counts[k] / max(len(items), 1):.3f} of them), "
+              f"drawn as {counts[k] * weight[k] / p.sum():.3f} of each epoch", flush=True)
+    return p / p.sum()
+
+
 def fixture(model, name, profile, cfg, path, seed):
     g = torch.Generator().manual_seed(seed)
     model.eval()
@@ -203,6 +224,10 @@ def main():
                          "instead of NAME.gnw; train it from another --seed")
     ap.add_argument("--mirror", action="store_true",
                     help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
+    ap.add_argument("--share", action="append", default=[],
+                    help="DIR=F (repeatable, DIR one of the --train folders): each epoch draws a share F of its samples "
+                         "from DIR's (0 < F < 1), the others' in proportion to their numbers, instead of every sample "
+                         "alike")
     args = ap.parse_args()
     def refuse_unknown(flag, given):
         unknown = [n for n in given if n not in G.BEHAVIORS]
@@ -243,12 +268,26 @@ def main():
     if not 0 < args.lead_weight <= 100:  # NaN too
         ap.error(f"--lead-weight: {args.lead_weight}, not a weight in (0, 100]")
     LEAD_WEIGHT = args.lead_weight
+    share_of = {}
+    for kv in args.share:
+        folder, _, f = kv.rpartition("=")
+        try:
+            share_of[folder] = float(f)
+        except ValueError:
+            ap.error(f"--share: '{kv}' is not DIR=F")
+        if folder not in args.train:
+            ap.error(f"--share: {folder} is not one of the --train folders")
+        if not 0 < share_of[folder] < 1:  # NaN too
+            ap.error(f"--share: {kv}: F must lie in (0, 1)")
+    if share_of and sum(share_of.values()) >= 1:
+        ap.error("--share: the shares add up to 1 or more, leaving none to the other folders")
     torch.set_num_threads(args.threads)
     cfg = G.PROFILES[args.profile]
     os.makedirs(args.out, exist_ok=True)
     train_manifests, train_trajs = G.load_datasets(args.train)
     val_manifest, val_trajs = G.load_dataset(args.val)
     train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
+    folder_of = [k for k, m in enumerate(train_manifests) for _ in m["trajectories"]]  # per trajectory
     dataset = {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
                          "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
                          "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
@@ -308,8 +347,14 @@ def main():
         rows, best, steps, averaged = [], G.BestCheckpoint(), 0, G.WeightAverage()
         t0 = time.time()
         print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
+        draw_p = None
+        if share_of:
+            draw_p = sampling_weights(tr_items, folder_of, args.train, share_of, name)
         for epoch in range(1, epochs_of.get(name, 1) + 1):
-            order = rng.permutation(len(tr_items))
+            if draw_p is None:
+                order = rng.permutation(len(tr_items))
+            else:  # with replacement, each sample's chance its folder's share over its folder's samples
+                order = rng.choice(len(tr_items), size=len(tr_items), replace=True, p=draw_p)
             if rec and WHOLE_RUNS:  # as many runs as make epoch_samples frames on average
                 per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n, _ in tr_items))
             else:
@@ -374,6 +419,8 @@ def main():
             kept["burn_in"] = BURN_IN
             if name in ("tl", "tr") and LEAD_WEIGHT != 1:
                 kept["lead_weight"] = LEAD_WEIGHT
+        if share_of:
+            kept["share"] = {os.path.basename(os.path.normpath(k)): v for k, v in share_of.items()}
         summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, threads=args.threads, **kept)
         with open(manifest_path, "w") as f:
             json.dump(summary, f, indent=1, sort_keys=True)

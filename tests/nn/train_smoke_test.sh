@@ -94,6 +94,23 @@ if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --tra
   echo "--lead-weight 0 accepted"; exit 1
 fi
 grep -q -- "--lead-weight: 0.0, not a weight in (0, 100]" "$tmp/lead0.err" || { cat "$tmp/lead0.err"; exit 1; }
+# --share DIR=F: each epoch draws a share F of the samples from DIR's, the rest from the other
+# folders'; the log gives both shares, the manifest records F, and a folder not trained on or a
+# share outside (0, 1) is refused naming the flag.
+/usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --train "$tmp/val" --val "$tmp/val" \
+  --out "$tmp/share" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf --share "$tmp/val=0.25" \
+  >"$tmp/share.log"
+grep -q "cf: $tmp/val: .* drawn as 0.250 of each epoch" "$tmp/share.log" || { cat "$tmp/share.log"; exit 1; }
+grep -q "cf: $tmp/train: .* drawn as 0.750 of each epoch" "$tmp/share.log" || { cat "$tmp/share.log"; exit 1; }
+/usr/bin/python3 -c 'import json, sys; n = json.load(open(sys.argv[1]))["networks"]["cf"]; assert n["share"] == {"val": 0.25}, n' \
+  "$tmp/share/manifest.json"
+for bad in "$tmp/other=0.5" "$tmp/val=1"; do
+  if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
+    --out "$tmp/share_bad" --max-steps 1 --threads 1 --behaviors cf --share "$bad" 2>"$tmp/share_bad.err"; then
+    echo "--share $bad accepted"; exit 1
+  fi
+  grep -q -- "--share: " "$tmp/share_bad.err" || { cat "$tmp/share_bad.err"; exit 1; }
+done
 /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
   --out "$tmp/mirror" --max-steps 3 --epoch-samples 64 --val-samples 64 --threads 1 --behaviors cf,tl --mirror >/dev/null
 /usr/bin/python3 - "$tmp/models/manifest.json" "$tmp/mirror/manifest.json" <<'PY'
