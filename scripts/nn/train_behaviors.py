@@ -271,6 +271,8 @@ def main():
     share_of = {}
     for kv in args.share:
         folder, _, f = kv.rpartition("=")
+        if folder in share_of:
+            ap.error(f"--share: {folder} is given twice")
         try:
             share_of[folder] = float(f)
         except ValueError:

@@ -104,9 +104,10 @@ grep -q "cf: $tmp/val: .* drawn as 0.250 of each epoch" "$tmp/share.log" || { ca
 grep -q "cf: $tmp/train: .* drawn as 0.750 of each epoch" "$tmp/share.log" || { cat "$tmp/share.log"; exit 1; }
 /usr/bin/python3 -c 'import json, sys; n = json.load(open(sys.argv[1]))["networks"]["cf"]; assert n["share"] == {"val": 0.25}, n' \
   "$tmp/share/manifest.json"
-for bad in "$tmp/other=0.5" "$tmp/val=1"; do
+for bad in "$tmp/other=0.5" "$tmp/val=1" "$tmp/train=0.2 --share $tmp/train=0.3"; do
+  # shellcheck disable=SC2086  # the last case is two flags
   if /usr/bin/python3 "$src/scripts/nn/train_behaviors.py" --profile compact --train "$tmp/train" --val "$tmp/val" \
-    --out "$tmp/share_bad" --max-steps 1 --threads 1 --behaviors cf --share "$bad" 2>"$tmp/share_bad.err"; then
+    --out "$tmp/share_bad" --max-steps 1 --threads 1 --behaviors cf --share $bad 2>"$tmp/share_bad.err"; then
     echo "--share $bad accepted"; exit 1
   fi
   grep -q -- "--share: " "$tmp/share_bad.err" || { cat "$tmp/share_bad.err"; exit 1; }
