@@ -362,7 +362,9 @@ def main():
     G.update_manifest(os.path.join(args.out, "manifest.json"), stem, dict(meta, **kept, seed=args.seed, date=datetime.date.today().isoformat(), training={
         "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
         "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
-        "train_seeds": [m["seed"] for m in manifests], "train_trajectories": len(train_trajs), "val_seed": val_manifest["seed"]}))
+        "train_seeds": [m["seed"] for m in manifests], "train_trajectories": len(train_trajs), "val_seed": val_manifest["seed"],
+        # gnbench-make-floor names its floors floor_SEED.
+        "train_floors": len({a for m in manifests for a in m["areas"] if a.startswith("floor_")})}))
     return 0
 
 

@@ -28,8 +28,9 @@
 namespace gnbench {
 namespace {
 
-// graphnav_pf's estimate equals the annotator's node on 45.4% of the demo suite's steps with the
-// committed models/compact (34.4% with the tr before its burn-in, 37.6% with the fd before that,
+// graphnav_pf's estimate equals the annotator's node on 34.9% of the demo suite's steps with the
+// committed models/compact, whose GLN also learns from 100 procedural floors (45.4% with the GLN
+// of the areas alone; 34.4% with the tr before its burn-in, 37.6% with the fd before that,
 // 37.0% with tl's epoch 17 before its weight averaging, 36.0% before the
 // LSTM behaviours ran within their training windows;
 // the two GLNs before: 36.9% and 43.7%; random GLN weights: 6.9%); a
