@@ -78,4 +78,11 @@ struct TopoBuildResult {
 // Deterministic: the same layers and options give the same json, byte for byte once dumped.
 TopoBuildResult BuildTopoMap(const Area& area, const TopoBuildOptions& options = {});
 
+// The options by their field names above (clearance, station_gap, ...), in declaration order.
+std::vector<std::string> TopoOptionNames();
+// Sets one option from its field name and a number (gnbench-maps topo --param NAME=VALUE). Throws
+// std::invalid_argument, starting "NAME=VALUE: ", with the reason: an unknown name, a value that
+// is not a number, a negative length or an angle outside 0-180 degrees; nothing is set then.
+void SetTopoOption(TopoBuildOptions& options, const std::string& name, const std::string& value);
+
 }  // namespace gnbench

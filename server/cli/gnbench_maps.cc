@@ -82,9 +82,17 @@ void PrintPlan(const Area& area, const Plan& plan) {
   }
 }
 
-int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::string& yaml_out) {
+int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::string& yaml_out,
+              const std::vector<std::string>& params) {
+  TopoBuildOptions options;
+  for (const std::string& p : params) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--param " + p + ": give NAME=VALUE (docs/topo.md)");
+    SetTopoOption(options, p.substr(0, eq), p.substr(eq + 1));
+  }
   const Area area = LoadArea(yaml, GraphLoad::kSkip);
-  const TopoBuildResult built = BuildTopoMap(area);
+  const TopoBuildResult built = BuildTopoMap(area, options);
   {
     std::ofstream f(graph_out);
     f << built.graph.dump() << "\n";
@@ -194,6 +202,10 @@ int main(int argc, char** argv) {
   topo->add_option("-o,--output", graph_out, "output graph json")->required();
   topo->add_option("--yaml", yaml_out,
                    "also write a bundle yaml for the area's png and .mat with this graph");
+  std::vector<std::string> topo_params;
+  topo->add_option("--param", topo_params,
+                   "NAME=VALUE: a builder option other than its default (docs/topo.md), repeatable")
+      ->allow_extra_args(false);
   auto* compare = app.add_subcommand(
       "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
   compare->add_option("AREA_YAML", yaml)->required();
@@ -209,7 +221,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*topo) return BuildTopo(yaml, graph_out, yaml_out);
+    if (*topo) return BuildTopo(yaml, graph_out, yaml_out, topo_params);
     if (*compare)
       return CompareTopo(yaml, auto_json, authors_json, tasks_json, radius, compare_json);
     const Area area = LoadArea(yaml);

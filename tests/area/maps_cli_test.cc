@@ -79,6 +79,27 @@ TEST(MapsCli, TopoBuildsABundleThatLoadsAndComparesAsJson) {
       << r.output;
 }
 
+// --param sets a builder option: stations at most 2 m apart put more of them on the demo's
+// corridor (10 pairs of nodes, each with its cf edge), and a bad option is refused by name.
+TEST(MapsCli, TopoTakesBuilderOptions) {
+  testing::TempDir dir;
+  const std::string graph = (dir.path() / "g.json").string();
+  auto r = testing::RunCommand(Tool() + " topo --param station_spacing=2 " + testing::DemoYaml() +
+                               " -o " + graph + " --param door_depth=0.3");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("44 nodes, 56 edges (cf 24, fd 8, tl 12, tr 12, s 0)"), std::string::npos)
+      << r.output;
+  r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " + graph +
+                          " --param station_spacing");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--param station_spacing: give NAME=VALUE"), std::string::npos)
+      << r.output;
+  r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " + graph +
+                          " --param spacing=2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("spacing=2: no builder option 'spacing'"), std::string::npos) << r.output;
+}
+
 TEST(MapsCli, TasksOnTheDemo) {
   const auto r =
       testing::RunCommand(Tool() + " tasks " + testing::DemoYaml() + " " + testing::DemoTasks());

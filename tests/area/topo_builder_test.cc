@@ -143,6 +143,36 @@ TEST(TopoBuilder, SameLayersGiveTheSameBytes) {
   EXPECT_EQ(BuildTopoMap(a3).graph.dump(), BuildTopoMap(a3).graph.dump());
 }
 
+// Options by name (gnbench-maps topo --param): a named option is set, the rest keep their
+// defaults, and a bad name or value is refused with the option and the reason.
+TEST(TopoBuilder, OptionsAreSetByName) {
+  TopoBuildOptions o;
+  SetTopoOption(o, "station_gap", "0.8");
+  SetTopoOption(o, "corner_angle", "60");
+  EXPECT_DOUBLE_EQ(o.station_gap, 0.8);
+  EXPECT_DOUBLE_EQ(o.corner_angle, 60.0);
+  EXPECT_DOUBLE_EQ(o.station_offset, TopoBuildOptions{}.station_offset);
+  EXPECT_EQ(TopoOptionNames().size(), 19u);
+  auto refused = [&](const std::string& name, const std::string& value) -> std::string {
+    try {
+      SetTopoOption(o, name, value);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(
+      refused("station_gaps", "1").rfind("station_gaps=1: no builder option 'station_gaps'", 0),
+      0u);
+  EXPECT_EQ(refused("station_gap", "1m"), "station_gap=1m: station_gap takes a number");
+  EXPECT_EQ(refused("station_gap", "nan"), "station_gap=nan: station_gap takes a number");
+  EXPECT_EQ(refused("station_gap", "-0.5"), "station_gap=-0.5: station_gap is at least 0");
+  EXPECT_EQ(refused("u_turn_angle", "190"),
+            "u_turn_angle=190: u_turn_angle is an angle of 0 to 180 degrees");
+  EXPECT_DOUBLE_EQ(o.station_gap, 0.8);  // nothing refused was set
+  EXPECT_DOUBLE_EQ(o.u_turn_angle, TopoBuildOptions{}.u_turn_angle);
+}
+
 // The share of the authors' tasks whose plan on the built map has the authors' behaviour
 // sequence. The target is 0.90 on every area; it is met on area_3. On the other three it
 // is not (docs/topo.md): their bounds here are the figures measured when the builder landed, so
