@@ -1372,6 +1372,10 @@ class Builder {
           if (auto bh = behavior_of(WrapAngle(door.inward - e.in), true)) {
             edges.push_back({e.arrive, room, *bh});
           }
+          // Not to a station that lies behind the corridor's direction from the door node: a
+          // door joined to a junction beyond that station would send the robot back past it.
+          const double back = WrapAngle(HeadingOf(stations_[e.station].pos - door.node) - e.in);
+          if (std::abs(back) < kPi - Radians(o_.exit_back_angle)) continue;
           if (auto bh = behavior_of(WrapAngle(e.in + kPi - out), false)) {
             edges.push_back({door.node_index, e.depart, *bh});
           }
@@ -1456,6 +1460,7 @@ constexpr TopoOptionField kTopoOptionFields[] = {
     {"room_depth", &TopoBuildOptions::room_depth, false},
     {"straight_angle", &TopoBuildOptions::straight_angle, true},
     {"u_turn_angle", &TopoBuildOptions::u_turn_angle, true},
+    {"exit_back_angle", &TopoBuildOptions::exit_back_angle, true},
 };
 
 }  // namespace

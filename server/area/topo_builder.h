@@ -55,6 +55,9 @@ struct TopoBuildOptions {
   // room); past u_turn_angle there is no edge.
   double straight_angle = 45.0;  // degrees
   double u_turn_angle = 150.0;   // degrees
+  // No edge from a door node to a departing station that lies more than this off that
+  // corridor's direction, seen from the door node (behind the robot once it has turned).
+  double exit_back_angle = 120.0;  // degrees
 };
 
 // What the builder saw, for its report (gnbench-maps topo prints it).

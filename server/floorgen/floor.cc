@@ -517,7 +517,7 @@ class FloorBuilder {
     }
     {
       const Area layers = LoadArea(yaml, GraphLoad::kSkip);
-      const TopoBuildResult built = BuildTopoMap(layers);
+      const TopoBuildResult built = BuildTopoMap(layers, FloorTopoOptions());
       std::ofstream g(dir / graph);
       g << built.graph.dump() << "\n";
       if (!g) throw std::runtime_error((dir / graph).string() + ": cannot write the file");
@@ -610,6 +610,12 @@ const char* FloorLayoutName(FloorLayout l) {
       return "lobby";
   }
   return "?";
+}
+
+TopoBuildOptions FloorTopoOptions() {
+  TopoBuildOptions o;
+  o.exit_back_angle = 180.0;
+  return o;
 }
 
 FloorResult MakeFloor(uint64_t seed, const std::string& out_dir, const FloorOptions& options) {

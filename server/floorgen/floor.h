@@ -9,12 +9,18 @@
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/area/topo_builder.h"
 
 namespace gnbench {
 
 // The generator's version: raised whenever a seed's floor changes (docs/floors.md, "Versions"),
 // so that floors written by an older generator are known for what they are and written anew.
 inline constexpr int kFloorGenerator = 2;
+
+// The builder's options this generator's graphs are built with: the defaults of its day, so that a
+// later change to the builder's defaults leaves its floors as they were (docs/floors.md,
+// "Versions"). Generator 2: exit_back_angle 180 (no exit edge is dropped).
+TopoBuildOptions FloorTopoOptions();
 
 // Layouts the floors are drawn from.
 enum class FloorLayout { kStraight, kL, kT, kLoop, kOpenSpace, kLobby };

@@ -5,7 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 
 #include "server/area/bundle.h"
 #include "server/area/topo_compare.h"
@@ -143,6 +149,45 @@ TEST(TopoBuilder, SameLayersGiveTheSameBytes) {
   EXPECT_EQ(BuildTopoMap(a3).graph.dump(), BuildTopoMap(a3).graph.dump());
 }
 
+// No exit edge doubles back past its station (exit_back_angle, docs/topo.md): against the same map
+// with every exit kept, area_6's map lacks the exits of office_3's and office_28's doors to the
+// stations behind them, and nothing else; the other areas' maps are the same.
+TEST(TopoBuilder, NoExitDoublesBackPastItsStation) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  TopoBuildOptions all;
+  all.exit_back_angle = 180;
+  for (const std::string name : {"area_1", "area_3", "area_5b", "area_6"}) {
+    const Area area = LoadArea(testing::SharedYaml(name), GraphLoad::kSkip);
+    const nlohmann::json kept = BuildTopoMap(area).graph, every = BuildTopoMap(area, all).graph;
+    auto exits = [](const nlohmann::json& g) {
+      std::map<std::string, std::string> name_of;
+      for (const auto& t : g["text"]) {
+        const std::string tag = t[2]["tags"];
+        if (tag.rfind("node_", 0) == 0) name_of[tag] = t[2]["text"];
+      }
+      std::set<std::string> out;
+      for (const auto& l : g["line"]) {
+        std::istringstream tags(l[4]["tags"].get<std::string>());
+        std::string edge, a, b;
+        tags >> edge >> a >> b;
+        out.insert(name_of[a] + " -> " + name_of[b]);
+      }
+      return out;
+    };
+    const std::set<std::string> k = exits(kept), e = exits(every);
+    std::set<std::string> dropped;
+    std::set_difference(e.begin(), e.end(), k.begin(), k.end(),
+                        std::inserter(dropped, dropped.end()));
+    EXPECT_TRUE(std::includes(e.begin(), e.end(), k.begin(), k.end())) << name;
+    if (name == "area_6") {
+      EXPECT_EQ(dropped, (std::set<std::string>{"office_28_door -> hallway_2-8u",
+                                                "office_3_door -> hallway_1-7u"}));
+    } else {
+      EXPECT_TRUE(dropped.empty()) << name << ": " << *dropped.begin();
+    }
+  }
+}
+
 // Options by name (gnbench-maps topo --param): a named option is set, the rest keep their
 // defaults, and a bad name or value is refused with the option and the reason.
 TEST(TopoBuilder, OptionsAreSetByName) {
@@ -152,7 +197,7 @@ TEST(TopoBuilder, OptionsAreSetByName) {
   EXPECT_DOUBLE_EQ(o.station_gap, 0.8);
   EXPECT_DOUBLE_EQ(o.corner_angle, 60.0);
   EXPECT_DOUBLE_EQ(o.station_offset, TopoBuildOptions{}.station_offset);
-  EXPECT_EQ(TopoOptionNames().size(), 19u);
+  EXPECT_EQ(TopoOptionNames().size(), 20u);
   auto refused = [&](const std::string& name, const std::string& value) -> std::string {
     try {
       SetTopoOption(o, name, value);

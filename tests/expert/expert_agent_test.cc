@@ -10,6 +10,7 @@
 #include <random>
 
 #include "server/area/bundle.h"
+#include "server/area/topo_builder.h"
 #include "server/eval/report.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
@@ -53,6 +54,33 @@ TEST(Expert, AuthorsTasksOfArea3MeetTheTarget) {
   }
   ASSERT_GT(s.success_within_ceiling.attempts, 0);
   EXPECT_GE(*s.success_within_ceiling.value(), 0.98);
+}
+
+// The target for built maps (docs/topo.md): on the authors' tasks planned on the map
+// gnbench-maps topo builds, the expert succeeds on at least 98% of its protocol ceiling. It is met
+// on area_1, area_3 and area_6; area_5b's bound is its figure (75 of 79), the target unmet there.
+TEST(Expert, WithinItsCeilingOnTheBuiltMaps) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  const std::vector<std::pair<std::string, double>> bounds = {
+      {"area_1", 0.98}, {"area_3", 0.98}, {"area_5b", 75.0 / 79}, {"area_6", 0.98}};
+  testing::TempDir dir;
+  for (const auto& [name, bound] : bounds) {
+    Area area = LoadArea(testing::SharedYaml(name), GraphLoad::kSkip);
+    const std::string graph = (dir.path() / (name + "_graph_auto.json")).string();
+    std::ofstream(graph) << BuildTopoMap(area).graph.dump();
+    ReadGraphFile(area, graph);
+    const auto scene = CompiledScene::Compile(area);
+    const std::vector<NavTask> tasks = AuthorsTasks(area, testing::SharedTasks(name));
+    SuiteOptions opt;
+    opt.workers = 2;
+    const auto records = RunSuite({&area, scene}, tasks, testing::Make<ExpertAgent>(), opt);
+    const RunSummary s = Summarize(area, tasks, records);
+    std::printf("%s built map, expert: success %d/%d, ceiling %d/%d, within ceiling %s\n",
+                name.c_str(), s.success.successes, s.episodes, s.ceiling.successes,
+                s.ceiling.attempts, RateCell(s.success_within_ceiling).c_str());
+    ASSERT_GT(s.success_within_ceiling.attempts, 0) << name;
+    EXPECT_GE(*s.success_within_ceiling.value(), bound - 1e-9) << name;
+  }
 }
 
 // The pursuit law (the default) against segment tracking on the same paths, the first 40 of

@@ -120,6 +120,18 @@ TEST(Floor, TheSameSeedGivesTheSameBytes) {
   EXPECT_NE(Bytes(b.path() / "floor_7.png"), Bytes(b.path() / "floor_8.png"));
 }
 
+// A generator's floors keep the builder options of its day (docs/floors.md, "Versions"): floor
+// 428 is one of the three of generator 2's floors 1-1,000 whose graph the builder's defaults of
+// 2026-12-23 (exit_back_angle 120) would change.
+TEST(Floor, GraphsAreBuiltWithTheGeneratorsOptions) {
+  testing::TempDir dir;
+  MakeFloor(428, dir.path().string(), {.tasks = 0, .name = ""});
+  const Area layers = LoadArea((dir.path() / "floor_428.yaml").string(), GraphLoad::kSkip);
+  const std::string written = Bytes(dir.path() / "floor_428_graph_auto.json");
+  EXPECT_EQ(written, BuildTopoMap(layers, FloorTopoOptions()).graph.dump() + "\n");
+  EXPECT_NE(written, BuildTopoMap(layers).graph.dump() + "\n");
+}
+
 TEST(Floor, EveryLayoutOccurs) {
   testing::TempDir dir;
   std::set<std::string> layouts;
