@@ -6,31 +6,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iterator>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "server/area/bundle.h"
 #include "server/area/topo_compare.h"
+#include "tests/support/built_map.h"
 #include "tests/support/test_support.h"
 #include "tests/support/topo_rules.h"
 
 namespace gnbench {
 namespace {
-
-// The area's layers with the graph the builder makes of them.
-Area Built(const std::string& yaml, const testing::TempDir& dir, TopoBuildStats* stats = nullptr) {
-  Area area = LoadArea(yaml, GraphLoad::kSkip);
-  const TopoBuildResult built = BuildTopoMap(area);
-  const std::string file = (dir.path() / (area.name + "_graph_auto.json")).string();
-  std::ofstream(file) << built.graph.dump();
-  ReadGraphFile(area, file);
-  if (stats) *stats = built.stats;
-  return area;
-}
 
 // Rules of Sec. III, as the demo area's test checks them, on a built map.
 void ExpectSixRules(const Area& area, const TopoBuildStats& stats) {
@@ -105,7 +91,7 @@ void ExpectSixRules(const Area& area, const TopoBuildStats& stats) {
 TEST(TopoBuilder, DemoObeysTheRulesAndPlansAsItsOwnMap) {
   testing::TempDir dir;
   TopoBuildStats stats;
-  const Area built = Built(testing::DemoYaml(), dir, &stats);
+  const Area built = testing::BuiltArea(testing::DemoYaml(), dir, {}, &stats);
   ExpectSixRules(built, stats);
   EXPECT_EQ(stats.rooms_with_node, 8);
   EXPECT_TRUE(stats.rooms_without_door.empty());
@@ -127,7 +113,7 @@ TEST(TopoBuilder, SharedAreasObeyTheRules) {
   testing::TempDir dir;
   for (const std::string& name : testing::kSharedAreas) {
     TopoBuildStats stats;
-    const Area built = Built(testing::SharedYaml(name), dir, &stats);
+    const Area built = testing::BuiltArea(testing::SharedYaml(name), dir, {}, &stats);
     SCOPED_TRACE(name);
     ExpectSixRules(built, stats);
     // Every room of a task gets its node: the authors' tasks all convert and have a plan.
@@ -156,25 +142,17 @@ TEST(TopoBuilder, NoExitDoublesBackPastItsStation) {
   GNBENCH_REQUIRE_SHARED_MAPS();
   TopoBuildOptions all;
   all.exit_back_angle = 180;
+  auto edges = [](const Area& area) {
+    std::set<std::string> out;
+    for (const Edge& e : area.topo.edges)
+      out.insert(area.topo.nodes[e.source].name + " -> " + area.topo.nodes[e.target].name);
+    return out;
+  };
   for (const std::string name : {"area_1", "area_3", "area_5b", "area_6"}) {
-    const Area area = LoadArea(testing::SharedYaml(name), GraphLoad::kSkip);
-    const nlohmann::json kept = BuildTopoMap(area).graph, every = BuildTopoMap(area, all).graph;
-    auto exits = [](const nlohmann::json& g) {
-      std::map<std::string, std::string> name_of;
-      for (const auto& t : g["text"]) {
-        const std::string tag = t[2]["tags"];
-        if (tag.rfind("node_", 0) == 0) name_of[tag] = t[2]["text"];
-      }
-      std::set<std::string> out;
-      for (const auto& l : g["line"]) {
-        std::istringstream tags(l[4]["tags"].get<std::string>());
-        std::string edge, a, b;
-        tags >> edge >> a >> b;
-        out.insert(name_of[a] + " -> " + name_of[b]);
-      }
-      return out;
-    };
-    const std::set<std::string> k = exits(kept), e = exits(every);
+    testing::TempDir kept_dir, every_dir;
+    const std::set<std::string> k = edges(testing::BuiltArea(testing::SharedYaml(name), kept_dir));
+    const std::set<std::string> e =
+        edges(testing::BuiltArea(testing::SharedYaml(name), every_dir, all));
     std::set<std::string> dropped;
     std::set_difference(e.begin(), e.end(), k.begin(), k.end(),
                         std::inserter(dropped, dropped.end()));
@@ -228,7 +206,7 @@ TEST(TopoBuilder, PlansAgreeWithTheAuthorsMaps) {
       {"area_3", 0.90}, {"area_1", 0.86}, {"area_5b", 0.86}, {"area_6", 0.77}};
   testing::TempDir dir;
   for (const auto& [name, floor] : floors) {
-    const Area built = Built(testing::SharedYaml(name), dir);
+    const Area built = testing::BuiltArea(testing::SharedYaml(name), dir);
     const Area authors = LoadArea(testing::SharedYaml(name));
     const TopoComparison c =
         CompareTopoMaps(built, authors, LoadAuthorTasks(testing::SharedTasks(name)));

@@ -10,8 +10,8 @@
 #include <random>
 
 #include "server/area/bundle.h"
-#include "server/area/topo_builder.h"
 #include "server/eval/report.h"
+#include "tests/support/built_map.h"
 #include "tests/support/episodes.h"
 #include "tests/support/test_support.h"
 
@@ -65,10 +65,7 @@ TEST(Expert, WithinItsCeilingOnTheBuiltMaps) {
       {"area_1", 0.98}, {"area_3", 0.98}, {"area_5b", 75.0 / 79}, {"area_6", 0.98}};
   testing::TempDir dir;
   for (const auto& [name, bound] : bounds) {
-    Area area = LoadArea(testing::SharedYaml(name), GraphLoad::kSkip);
-    const std::string graph = (dir.path() / (name + "_graph_auto.json")).string();
-    std::ofstream(graph) << BuildTopoMap(area).graph.dump();
-    ReadGraphFile(area, graph);
+    const Area area = testing::BuiltArea(testing::SharedYaml(name), dir);
     const auto scene = CompiledScene::Compile(area);
     const std::vector<NavTask> tasks = AuthorsTasks(area, testing::SharedTasks(name));
     SuiteOptions opt;
