@@ -3,7 +3,9 @@
 // workers, remote runs, dataset generation, the benchmarks) calls EpisodeExecutor::Run with
 // (area, task, agent, seed, options) and gets the episode's record. At 5 Hz it renders, asks the
 // agent, steps the simulation, annotates and judges, handing the agent only what it declared it
-// needs. RunSuite runs a task list over K workers, each with an executor of its own.
+// needs: Run drives the named stages of a SteppedEpisode (server/eval/stepped_episode.h), which a
+// caller without an Agent object drives the same way. RunSuite runs a task list over K workers,
+// each with an executor of its own.
 #include <algorithm>
 #include <functional>
 #include <list>
@@ -41,6 +43,7 @@ class EpisodeExecutor {
                     const EpisodeOptions& options);
 
  private:
+  friend class SteppedEpisode;
   struct AreaState;
   AreaState& StateFor(const AreaScene& where);
   size_t cached_areas_;
