@@ -68,6 +68,7 @@ protobuf_generate(TARGET gnbench_proto LANGUAGE grpc GENERATE_EXTENSIONS .grpc.p
   IMPORT_DIRS ${PROJECT_SOURCE_DIR} PROTOC_OUT_DIR ${PROJECT_BINARY_DIR})
 target_include_directories(gnbench_proto PUBLIC ${PROJECT_BINARY_DIR})
 target_link_libraries(gnbench_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+add_subdirectory(server/common)
 add_subdirectory(server/area)
 add_subdirectory(server/floorgen)
 add_subdirectory(server/sim)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "proto/status_name.h"
+#include "server/common/format.h"
 
 namespace gnbench::client {
 namespace {
@@ -34,11 +35,7 @@ std::string Xml(const std::string& s) {
   return o;
 }
 
-std::string Pct(double f) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f%%", 100.0 * f);
-  return b;
-}
+std::string Pct(double f) { return PercentOf(f) + "%"; }
 
 }  // namespace
 

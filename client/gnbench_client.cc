@@ -29,6 +29,7 @@
 #include "proto/gnbench.grpc.pb.h"
 #include "server/area/depth_colour.h"
 #include "server/area/image_io.h"
+#include "server/common/file_io.h"
 
 namespace gp = gnbench::proto;
 
@@ -48,14 +49,6 @@ struct Connection {
     if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
   }
 };
-
-std::string Slurp(const std::string& path, const std::string& flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(flag + ": cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void WriteOut(const std::string& path, const std::string& text) {
   if (path.empty() || path == "-") {
@@ -142,7 +135,7 @@ struct SpecFlags {
       s.mutable_tasks()->mutable_random()->set_starts(random_starts);
     } else {
       *s.mutable_tasks()->mutable_list() =
-          gnbench::client::ParseTaskList(Slurp(tasks, "--tasks"), tasks);
+          gnbench::client::ParseTaskList(gnbench::ReadFile(tasks, "--tasks"), tasks);
     }
     return s;
   }
@@ -168,7 +161,7 @@ int UploadWeights(const Connection& c, const std::string& agent, const std::stri
   auto writer = stub->UploadWeights(&ctx, &set);
   bool first = true;
   for (const fs::path& f : files) {
-    const std::string bytes = Slurp(f.string(), "--weights");
+    const std::string bytes = gnbench::ReadFile(f.string(), "--weights");
     for (size_t at = 0; at == 0 || at < bytes.size(); at += 1 << 20) {
       gp::WeightChunk chunk;
       if (first) chunk.set_agent(agent);
@@ -359,7 +352,7 @@ int main(int argc, char** argv) {
     std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
     if (!tls_ca.empty()) {
       grpc::SslCredentialsOptions ssl;
-      ssl.pem_root_certs = Slurp(tls_ca, "--tls-ca");
+      ssl.pem_root_certs = gnbench::ReadFile(tls_ca, "--tls-ca");
       creds = grpc::SslCredentials(ssl);
     }
     grpc::ChannelArguments args;

@@ -5,15 +5,12 @@
 #include <cstdio>
 
 #include "client/formatting.h"
+#include "server/common/format.h"
 
 namespace gnbench::client {
 namespace {
 
-std::string Pct(double f) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", 100.0 * f);
-  return b;
-}
+std::string Pct(double f) { return PercentOf(f); }
 
 std::string Cell(const proto::RateCell& c) {
   if (c.attempts() == 0) return "-";

@@ -29,6 +29,7 @@
 #include "server/area/image_io.h"
 #include "server/area/mat_writer.h"
 #include "server/area/planner.h"
+#include "server/common/angles.h"
 
 namespace {
 using namespace gnbench;
@@ -428,7 +429,7 @@ int main(int argc, char** argv) {
       const auto plan = PlanPath(area.topo, s, t);
       if (!plan) throw std::runtime_error("demo: no plan " + a + " -> " + b);
       const double heading =
-          area.topo.edges[plan->edges[0]].heading + offsets[k++ % 5] * std::numbers::pi / 180.0;
+          area.topo.edges[plan->edges[0]].heading + gnbench::Radians(offsets[k++ % 5]);
       const Pixel sp = area.WorldToPixel(area.topo.nodes[s].world);
       const Pixel ep = area.WorldToPixel(area.topo.nodes[t].world);
       tasks["tasks"].push_back({{"start_room", a},

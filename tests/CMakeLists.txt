@@ -23,6 +23,7 @@ function(gnbench_script_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(area)
 add_subdirectory(floorgen)
 add_subdirectory(sim)

@@ -10,14 +10,6 @@
 
 namespace gnbench {
 
-double WrapAngle(double a) {
-  constexpr double kTwoPi = 2 * std::numbers::pi;
-  a = std::fmod(a, kTwoPi);
-  if (a <= -std::numbers::pi) a += kTwoPi;
-  if (a > std::numbers::pi) a -= kTwoPi;
-  return a;
-}
-
 std::vector<AuthorTask> LoadAuthorTasks(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw BundleError(path, "tasks", "file not found or unreadable");

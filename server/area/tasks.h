@@ -6,6 +6,7 @@
 
 #include "server/area/area.h"
 #include "server/area/planner.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 
@@ -39,8 +40,5 @@ ConvertedTask ConvertAuthorTask(const Area& area, const AuthorTask& task);
 // else the node nearest `px` (a door node replaced by its room node, a corridor node with its
 // twin). Empty when the area has no nodes.
 std::vector<int> EndCandidates(const Area& area, const std::string& room, const Pixel& px);
-
-// Wraps an angle to (-pi, pi].
-double WrapAngle(double a);
 
 }  // namespace gnbench

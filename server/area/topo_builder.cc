@@ -12,12 +12,10 @@
 #include <unordered_map>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-double Radians(double degrees) { return degrees * kPi / 180.0; }
 
 // (row, col) offsets: 4-neighbourhood, then the 8-neighbourhood in Zhang-Suen's order from north.
 constexpr int kN4[4][2] = {{-1, 0}, {0, 1}, {1, 0}, {0, -1}};

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "server/area/bundle.h"
+#include "server/common/angles.h"
 #include "server/sim/depth_renderer.h"
 #include "server/sim/robot.h"
 #include "server/sim/sim.h"
@@ -34,7 +35,7 @@ double Percentile(std::vector<double> v, double p) {
 std::vector<Pose2> SamplePoses(const Area& area, int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> row(0, area.rows - 1), col(0, area.cols - 1);
-  std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> yaw(-kPi, kPi);
   std::vector<Pose2> out;
   while (static_cast<int>(out.size()) < n) {
     const int r = row(rng), c = col(rng);

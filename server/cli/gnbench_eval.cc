@@ -19,6 +19,7 @@
 #include "proto/gnbench.pb.h"
 #include "server/agents/builtin.h"
 #include "server/area/bundle.h"
+#include "server/common/file_io.h"
 #include "server/eval/executor.h"
 #include "server/eval/plots.h"
 #include "server/eval/report.h"
@@ -31,14 +32,6 @@ namespace fs = std::filesystem;
 using namespace gnbench;
 
 namespace {
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("cannot read " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void Write(const fs::path& p, const std::string& s) {
   const fs::path tmp = p.string() + ".tmp";
@@ -137,7 +130,7 @@ int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir
         spec = s;
         spec_from = p.string();
         yaml = j.at("area_yaml").get<std::string>();
-        tasks_text = Slurp(fs::path(dir) / "tasks.json");
+        tasks_text = ReadFile(fs::path(dir) / "tasks.json");
         results.resize(spec.at("tasks").get<size_t>());
         from.resize(results.size());
       } else {
@@ -149,7 +142,7 @@ int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir
           }
         }
       }
-      std::string bytes = Slurp(fs::path(dir) / "episodes.pb");
+      std::string bytes = ReadFile(fs::path(dir) / "episodes.pb");
       proto::EpisodeShard episodes;
       if (!episodes.ParseFromString(bytes))
         throw std::invalid_argument("episodes.pb does not parse");
@@ -323,7 +316,7 @@ int main(int argc, char** argv) {
     } else {
       std::string text;
       try {
-        text = Slurp(tasks_spec);
+        text = ReadFile(tasks_spec);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument(std::string("--tasks: ") + e.what());
       }

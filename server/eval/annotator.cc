@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 
@@ -64,8 +65,8 @@ bool NodeAnnotator::HeadingMatches(int node, double yaw) const {
     if (rule_ == RoomRule::kNamePrefix) {
       // Node.get_smallest_angle: abs(compute_angle_delta(yaw, edge.angle)) < 0.20 * pi.
       double d = h - yaw;
-      if (std::abs(d) > M_PI) d += h < 0 ? 2 * M_PI : -2 * M_PI;
-      if (std::abs(d) < 0.20 * M_PI) return true;
+      if (std::abs(d) > kPi) d += h < 0 ? 2 * kPi : -2 * kPi;
+      if (std::abs(d) < 0.20 * kPi) return true;
     } else if (std::abs(WrapAngle(h - yaw)) <= kHeadingTolerance) {
       return true;
     }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 
@@ -31,7 +32,7 @@ class NodeAnnotator {
  public:
   static constexpr int kNone = -1;
   static constexpr int kUnlabelled = -2;
-  static constexpr double kHeadingTolerance = 36.0 * 3.14159265358979323846 / 180.0;
+  static constexpr double kHeadingTolerance = Radians(36.0);
 
   explicit NodeAnnotator(const Area& area, RoomRule rule = RoomRule::kExactRoom);
 

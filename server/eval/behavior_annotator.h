@@ -5,12 +5,13 @@
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 
 struct BehaviorAnnotationOptions {
-  double turn_angle = 40.0 * 3.14159265358979323846 / 180.0;  // a turn rotates more than this
-  double radius = 2.0;  // metres around a transition point checked and labelled
+  double turn_angle = Radians(40.0);  // a turn rotates more than this
+  double radius = 2.0;                // metres around a transition point checked and labelled
 };
 
 // One label per pose: a Behavior as int, or -1 where no rule applies.

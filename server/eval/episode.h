@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "server/area/planner.h"
+#include "server/common/angles.h"
 #include "server/eval/task.h"
 #include "server/sim/camera.h"
 
@@ -86,9 +87,9 @@ struct EpisodeOptions {
   // steps less than `stuck_distance` driven and less than `stuck_turn` turned, summed step by
   // step. The authors' rule (authors, neighbour) compares the first and the last of the
   // `stuck_window` most recent poses instead (see docs/evaluation.md, "Protocols").
-  int stuck_window = 50;                                      // steps (10 s) / poses
-  double stuck_distance = 0.5;                                // metres
-  double stuck_turn = 20.0 * 3.14159265358979323846 / 180.0;  // radians
+  int stuck_window = 50;              // steps (10 s) / poses
+  double stuck_distance = 0.5;        // metres
+  double stuck_turn = Radians(20.0);  // radians
   bool keep_trace = true;
   CameraSpec camera;           // the depth camera the agent sees through
   bool always_render = false;  // render every step even for agents that take no depth (benchmarks)

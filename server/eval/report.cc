@@ -6,18 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "server/common/format.h"
 #include "server/eval/annotator.h"
 
 namespace gnbench {
 namespace {
 
-std::string Fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
-
-std::string Pct(std::optional<double> v) { return v ? Fmt("%.1f", 100 * *v) : "-"; }
+std::string Pct(std::optional<double> v) { return v ? PercentOf(*v) : "-"; }
 
 nlohmann::ordered_json RateJson(const Rate& r) {
   nlohmann::ordered_json j;
@@ -213,8 +208,8 @@ std::string CsvReport(const std::vector<NavTask>& tasks,
     o << e.task_id << "," << e.area << "," << e.agent << "," << tasks[i].start_node << ","
       << tasks[i].goal_node << "," << e.plan_nodes << "," << DifficultyName(e.difficulty) << ","
       << OutcomeName(e.outcome) << "," << reason << ","
-      << (ran ? Fmt("%.4f", e.plan_completion) : "-") << "," << e.steps << ","
-      << Fmt("%.3f", e.path_length) << "," << Fmt("%.1f", e.sim_time) << ","
+      << (ran ? Format("%.4f", e.plan_completion) : "-") << "," << e.steps << ","
+      << Format("%.3f", e.path_length) << "," << Format("%.1f", e.sim_time) << ","
       << (e.consistent_path ? (*e.consistent_path ? "yes" : "no") : "-") << "\n";
   }
   return o.str();
@@ -234,16 +229,17 @@ std::string TraceCsv(const Area& area, const std::vector<EpisodeRecord>& episode
   // Poses to the last bit (%.17g), so that a replay judges exactly the poses the judge saw.
   for (const EpisodeRecord& e : episodes) {
     for (const StepRecord& r : e.trace) {
-      o << e.task_id << "," << r.step << "," << Fmt("%.17g", r.pose.x) << ","
-        << Fmt("%.17g", r.pose.y) << "," << Fmt("%.17g", r.pose.yaw) << "," << Fmt("%.4f", r.v)
-        << "," << Fmt("%.4f", r.w) << "," << node(r.node) << "," << r.plan_index << ","
-        << behavior(r.agent_behavior) << "," << behavior(r.true_behavior) << "\n";
+      o << e.task_id << "," << r.step << "," << Format("%.17g", r.pose.x) << ","
+        << Format("%.17g", r.pose.y) << "," << Format("%.17g", r.pose.yaw) << ","
+        << Format("%.4f", r.v) << "," << Format("%.4f", r.w) << "," << node(r.node) << ","
+        << r.plan_index << "," << behavior(r.agent_behavior) << "," << behavior(r.true_behavior)
+        << "\n";
     }
     // The pose the episode ended at (no command; its node, or '-' when it was not annotated: a
     // collision, or no episode run).
     if (e.end_pose) {
-      o << e.task_id << "," << e.steps << "," << Fmt("%.17g", e.end_pose->x) << ","
-        << Fmt("%.17g", e.end_pose->y) << "," << Fmt("%.17g", e.end_pose->yaw) << ",-,-,"
+      o << e.task_id << "," << e.steps << "," << Format("%.17g", e.end_pose->x) << ","
+        << Format("%.17g", e.end_pose->y) << "," << Format("%.17g", e.end_pose->yaw) << ",-,-,"
         << node(e.end_node) << "," << e.last_valid_index << ",-,-\n";
     }
   }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 
@@ -192,8 +193,7 @@ std::vector<NavTask> RandomTasks(const Area& area, int count, unsigned seed,
       const Pixel c = cells[std::uniform_int_distribution<size_t>(0, cells.size() - 1)(rng)];
       start = area.PixelToWorld(c.row, c.col);
     }
-    const double yaw =
-        WrapAngle(topo.edges[plan->edges[0]].heading + yaw_noise * std::numbers::pi / 180.0);
+    const double yaw = WrapAngle(topo.edges[plan->edges[0]].heading + Radians(yaw_noise));
     NavTask task =
         FromPlan(area, static_cast<int>(out.size()), {start.x(), start.y(), yaw}, s, g, plan,
                  "random:seed=" + std::to_string(seed) + "#" + std::to_string(out.size()));

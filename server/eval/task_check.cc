@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 #include "server/sim/robot.h"
 
 namespace gnbench {
@@ -35,7 +36,7 @@ bool OwnsNodelessRoomStart(const Area& area, const Room& room, int node, const P
 
 }  // namespace
 
-double NormalisedYaw(double yaw) { return std::remainder(yaw, 2 * M_PI); }
+double NormalisedYaw(double yaw) { return std::remainder(yaw, 2 * kPi); }
 
 std::string TaskProblem(const Area& area, Sim& sim, const NavTask& task) {
   const ResolvedTask r = ResolveTask(area, task);

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 namespace {
@@ -18,7 +19,7 @@ constexpr int kMoves[kH][2] = {{0, 1},   {-1, 2},  {-1, 1}, {-2, 1}, {-1, 0}, {-
                                {-1, -1}, {-1, -2}, {0, -1}, {1, -2}, {1, -1}, {2, -1},
                                {1, 0},   {2, 1},   {1, 1},  {1, 2}};
 // The headings' spacing, the unit of turn_cost.
-constexpr double kHeadingStep = M_PI / 8;
+constexpr double kHeadingStep = kPi / 8;
 // Sample points along a forward move, as fractions of it.
 constexpr double kMoveSamples[] = {0.25, 0.5, 0.75};
 
@@ -284,7 +285,7 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
   int start_turn[kH] = {};
   const double step_angle = options_.start_sweep_step;
   for (int dir : {1, -1}) {
-    for (int i = 0; i * step_angle <= 2 * M_PI; ++i) {
+    for (int i = 0; i * step_angle <= 2 * kPi; ++i) {
       const double yaw = start.yaw + dir * i * step_angle;
       if (i > 0 && !sr.StartOk(start, yaw)) break;
       const int k = NearestHeading(yaw);

@@ -9,6 +9,7 @@
 
 #include "server/area/area.h"
 #include "server/area/planner.h"
+#include "server/common/angles.h"
 #include "server/eval/annotator.h"
 
 namespace gnbench {
@@ -28,12 +29,12 @@ struct PathSearchOptions {
   // is repeated without the margin (the protocol ceiling is decided by that plain search).
   // 14 degrees: together the margins of neighbouring headings (up to 26.6 degrees apart) cover
   // every heading an in-place turn passes.
-  double heading_margin = 14.0 * 3.14159265358979323846 / 180.0;
+  double heading_margin = Radians(14.0);
   // With the margin, a forward move's samples are also annotated this far to either side of it
   // (tracking errors across the path).
   double lateral_margin = 0.03;  // m
   // The robot first turns in place where it stands, sweeping in steps of this angle.
-  double start_sweep_step = 3.0 * 3.14159265358979323846 / 180.0;  // rad
+  double start_sweep_step = Radians(3.0);  // rad
   // The path goes on past the first goal state by up to this many moves while the goal holds
   // (the first goal state lies on the border where the goal wins).
   int goal_overshoot_moves = 3;

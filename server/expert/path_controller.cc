@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "server/area/tasks.h"
+#include "server/common/angles.h"
 #include "server/sim/robot.h"
 
 namespace gnbench {
@@ -35,8 +36,8 @@ bool PathController::NextSegment(const Eigen::Vector2d& pos, bool behind_is_star
 
 Command PathController::TurnInPlace(double err) const {
   const int hint = turns_[target_ - 1];
-  if (hint != 0 && (err > 0) != (hint > 0) && std::abs(err) > M_PI / 2) {
-    err += hint > 0 ? 2 * M_PI : -2 * M_PI;
+  if (hint != 0 && (err > 0) != (hint > 0) && std::abs(err) > kPi / 2) {
+    err += hint > 0 ? 2 * kPi : -2 * kPi;
   }
   return {0.0, ClampAngular(err / RobotSpec::kControlPeriod)};
 }

@@ -10,15 +10,16 @@
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/common/angles.h"
 #include "server/sim/robot.h"
 
 namespace gnbench {
 
 struct PathControllerOptions {
-  double lookahead = 0.35;                             // m along the path (pursuit)
-  double pursuit_stop = 45.0 * M_PI / 180.0;           // rad of heading error where v reaches 0
-  double pursuit_gain = 2.5;                           // rad/s of w per rad of heading error
-  double segment_turn_in_place = 12.0 * M_PI / 180.0;  // rad of heading error (segment tracking)
+  double lookahead = 0.35;                       // m along the path (pursuit)
+  double pursuit_stop = Radians(45.0);           // rad of heading error where v reaches 0
+  double pursuit_gain = 2.5;                     // rad/s of w per rad of heading error
+  double segment_turn_in_place = Radians(12.0);  // rad of heading error (segment tracking)
   // Segment tracking steers back onto the segment by atan2(offset, segment_return) radians, at
   // most segment_max_return (about 8 degrees).
   double segment_return = 0.25;      // m

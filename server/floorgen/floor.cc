@@ -14,13 +14,13 @@
 #include "server/area/mat_writer.h"
 #include "server/area/tasks.h"
 #include "server/area/topo_builder.h"
+#include "server/common/angles.h"
 
 namespace gnbench {
 namespace {
 namespace fs = std::filesystem;
 
 constexpr double kRes = 0.05;
-constexpr double kPi = 3.14159265358979323846;
 
 // Draws from the standard's mt19937_64, whose output the standard fixes, with our own mapping to
 // ranges (the standard distributions may differ between libraries).
@@ -572,7 +572,7 @@ class FloorBuilder {
       const ConvertedTask c = ConvertAuthorTask(area, t);
       if (!c.plan || c.plan->edges.empty()) continue;
       const double heading =
-          area.topo.edges[c.plan->edges[0]].heading + rng_.Uniform(-20.0, 20.0) * kPi / 180.0;
+          area.topo.edges[c.plan->edges[0]].heading + Radians(rng_.Uniform(-20.0, 20.0));
       tasks["tasks"].push_back({{"start_room", t.start_room},
                                 {"end_room", t.end_room},
                                 {"start_px", {t.start_px.row, t.start_px.col}},

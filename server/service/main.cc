@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "server/agents/builtin.h"
+#include "server/common/file_io.h"
 #include "server/leaderboard/procgen.h"
 #include "server/leaderboard/suite.h"
 #include "server/service/areas_service.h"
@@ -40,14 +41,6 @@ void Stop(int) {
     if (g_jobs) g_jobs->BeginShutdown();  // remote runs it cuts are recorded as cut by it
     if (g_server) g_server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   }).detach();
-}
-
-std::string Slurp(const std::string& path, const char* flag) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(std::string(flag) + ": cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 void Log(const std::string& line) {
@@ -191,7 +184,7 @@ int main(int argc, char** argv) {
     const std::vector<gnbench::Suite> suites = gnbench::LoadSuites(suites_dir);
     gnbench::JobStore store(db);
     if (!secret_file.empty()) {
-      board.secret = Slurp(secret_file, "--leaderboard-secret");
+      board.secret = gnbench::ReadFile(secret_file, "--leaderboard-secret");
       if (board.secret.empty())
         throw std::invalid_argument("--leaderboard-secret: " + secret_file + " is empty");
     }
@@ -283,7 +276,7 @@ int main(int argc, char** argv) {
     if (!tls_cert.empty()) {
       grpc::SslServerCredentialsOptions ssl;
       ssl.pem_key_cert_pairs.push_back(
-          {Slurp(tls_key, "--tls-key"), Slurp(tls_cert, "--tls-cert")});
+          {gnbench::ReadFile(tls_key, "--tls-key"), gnbench::ReadFile(tls_cert, "--tls-cert")});
       credentials = grpc::SslServerCredentials(ssl);
     }
     grpc::ServerBuilder builder;

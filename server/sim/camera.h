@@ -4,6 +4,8 @@
 #include <numbers>
 #include <string>
 
+#include "server/common/angles.h"
+
 namespace gnbench {
 
 struct CameraSpec {
@@ -14,10 +16,8 @@ struct CameraSpec {
 
   static constexpr int kMaxSide = 4096;
 
-  double focal() const { return (width / 2.0) / std::tan(hfov_deg * std::numbers::pi / 360.0); }
-  double fovy_deg() const {
-    return 2.0 * std::atan((height / 2.0) / focal()) * 180.0 / std::numbers::pi;
-  }
+  double focal() const { return (width / 2.0) / std::tan(hfov_deg * kPi / 360.0); }
+  double fovy_deg() const { return 2.0 * std::atan((height / 2.0) / focal()) * 180.0 / kPi; }
   // Direction of pixel (u, v) centre: right and up offsets per unit of z-depth.
   double ray_right(int u) const { return (u + 0.5 - width / 2.0) / focal(); }
   double ray_up(int v) const { return (height / 2.0 - v - 0.5) / focal(); }

@@ -1,0 +1,15 @@
+#include "server/common/angles.h"
+
+#include <cmath>
+
+namespace gnbench {
+
+double WrapAngle(double a) {
+  constexpr double kTwoPi = 2 * kPi;
+  a = std::fmod(a, kTwoPi);
+  if (a <= -kPi) a += kTwoPi;
+  if (a > kPi) a -= kTwoPi;
+  return a;
+}
+
+}  // namespace gnbench
