@@ -34,7 +34,7 @@ target_link_libraries(bench_procgen PRIVATE CLI11::CLI11 nlohmann_json::nlohmann
 target_include_directories(bench_procgen PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(bench_procgen gnbench-server)
 add_executable(bench_workers bench_workers.cc)
-target_link_libraries(bench_workers PRIVATE gnbench_service CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(bench_workers PRIVATE gnbench_jobs CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_workers PRIVATE GNBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(bench_workers PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(bench_workers gnbench-server gnbench-worker)

@@ -22,7 +22,7 @@
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/cli/bench_support.h"
-#include "server/service/job_store.h"
+#include "server/jobs/job_store.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;

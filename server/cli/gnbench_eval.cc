@@ -25,8 +25,8 @@
 #include "server/eval/report.h"
 #include "server/eval/shard.h"
 #include "server/eval/task_check.h"
+#include "server/jobs/episode_codec.h"
 #include "server/leaderboard/suite.h"
-#include "server/service/episode_codec.h"
 
 namespace fs = std::filesystem;
 using namespace gnbench;

@@ -1,7 +1,7 @@
 #pragma once
 // The Areas service: each RPC delegates to its handler (server/service/handlers/).
 #include "proto/gnbench.grpc.pb.h"
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
 
 namespace gnbench {
 

@@ -1,9 +1,9 @@
 #pragma once
-// The Leaderboard service: suites, submissions and standings (server/service/submissions.h).
+// The Leaderboard service: suites, submissions and standings (server/leaderboard/submissions.h).
 // Submitting needs a token where the server has --tokens; reading is open.
 #include "proto/gnbench.grpc.pb.h"
+#include "server/leaderboard/submissions.h"
 #include "server/service/service_context.h"
-#include "server/service/submissions.h"
 
 namespace gnbench {
 

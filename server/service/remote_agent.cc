@@ -1,7 +1,7 @@
 #include "server/service/remote_agent.h"
 
 #include "server/eval/executor.h"
-#include "server/service/episode_codec.h"
+#include "server/jobs/episode_codec.h"
 #include "server/sim/depth_renderer.h"
 
 namespace gnbench {

@@ -15,7 +15,7 @@
 #include "proto/gnbench.grpc.pb.h"
 #include "server/eval/agent.h"
 #include "server/eval/episode.h"
-#include "server/service/job_manager.h"
+#include "server/jobs/job_manager.h"
 
 namespace gnbench {
 

@@ -1,13 +1,13 @@
 #pragma once
 // What every handler of the Benchmark and RemoteAgent services works with.
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
+#include "server/jobs/job_manager.h"
+#include "server/jobs/job_spec.h"
 #include "server/service/auth.h"
-#include "server/service/job_manager.h"
-#include "server/service/job_spec.h"
 
 namespace gnbench {
 
-class Submissions;  // server/service/submissions.h
+class Submissions;  // server/leaderboard/submissions.h
 
 struct ServiceContext {
   const AreaRegistry& areas;

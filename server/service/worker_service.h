@@ -6,8 +6,8 @@
 #include <grpcpp/grpcpp.h>
 
 #include "proto/gnbench.grpc.pb.h"
+#include "server/jobs/job_manager.h"
 #include "server/service/auth.h"
-#include "server/service/job_manager.h"
 
 namespace gnbench {
 

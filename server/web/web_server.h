@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "server/service/submissions.h"
+#include "server/leaderboard/submissions.h"
 
 namespace httplib {
 class Server;

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "proto/gnbench.pb.h"
-#include "server/service/job_spec.h"
+#include "server/jobs/job_spec.h"
 
 namespace {
 

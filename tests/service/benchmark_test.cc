@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "proto/gnbench.grpc.pb.h"
-#include "server/service/episode_codec.h"
+#include "server/jobs/episode_codec.h"
 #include "tests/support/jobs_client.h"
 #include "tests/support/test_support.h"
 

@@ -2,7 +2,7 @@
 
 #include "server/area/area_proto.h"
 #include "server/area/draw.h"
-#include "server/service/quote.h"
+#include "server/jobs/quote.h"
 
 namespace gnbench {
 

@@ -1,6 +1,6 @@
 #include "server/service/handlers/list_jobs_handler.h"
 
-#include "server/service/redact.h"
+#include "server/jobs/redact.h"
 
 namespace gnbench {
 

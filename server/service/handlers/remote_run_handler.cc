@@ -3,9 +3,9 @@
 #include <future>
 #include <thread>
 
-#include "server/service/redact.h"
+#include "server/jobs/redact.h"
+#include "server/leaderboard/submissions.h"
 #include "server/service/remote_agent.h"
-#include "server/service/submissions.h"
 
 namespace gnbench {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "server/service/quote.h"
+#include "server/jobs/quote.h"
 #include "server/sim/depth_renderer.h"
 #include "server/sim/sim.h"
 

@@ -2,7 +2,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "proto/gnbench.pb.h"
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
 
 namespace gnbench {
 

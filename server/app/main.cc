@@ -28,9 +28,9 @@
 #include "server/service/areas_service.h"
 #include "server/service/benchmark_service.h"
 #include "server/service/leaderboard_service.h"
-#include "server/service/slurm_pool.h"
 #include "server/service/worker_service.h"
 #include "server/web/web_server.h"
+#include "server/workers/slurm_pool.h"
 
 namespace {
 std::unique_ptr<grpc::Server> g_server;
@@ -261,8 +261,10 @@ int main(int argc, char** argv) {
                          worker_tokens.enabled() ? gnbench::FolderDigest(models) : std::string());
     jobs.Resume();
     g_jobs = &jobs;
-    gnbench::Submissions submissions(suites, areas, agents, jobs, store, user_tokens, limits,
-                                     board);
+    gnbench::Submissions submissions(
+        suites, areas, agents, jobs, store,
+        [&user_tokens](const std::string& name) { return user_tokens.HasName(name); }, limits,
+        board);
     const gnbench::ServiceContext context{areas,  jobs,          user_tokens,
                                           limits, private_reads, &submissions};
     gnbench::AreasService areas_service(areas, limits.max_image_side);

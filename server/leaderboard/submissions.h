@@ -10,10 +10,9 @@
 #include <vector>
 
 #include "proto/gnbench.pb.h"
+#include "server/jobs/area_registry.h"
+#include "server/jobs/job_manager.h"
 #include "server/leaderboard/suite.h"
-#include "server/service/area_registry.h"
-#include "server/service/auth.h"
-#include "server/service/job_manager.h"
 
 namespace gnbench {
 
@@ -33,9 +32,11 @@ struct LeaderboardOptions {
 class Submissions {
  public:
   // Expands every split once (unavailable splits say why) and computes its digest.
+  // `known_owner`: whether a name is a caller's (a token's name), for listings by owner.
+  using KnownOwner = std::function<bool(const std::string&)>;
   Submissions(std::vector<Suite> suites, const AreaRegistry& areas, const AgentRegistry& agents,
-              JobManager& jobs, JobStore& store, const TokenTable& tokens,
-              const ServerLimits& limits, LeaderboardOptions options);
+              JobManager& jobs, JobStore& store, KnownOwner known_owner, const ServerLimits& limits,
+              LeaderboardOptions options);
 
   proto::ListSuitesResponse ListSuites() const;
   grpc::Status Submit(const std::string& owner, const std::string& quota_key,
@@ -96,7 +97,7 @@ class Submissions {
   const AgentRegistry& agents_;
   JobManager& jobs_;
   JobStore& store_;
-  const TokenTable& tokens_;
+  KnownOwner known_owner_;
   const ServerLimits limits_;
   LeaderboardOptions options_;
   std::map<std::string, SplitState> splits_;  // by "suite/split"

@@ -1,10 +1,10 @@
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
 
 #include <algorithm>
 #include <filesystem>
 
 #include "server/area/bundle.h"
-#include "server/leaderboard/suite.h"
+#include "server/common/digest.h"
 
 namespace gnbench {
 namespace fs = std::filesystem;

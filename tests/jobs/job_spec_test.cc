@@ -1,6 +1,6 @@
 // A job's tasks are checked when it is submitted: every task a job holds can run, so none is
 // left out of its score; a task that cannot is refused, naming the task and the field.
-#include "server/service/job_spec.h"
+#include "server/jobs/job_spec.h"
 
 #include <gtest/gtest.h>
 

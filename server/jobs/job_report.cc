@@ -1,9 +1,9 @@
-#include "server/service/job_report.h"
+#include "server/jobs/job_report.h"
 
 #include <nlohmann/json.hpp>
 
 #include "server/eval/report.h"
-#include "server/service/episode_codec.h"
+#include "server/jobs/episode_codec.h"
 
 namespace gnbench {
 namespace {

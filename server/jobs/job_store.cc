@@ -1,4 +1,4 @@
-#include "server/service/job_store.h"
+#include "server/jobs/job_store.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -4,7 +4,7 @@
 // its reports keep the Table I cells and failures by cause and lose report.md, report.json and
 // episodes.csv (per-episode start poses and outcomes); its watch events lose the episode.
 #include "proto/gnbench.pb.h"
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
 
 namespace gnbench {
 

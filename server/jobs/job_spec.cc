@@ -1,10 +1,10 @@
-#include "server/service/job_spec.h"
+#include "server/jobs/job_spec.h"
 
 #include <cmath>
 #include <set>
 
 #include "server/eval/task_check.h"
-#include "server/service/quote.h"
+#include "server/jobs/quote.h"
 
 namespace gnbench {
 namespace {

@@ -33,11 +33,11 @@
 #include "proto/status_name.h"
 #include "server/agents/builtin.h"
 #include "server/area/bundle.h"
+#include "server/common/digest.h"
 #include "server/eval/executor.h"
 #include "server/eval/task.h"
-#include "server/leaderboard/suite.h"
-#include "server/service/episode_codec.h"
-#include "server/service/job_spec.h"
+#include "server/jobs/episode_codec.h"
+#include "server/jobs/job_spec.h"
 
 namespace {
 

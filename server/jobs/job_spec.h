@@ -1,7 +1,7 @@
 #pragma once
 // A job's spec checked against the hosted areas and the server's limits, and expanded into the
 // tasks it runs (areas in the spec's order, each area's tasks in their list order).
-#include <grpcpp/grpcpp.h>
+#include <grpcpp/support/status.h>
 
 #include <string>
 #include <vector>
@@ -10,7 +10,7 @@
 #include "server/agents/registry.h"
 #include "server/eval/episode.h"
 #include "server/eval/task.h"
-#include "server/service/area_registry.h"
+#include "server/jobs/area_registry.h"
 
 namespace gnbench {
 

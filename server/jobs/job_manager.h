@@ -19,9 +19,9 @@
 
 #include "proto/gnbench.pb.h"
 #include "server/agents/registry.h"
-#include "server/service/area_registry.h"
-#include "server/service/job_spec.h"
-#include "server/service/job_store.h"
+#include "server/jobs/area_registry.h"
+#include "server/jobs/job_spec.h"
+#include "server/jobs/job_store.h"
 
 namespace gnbench {
 
@@ -86,9 +86,10 @@ class JobManager {
   // Ends a remote run (done, cancelled or failed).
   void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
   bool IsCancelled(const std::shared_ptr<Job>& job);
-  // Workers outside the server (gnbench-worker, server/service/worker_service.h) lease episodes
-  // from the same queue as the server's own threads. A lease lasts `lease_s` unless renewed; an
-  // expired one goes back to the queue, first in line, and its late result is dropped.
+  // Workers outside the server (gnbench-worker over the Workers service,
+  // server/service/worker_service.h) lease episodes from the same queue as the server's own
+  // threads. A lease lasts `lease_s` unless renewed; an expired one goes back to the queue, first
+  // in line, and its late result is dropped.
   void ConfigureLeases(double lease_s, std::string models_digest);
   // Waits up to `wait` for an episode to start; OK with an empty lease when none came.
   grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,

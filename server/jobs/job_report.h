@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "proto/gnbench.pb.h"
-#include "server/service/job_spec.h"
+#include "server/jobs/job_spec.h"
 
 namespace gnbench {
 

@@ -1,4 +1,4 @@
-#include "server/service/submissions.h"
+#include "server/leaderboard/submissions.h"
 
 #include <unistd.h>
 
@@ -14,10 +14,10 @@
 
 #include "server/area/image_io.h"
 #include "server/eval/plots.h"
+#include "server/jobs/episode_codec.h"
+#include "server/jobs/quote.h"
+#include "server/jobs/redact.h"
 #include "server/leaderboard/standings.h"
-#include "server/service/episode_codec.h"
-#include "server/service/quote.h"
-#include "server/service/redact.h"
 
 namespace gnbench {
 namespace {
@@ -84,14 +84,14 @@ grpc::Status NotGraphNav(const std::string& field, const std::string& agent) {
 
 Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
                          const AgentRegistry& agents, JobManager& jobs, JobStore& store,
-                         const TokenTable& tokens, const ServerLimits& limits,
+                         KnownOwner known_owner, const ServerLimits& limits,
                          LeaderboardOptions options)
     : suites_(std::move(suites)),
       areas_(areas),
       agents_(agents),
       jobs_(jobs),
       store_(store),
-      tokens_(tokens),
+      known_owner_(std::move(known_owner)),
       limits_(limits),
       options_(std::move(options)) {
   if (options_.secret.empty()) options_.secret = store_.Secret();
@@ -575,7 +575,7 @@ grpc::Status Submissions::List(const proto::ListSubmissionsRequest& request,
         request.split().empty() ? FirstSplit(request.suite()) : request.split();
     if (grpc::Status st = FindSplit(request.suite(), split, &s); !st.ok()) return st;
   }
-  if (!request.owner().empty() && !tokens_.HasName(request.owner()))
+  if (!request.owner().empty() && !known_owner_(request.owner()))
     return Invalid("owner: unknown owner " + Quote(request.owner()) + " (not a token's name)");
   // One read of the jobs, and each owner's quota of a split counted once from it.
   const std::vector<proto::JobInfo> all = jobs_.List(request.owner());

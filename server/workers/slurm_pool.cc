@@ -1,4 +1,4 @@
-#include "server/service/slurm_pool.h"
+#include "server/workers/slurm_pool.h"
 
 #include <fcntl.h>
 #include <poll.h>

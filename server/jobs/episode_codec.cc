@@ -1,4 +1,4 @@
-#include "server/service/episode_codec.h"
+#include "server/jobs/episode_codec.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "server/service/job_manager.h"
+#include "server/jobs/job_manager.h"
 
 #include <malloc.h>
 
@@ -10,9 +10,9 @@
 
 #include "server/eval/executor.h"
 #include "server/eval/task.h"
-#include "server/service/episode_codec.h"
-#include "server/service/job_report.h"
-#include "server/service/quote.h"
+#include "server/jobs/episode_codec.h"
+#include "server/jobs/job_report.h"
+#include "server/jobs/quote.h"
 
 namespace gnbench {
 namespace {
