@@ -75,11 +75,11 @@ TEST(Gtl, DemoSuiteWithTheCommittedNetworks) {
   }
   // A regression guard for the committed weights, the C++ inference and the agent together, not
   // the target (every goal of the suite): models/compact measured 15 of 24 successes and
-  // 70.3% plan completion here (docs/experiments.md, "Learned behaviours"; with tl's epoch 17: 14
-  // and 69.9%; with one LSTM state from a behaviour's start, not windows: 14 and 69.5%; before tl's
-  // extra data: 15 and 70%; the weights before the pursuit expert's labels: 9 and 62%, before room
-  // starts and mirroring: 10 and 70%); untrained or mis-wired networks reach none (they drive into
-  // the first wall).
+  // 70.3% plan completion here (results/experiments/2026-12-17-learned-behaviours.md; with tl's
+  // epoch 17: 14 and 69.9%; with one LSTM state from a behaviour's start, not windows: 14
+  // and 69.5%; before tl's extra data: 15 and 70%; the weights before the pursuit expert's labels:
+  // 9 and 62%, before room starts and mirroring: 10 and 70%); untrained or mis-wired networks reach
+  // none (they drive into the first wall).
   EXPECT_GE(s.success.successes, 8);
   EXPECT_GE(*s.plan_completion(), 0.6);
 }
