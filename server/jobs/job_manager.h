@@ -20,30 +20,14 @@
 #include "proto/gnbench.pb.h"
 #include "server/agents/registry.h"
 #include "server/jobs/area_registry.h"
+#include "server/jobs/job.h"
+#include "server/jobs/job_engine.h"
 #include "server/jobs/job_spec.h"
 #include "server/jobs/job_store.h"
 
 namespace gnbench {
 
-struct Job {
-  proto::JobInfo info;
-  ExpandedJob expanded;
-  std::vector<std::optional<proto::EpisodeResult>>
-      results;              // by index; freed once the report is built
-  std::deque<int> pending;  // indices no worker has started (server jobs)
-  int in_flight = 0;
-  std::vector<proto::EpisodeResult>
-      finished;                      // finished episodes without their traces, in finishing order
-  std::vector<int> successes_after;  // successes counted after each of them
-  std::optional<std::chrono::steady_clock::time_point> started;
-  std::string quota_key;  // whom it counts against (its owner for jobs resumed from the store)
-  std::map<int, std::string> running;  // episodes started and where (mirrored in info.running)
-  std::shared_ptr<const proto::JobReport> report;
-  // The task of episode `index`.
-  const AreaTasks& AreaOf(int index, int* task_index) const;
-};
-
-class JobManager {
+class JobManager : public JobEngine {
  public:
   using Log = std::function<void(const std::string&)>;
   // `weights_dir`: where submitted weight sets live, one folder per JobInfo.weights digest.
@@ -56,16 +40,13 @@ class JobManager {
   // and are read from it when asked for: memory does not grow with the history.
   void Resume();
 
-  // `quota_key`: whom the job counts against (TokenTable::QuotaKey). `tag`: a leaderboard
-  // submission's suite, split, digest, entry and method, stored with the job; only such a job may
-  // run on hidden areas.
+  // JobEngine (server/jobs/job_engine.h):
   grpc::Status Submit(const std::string& owner, const std::string& quota_key,
                       const proto::JobSpec& spec, proto::JobInfo* out,
-                      const proto::JobInfo* tag = nullptr);
-  // A remote run: stored and listed like any job, but its episodes are run by the caller.
+                      const proto::JobInfo* tag = nullptr) override;
   grpc::Status CreateRemote(const std::string& owner, const std::string& quota_key,
                             const proto::JobSpec& spec, std::shared_ptr<Job>* out,
-                            const proto::JobInfo* tag = nullptr);
+                            const proto::JobInfo* tag = nullptr) override;
   // Where a job with episodes to start stands: its place among the queued jobs (1: next; 0 once
   // running) and how many jobs share the workers round-robin, and the seconds since its first
   // episode started (0 before); false when it has none to start.
@@ -75,52 +56,35 @@ class JobManager {
   // How many jobs have ended since the server started: what a cache of finished jobs' figures
   // (the leaderboard's standings) is valid for.
   uint64_t EndedCount() const { return ended_count_.load(); }
-  // A remote run's slot, held from its stream's opening to its end: RESOURCE_EXHAUSTED over
-  // --max-remote-runs or --max-remote-runs-per-owner.
-  grpc::Status AcquireRemoteSlot(const std::string& quota_key);
-  void ReleaseRemoteSlot(const std::string& quota_key);
-  // Stores a remote run's finished episode and tells watchers.
-  // Not OK when it could not be stored (the run then fails with StorageStatus's reason).
+  grpc::Status AcquireRemoteSlot(const std::string& quota_key) override;
+  void ReleaseRemoteSlot(const std::string& quota_key) override;
   grpc::Status FinishRemoteEpisode(const std::shared_ptr<Job>& job, int index,
-                                   const EpisodeRecord& record);
-  // Ends a remote run (done, cancelled or failed).
-  void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state, const std::string& error);
-  bool IsCancelled(const std::shared_ptr<Job>& job);
+                                   const EpisodeRecord& record) override;
+  void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state,
+                 const std::string& error) override;
+  bool IsCancelled(const std::shared_ptr<Job>& job) override;
   // Workers outside the server (gnbench-worker over the Workers service,
   // server/service/worker_service.h) lease episodes from the same queue as the server's own
   // threads. A lease lasts `lease_s` unless renewed; an expired one goes back to the queue, first
   // in line, and its late result is dropped.
   void ConfigureLeases(double lease_s, std::string models_digest);
-  // Waits up to `wait` for an episode to start; OK with an empty lease when none came.
   grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
-                     proto::EpisodeLease* out);
-  // NOT_FOUND once the lease has expired (or its job ended).
-  grpc::Status Renew(const std::string& lease);
-  // Stores the leased episode's result (as the server's threads store theirs), or with `error`
-  // puts it back in the queue. ABORTED for an expired lease: the result is dropped.
+                     proto::EpisodeLease* out) override;
+  grpc::Status Renew(const std::string& lease) override;
   grpc::Status Complete(const std::string& lease, const proto::EpisodeResult& result,
-                        const std::string& error);
-
+                        const std::string& error) override;
   // Called when the server begins to stop (SIGTERM): remote runs cut by it are recorded as such.
   void BeginShutdown();
-  // OK, or why no work can be stored now (RESOURCE_EXHAUSTED for a full disk, retried each
-  // second; UNAVAILABLE for a database deleted or replaced under the server).
-  grpc::Status StorageStatus();
-
-  // `caller` must own the job when `check_owner`.
+  grpc::Status StorageStatus() override;
   grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id,
-                      proto::JobInfo* out);
-  std::vector<proto::JobInfo> List(const std::string& owner);
-  grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out);
-
-  // Watching: the job as it stands, then an event per finished episode (from the first), then the
-  // end. An ended job comes from the store (with its episodes, by index, when `episodes`).
-  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out, bool episodes = false);
-  // Waits up to `timeout` for episodes after `cursor` or the end of the job. Fills `events`
-  // (with the job's counts) and returns true when the job has ended and every event was given.
+                      proto::JobInfo* out) override;
+  std::vector<proto::JobInfo> List(const std::string& owner) override;
+  grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out) override;
+  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out,
+                    bool episodes = false) override;
   bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,
-                  std::vector<proto::JobEvent>* events, std::chrono::milliseconds timeout);
-  proto::JobEvent Snapshot(const std::shared_ptr<Job>& job);
+                  std::vector<proto::JobEvent>* events, std::chrono::milliseconds timeout) override;
+  proto::JobEvent Snapshot(const std::shared_ptr<Job>& job) override;
 
  private:
   grpc::Status Admit(const std::string& owner, const std::string& quota_key,

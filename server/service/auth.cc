@@ -64,12 +64,20 @@ std::string TokenTable::SharedName(const TokenTable& other) const {
   return "";
 }
 
-grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
-                                      std::string* owner) const {
+Caller CallerOf(const grpc::ServerContext& context) {
+  Caller c;
   const auto& md = context.client_metadata();
-  auto it = md.find("authorization");
-  if (!refused_.empty() && it != md.end()) {
-    const std::string value(it->second.data(), it->second.size());
+  if (auto it = md.find("authorization"); it != md.end()) {
+    c.authorization = std::string(it->second.data(), it->second.size());
+  }
+  c.peer = context.peer();
+  return c;
+}
+
+grpc::Status TokenTable::Authenticate(const Caller& caller, std::string* owner) const {
+  const std::optional<std::string>& it = caller.authorization;
+  if (!refused_.empty() && it) {
+    const std::string& value = *it;
     if (value.rfind("Bearer ", 0) == 0) {
       const std::string token = value.substr(7);
       for (const auto& [known, why] : refused_) {
@@ -81,11 +89,11 @@ grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
     *owner = "anonymous";
     return grpc::Status::OK;
   }
-  if (it == md.end()) {
+  if (!it) {
     return {grpc::StatusCode::UNAUTHENTICATED,
             "authorization: missing (send 'authorization: Bearer TOKEN')"};
   }
-  const std::string value(it->second.data(), it->second.size());
+  const std::string& value = *it;
   const std::string prefix = "Bearer ";
   if (value.rfind(prefix, 0) != 0)
     return {grpc::StatusCode::UNAUTHENTICATED, "authorization: expected 'Bearer TOKEN'"};
@@ -99,10 +107,9 @@ grpc::Status TokenTable::Authenticate(const grpc::ServerContext& context,
   return {grpc::StatusCode::UNAUTHENTICATED, "authorization: unknown token"};
 }
 
-std::string TokenTable::QuotaKey(const grpc::ServerContext& context,
-                                 const std::string& owner) const {
+std::string TokenTable::QuotaKey(const Caller& caller, const std::string& owner) const {
   if (enabled_) return owner;
-  std::string peer = context.peer();  // "ipv4:127.0.0.1:54321", "ipv6:[::1]:54321"
+  std::string peer = caller.peer;  // "ipv4:127.0.0.1:54321", "ipv6:[::1]:54321"
   if (const size_t colon = peer.rfind(':'); colon != std::string::npos && colon > 5)
     peer.resize(colon);
   return "peer " + peer;

@@ -4,9 +4,18 @@
 #include <grpcpp/grpcpp.h>
 
 #include <map>
+#include <optional>
 #include <string>
 
 namespace gnbench {
+
+// What a call says of its caller: its "authorization" metadata (absent: none sent) and its peer
+// ("ipv4:127.0.0.1:54321"). Handlers take this rather than the gRPC ServerContext.
+struct Caller {
+  std::optional<std::string> authorization;
+  std::string peer;
+};
+Caller CallerOf(const grpc::ServerContext& context);
 
 class TokenTable {
  public:
@@ -23,7 +32,10 @@ class TokenTable {
   std::string SharedName(const TokenTable& other) const;
   bool enabled() const { return enabled_; }
   // The caller's name from "authorization: Bearer TOKEN", or UNAUTHENTICATED naming what is wrong.
-  grpc::Status Authenticate(const grpc::ServerContext& context, std::string* owner) const;
+  grpc::Status Authenticate(const Caller& caller, std::string* owner) const;
+  grpc::Status Authenticate(const grpc::ServerContext& context, std::string* owner) const {
+    return Authenticate(CallerOf(context), owner);
+  }
   // Whom a caller's quotas count against: its token's name, or without tokens (everyone is
   // "anonymous") its peer's address without the port ("peer ipv4:127.0.0.1").
   // Whether `name` is a token's name ("anonymous" on an open server).
@@ -34,7 +46,10 @@ class TokenTable {
     }
     return false;
   }
-  std::string QuotaKey(const grpc::ServerContext& context, const std::string& owner) const;
+  std::string QuotaKey(const Caller& caller, const std::string& owner) const;
+  std::string QuotaKey(const grpc::ServerContext& context, const std::string& owner) const {
+    return QuotaKey(CallerOf(context), owner);
+  }
 
  private:
   bool enabled_ = false;

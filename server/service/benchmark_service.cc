@@ -8,35 +8,52 @@
 #include "server/service/handlers/watch_handler.h"
 
 namespace gnbench {
+namespace {
+
+// Watch's events onto the call's stream.
+class StreamSink final : public EventSink {
+ public:
+  StreamSink(grpc::ServerContext& context, grpc::ServerWriter<proto::JobEvent>* writer)
+      : context_(context), writer_(writer) {}
+  bool Write(const proto::JobEvent& event) override { return writer_->Write(event); }
+  bool Cancelled() override { return context_.IsCancelled(); }
+
+ private:
+  grpc::ServerContext& context_;
+  grpc::ServerWriter<proto::JobEvent>* writer_;
+};
+
+}  // namespace
 
 grpc::Status BenchmarkService::Submit(grpc::ServerContext* context,
                                       const proto::SubmitRequest* request,
                                       proto::SubmitResponse* response) {
-  return HandleSubmit(ctx_, *context, *request, response);
+  return HandleSubmit(ctx_, CallerOf(*context), *request, response);
 }
 
 grpc::Status BenchmarkService::Watch(grpc::ServerContext* context,
                                      const proto::WatchRequest* request,
                                      grpc::ServerWriter<proto::JobEvent>* writer) {
-  return HandleWatch(ctx_, *context, *request, writer);
+  StreamSink sink(*context, writer);
+  return HandleWatch(ctx_, CallerOf(*context), *request, sink);
 }
 
 grpc::Status BenchmarkService::GetReport(grpc::ServerContext* context,
                                          const proto::ReportRequest* request,
                                          proto::JobReport* response) {
-  return HandleReport(ctx_, *context, *request, response);
+  return HandleReport(ctx_, CallerOf(*context), *request, response);
 }
 
 grpc::Status BenchmarkService::Cancel(grpc::ServerContext* context,
                                       const proto::CancelRequest* request,
                                       proto::CancelResponse* response) {
-  return HandleCancel(ctx_, *context, *request, response);
+  return HandleCancel(ctx_, CallerOf(*context), *request, response);
 }
 
 grpc::Status BenchmarkService::ListJobs(grpc::ServerContext* context,
                                         const proto::ListJobsRequest* request,
                                         proto::ListJobsResponse* response) {
-  return HandleListJobs(ctx_, *context, *request, response);
+  return HandleListJobs(ctx_, CallerOf(*context), *request, response);
 }
 
 grpc::Status RemoteAgentService::Run(

@@ -34,7 +34,7 @@ Action RemoteAgent::Act(const Observation& obs) {
   return out;
 }
 
-std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
+std::string RunRemoteEpisodes(const AreaRegistry& areas, JobEngine& jobs,
                               const std::shared_ptr<Job>& job, const EpisodeOptions& options,
                               Mailbox& mailbox, Outbox& outbox, RemoteAgent& agent) {
   EpisodeExecutor executor;

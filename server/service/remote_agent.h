@@ -15,7 +15,7 @@
 #include "proto/gnbench.grpc.pb.h"
 #include "server/eval/agent.h"
 #include "server/eval/episode.h"
-#include "server/jobs/job_manager.h"
+#include "server/jobs/job_engine.h"
 
 namespace gnbench {
 
@@ -154,7 +154,7 @@ class RemoteAgent final : public Agent {
 // (its task and plan); after it, the stored result. Stops when the job is cancelled or the client
 // goes. Returns "" when every episode ran, else why the run ended ("cancelled", "client
 // disconnected", "storage": an episode could not be stored and the run has failed).
-std::string RunRemoteEpisodes(const AreaRegistry& areas, JobManager& jobs,
+std::string RunRemoteEpisodes(const AreaRegistry& areas, JobEngine& jobs,
                               const std::shared_ptr<Job>& job, const EpisodeOptions& options,
                               Mailbox& mailbox, Outbox& outbox, RemoteAgent& agent);
 

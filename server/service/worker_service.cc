@@ -5,43 +5,56 @@
 
 namespace gnbench {
 
-grpc::Status WorkerService::Check(const grpc::ServerContext& context, std::string* name) const {
+grpc::Status WorkerService::Check(const Caller& caller, std::string* name) const {
   if (!tokens_.enabled()) {
     return {grpc::StatusCode::PERMISSION_DENIED,
             "workers: this server takes no workers (start it with --worker-tokens FILE or "
             "--executor slurm)"};
   }
-  return tokens_.Authenticate(context, name);
+  return tokens_.Authenticate(caller, name);
+}
+
+grpc::Status WorkerService::Lease(const Caller& caller, const proto::LeaseRequest& request,
+                                  proto::EpisodeLease* response) {
+  std::string name;
+  if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
+  if (request.worker().size() > 200)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: worker: longer than 200 characters"};
+  if (!(request.wait_s() >= 0 && request.wait_s() <= 30))
+    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: wait_s: must be 0 to 30 seconds"};
+  const std::string where = request.worker().empty() ? "worker " + name : request.worker();
+  const auto wait = std::chrono::milliseconds(static_cast<long>(request.wait_s() * 1000));
+  return jobs_.Lease(where, wait, response);
+}
+
+grpc::Status WorkerService::Renew(const Caller& caller, const proto::RenewRequest& request) {
+  std::string name;
+  if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
+  return jobs_.Renew(request.lease());
+}
+
+grpc::Status WorkerService::Complete(const Caller& caller, const proto::CompleteRequest& request) {
+  std::string name;
+  if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
+  if (request.error().size() > 4000)
+    return {grpc::StatusCode::INVALID_ARGUMENT, "complete: error: longer than 4000 characters"};
+  return jobs_.Complete(request.lease(), request.result(), request.error());
 }
 
 grpc::Status WorkerService::Lease(grpc::ServerContext* context, const proto::LeaseRequest* request,
                                   proto::EpisodeLease* response) {
-  std::string name;
-  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
-  if (request->worker().size() > 200)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: worker: longer than 200 characters"};
-  if (!(request->wait_s() >= 0 && request->wait_s() <= 30))
-    return {grpc::StatusCode::INVALID_ARGUMENT, "lease: wait_s: must be 0 to 30 seconds"};
-  const std::string where = request->worker().empty() ? "worker " + name : request->worker();
-  const auto wait = std::chrono::milliseconds(static_cast<long>(request->wait_s() * 1000));
-  return jobs_.Lease(where, wait, response);
+  return Lease(CallerOf(*context), *request, response);
 }
 
 grpc::Status WorkerService::Renew(grpc::ServerContext* context, const proto::RenewRequest* request,
                                   proto::RenewResponse*) {
-  std::string name;
-  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
-  return jobs_.Renew(request->lease());
+  return Renew(CallerOf(*context), *request);
 }
 
 grpc::Status WorkerService::Complete(grpc::ServerContext* context,
                                      const proto::CompleteRequest* request,
                                      proto::CompleteResponse*) {
-  std::string name;
-  if (grpc::Status s = Check(*context, &name); !s.ok()) return s;
-  if (request->error().size() > 4000)
-    return {grpc::StatusCode::INVALID_ARGUMENT, "complete: error: longer than 4000 characters"};
-  return jobs_.Complete(request->lease(), request->result(), request->error());
+  return Complete(CallerOf(*context), *request);
 }
 
 }  // namespace gnbench

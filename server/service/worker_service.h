@@ -6,14 +6,14 @@
 #include <grpcpp/grpcpp.h>
 
 #include "proto/gnbench.grpc.pb.h"
-#include "server/jobs/job_manager.h"
+#include "server/jobs/job_engine.h"
 #include "server/service/auth.h"
 
 namespace gnbench {
 
 class WorkerService final : public proto::Workers::Service {
  public:
-  WorkerService(JobManager& jobs, const TokenTable& worker_tokens)
+  WorkerService(JobEngine& jobs, const TokenTable& worker_tokens)
       : jobs_(jobs), tokens_(worker_tokens) {}
   grpc::Status Lease(grpc::ServerContext* context, const proto::LeaseRequest* request,
                      proto::EpisodeLease* response) override;
@@ -21,12 +21,17 @@ class WorkerService final : public proto::Workers::Service {
                      proto::RenewResponse* response) override;
   grpc::Status Complete(grpc::ServerContext* context, const proto::CompleteRequest* request,
                         proto::CompleteResponse* response) override;
+  // The handlers, for a caller (what the overrides above call; in-process tests call them).
+  grpc::Status Lease(const Caller& caller, const proto::LeaseRequest& request,
+                     proto::EpisodeLease* response);
+  grpc::Status Renew(const Caller& caller, const proto::RenewRequest& request);
+  grpc::Status Complete(const Caller& caller, const proto::CompleteRequest& request);
 
  private:
   // The worker's token name, or UNAUTHENTICATED / PERMISSION_DENIED; a table with no token
   // refuses every call.
-  grpc::Status Check(const grpc::ServerContext& context, std::string* name) const;
-  JobManager& jobs_;
+  grpc::Status Check(const Caller& caller, std::string* name) const;
+  JobEngine& jobs_;
   const TokenTable& tokens_;
 };
 

@@ -4,13 +4,13 @@
 
 namespace gnbench {
 
-grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleCancel(const ServiceContext& ctx, const Caller& caller,
                           const proto::CancelRequest& request, proto::CancelResponse* response) {
-  std::string caller;
-  if (grpc::Status s = ctx.tokens.Authenticate(context, &caller); !s.ok()) return s;
+  std::string name;
+  if (grpc::Status s = ctx.tokens.Authenticate(caller, &name); !s.ok()) return s;
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
   grpc::Status s =
-      ctx.jobs.Cancel(caller, ctx.tokens.enabled(), request.job(), response->mutable_job());
+      ctx.jobs.Cancel(name, ctx.tokens.enabled(), request.job(), response->mutable_job());
   Redact(ctx.areas, response->mutable_job());
   return s;
 }

@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleCancel(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleCancel(const ServiceContext& ctx, const Caller& caller,
                           const proto::CancelRequest& request, proto::CancelResponse* response);
 
 }  // namespace gnbench

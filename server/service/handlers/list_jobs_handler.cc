@@ -4,11 +4,11 @@
 
 namespace gnbench {
 
-grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleListJobs(const ServiceContext& ctx, const Caller& caller,
                             const proto::ListJobsRequest& request,
                             proto::ListJobsResponse* response) {
   std::string reader;
-  if (grpc::Status s = AuthorizeRead(ctx, context, nullptr, &reader); !s.ok()) return s;
+  if (grpc::Status s = AuthorizeRead(ctx, caller, nullptr, &reader); !s.ok()) return s;
   std::string owner = request.owner();
   if (!reader.empty()) {
     if (!owner.empty() && owner != reader) {

@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleListJobs(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleListJobs(const ServiceContext& ctx, const Caller& caller,
                             const proto::ListJobsRequest& request,
                             proto::ListJobsResponse* response);
 

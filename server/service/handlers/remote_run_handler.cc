@@ -24,7 +24,7 @@ grpc::Status HandleRemoteRun(const ServiceContext& ctx, grpc::ServerContext& con
   const std::string quota_key = ctx.tokens.QuotaKey(context, owner);
   if (grpc::Status s = ctx.jobs.AcquireRemoteSlot(quota_key); !s.ok()) return s;
   struct Slot {
-    JobManager& jobs;
+    JobEngine& jobs;
     const std::string& key;
     ~Slot() { jobs.ReleaseRemoteSlot(key); }
   } slot{ctx.jobs, quota_key};

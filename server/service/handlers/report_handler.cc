@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleReport(const ServiceContext& ctx, const Caller& caller,
                           const proto::ReportRequest& request, proto::JobReport* response) {
   if (request.job().empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "job: empty"};
   if (ctx.private_reads) {
@@ -12,7 +12,7 @@ grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& 
     if (grpc::Status s = ctx.jobs.Find(request.job(), &job); !s.ok()) return s;
     const proto::JobInfo info = ctx.jobs.Snapshot(job).job();
     std::string reader;
-    if (grpc::Status s = AuthorizeRead(ctx, context, &info, &reader); !s.ok()) return s;
+    if (grpc::Status s = AuthorizeRead(ctx, caller, &info, &reader); !s.ok()) return s;
   }
   std::shared_ptr<const proto::JobReport> report;
   if (grpc::Status s = ctx.jobs.Report(request.job(), &report); !s.ok()) return s;

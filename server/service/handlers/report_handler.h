@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleReport(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleReport(const ServiceContext& ctx, const Caller& caller,
                           const proto::ReportRequest& request, proto::JobReport* response);
 
 }  // namespace gnbench

@@ -2,12 +2,12 @@
 
 namespace gnbench {
 
-grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleSubmit(const ServiceContext& ctx, const Caller& caller,
                           const proto::SubmitRequest& request, proto::SubmitResponse* response) {
   std::string owner;
-  if (grpc::Status s = ctx.tokens.Authenticate(context, &owner); !s.ok()) return s;
+  if (grpc::Status s = ctx.tokens.Authenticate(caller, &owner); !s.ok()) return s;
   if (!request.has_spec()) return {grpc::StatusCode::INVALID_ARGUMENT, "spec: missing"};
-  return ctx.jobs.Submit(owner, ctx.tokens.QuotaKey(context, owner), request.spec(),
+  return ctx.jobs.Submit(owner, ctx.tokens.QuotaKey(caller, owner), request.spec(),
                          response->mutable_job());
 }
 

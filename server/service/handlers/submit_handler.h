@@ -4,7 +4,7 @@
 
 namespace gnbench {
 
-grpc::Status HandleSubmit(const ServiceContext& ctx, const grpc::ServerContext& context,
+grpc::Status HandleSubmit(const ServiceContext& ctx, const Caller& caller,
                           const proto::SubmitRequest& request, proto::SubmitResponse* response);
 
 }  // namespace gnbench
