@@ -8,22 +8,34 @@ grpc::Status LeaderboardService::ListSuites(grpc::ServerContext*, const proto::L
   return grpc::Status::OK;
 }
 
+grpc::Status LeaderboardService::Submit(const Caller& caller,
+                                        const proto::SubmitEntryRequest& request,
+                                        proto::SubmitEntryResponse* response) {
+  std::string owner;
+  if (grpc::Status s = ctx_.tokens.Authenticate(caller, &owner); !s.ok()) return s;
+  return submissions_.Submit(owner, ctx_.tokens.QuotaKey(caller, owner), request,
+                             response->mutable_submission());
+}
+
+grpc::Status LeaderboardService::UploadWeights(const Caller& caller,
+                                               const std::function<bool(proto::WeightChunk*)>& next,
+                                               proto::WeightSet* response) {
+  std::string owner;
+  if (grpc::Status s = ctx_.tokens.Authenticate(caller, &owner); !s.ok()) return s;
+  return submissions_.UploadWeights(next, response);
+}
+
 grpc::Status LeaderboardService::Submit(grpc::ServerContext* context,
                                         const proto::SubmitEntryRequest* request,
                                         proto::SubmitEntryResponse* response) {
-  std::string owner;
-  if (grpc::Status s = ctx_.tokens.Authenticate(*context, &owner); !s.ok()) return s;
-  return submissions_.Submit(owner, ctx_.tokens.QuotaKey(*context, owner), *request,
-                             response->mutable_submission());
+  return Submit(CallerOf(*context), *request, response);
 }
 
 grpc::Status LeaderboardService::UploadWeights(grpc::ServerContext* context,
                                                grpc::ServerReader<proto::WeightChunk>* reader,
                                                proto::WeightSet* response) {
-  std::string owner;
-  if (grpc::Status s = ctx_.tokens.Authenticate(*context, &owner); !s.ok()) return s;
-  return submissions_.UploadWeights([&](proto::WeightChunk* c) { return reader->Read(c); },
-                                    response);
+  return UploadWeights(
+      CallerOf(*context), [&](proto::WeightChunk* c) { return reader->Read(c); }, response);
 }
 
 grpc::Status LeaderboardService::GetSubmission(grpc::ServerContext*,

@@ -1,6 +1,8 @@
 #pragma once
 // The Leaderboard service: suites, submissions and standings (server/leaderboard/submissions.h).
 // Submitting needs a token where the server has --tokens; reading is open.
+#include <functional>
+
 #include "proto/gnbench.grpc.pb.h"
 #include "server/leaderboard/submissions.h"
 #include "server/service/service_context.h"
@@ -24,6 +26,14 @@ class LeaderboardService final : public proto::Leaderboard::Service {
                                proto::ListSubmissionsResponse* response) override;
   grpc::Status Standings(grpc::ServerContext*, const proto::StandingsRequest* request,
                          proto::StandingsResponse* response) override;
+
+  // The handlers that need the caller (what the overrides above call; in-process tests call
+  // them). UploadWeights' `next` gives each chunk in turn, false at the end.
+  grpc::Status Submit(const Caller& caller, const proto::SubmitEntryRequest& request,
+                      proto::SubmitEntryResponse* response);
+  grpc::Status UploadWeights(const Caller& caller,
+                             const std::function<bool(proto::WeightChunk*)>& next,
+                             proto::WeightSet* response);
 
  private:
   ServiceContext ctx_;
