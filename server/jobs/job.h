@@ -14,6 +14,11 @@
 
 namespace gnbench {
 
+// Queued or running.
+inline bool JobActive(proto::JobState s) {
+  return s == proto::JOB_QUEUED || s == proto::JOB_RUNNING;
+}
+
 struct Job {
   proto::JobInfo info;
   ExpandedJob expanded;
