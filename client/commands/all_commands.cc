@@ -1,0 +1,15 @@
+#include "client/commands/command.h"
+
+namespace gnbench::client {
+
+std::vector<std::unique_ptr<Command>> AllCommands() {
+  std::vector<std::unique_ptr<Command>> all;
+  for (auto make : {AreasCommand, AreaCommand, RenderCommand, SubmitCommand, WatchCommand,
+                    ReportCommand, JobsCommand, CancelCommand, RunCommand, SuitesCommand,
+                    StandingsCommand, SubmissionCommand, BaselinesCommand, SubmissionsCommand}) {
+    all.push_back(make());
+  }
+  return all;
+}
+
+}  // namespace gnbench::client
