@@ -94,6 +94,15 @@ def main():
         metadata.append(("authorization", "Bearer " + os.environ["GNBENCH_TOKEN"]))
     channel = grpc.insecure_channel(args.server)
     stub = pb_grpc.RemoteAgentStub(channel)
+    try:
+        return run(grpc, stub, requests, metadata, outgoing, pb)
+    finally:
+        outgoing.put(None)
+        channel.close()  # an open channel can hold the interpreter at exit
+
+
+def run(grpc, stub, requests, metadata, outgoing, pb):
+    """Answers the server's observations over one RemoteAgent.Run stream; the exit code."""
     successes = episodes = 0
     try:
         for m in stub.Run(requests(), metadata=metadata):
