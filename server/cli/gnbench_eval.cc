@@ -207,16 +207,22 @@ int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"gnbench-eval: run a navigation task suite and report the paper's metrics"};
+// gnbench-eval's flags (the merge subcommand's apart).
+struct EvalFlags {
   std::vector<std::string> maps_dirs;
   std::string area_name = "demo", agent = "expert", tasks_spec = "authors", out_dir, difficulty;
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
   bool no_pictures = false, traces = false;
   std::string protocol = "authors", models = DefaultModelsDir();
+  std::string shard_text, random_starts = "node";
+  std::vector<std::string> shard_dirs, merge_maps;
+  std::string merge_out;
+  bool merge_no_pictures = false, merge_traces = false;
+  CLI::App* Add(CLI::App& app);  // returns the merge subcommand
+};
+
+CLI::App* EvalFlags::Add(CLI::App& app) {
   app.add_option("--maps", maps_dirs,
                  "folder of area_X.yaml bundles (repeatable; the demo area is always there)");
   app.add_option("--area", area_name, "area name (the yaml's stem), e.g. area_3 or demo");
@@ -235,15 +241,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir,
                  "output folder for report.json, report.md, episodes.csv (required); with --shard "
                  "the shard folder");
-  std::string shard_text;
   app.add_option("--shard", shard_text,
                  "I/N: run only the I-th of N parts of the task list (by position; e.g. "
                  "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT) into a shard folder for merge");
   CLI::App* merge = app.add_subcommand(
       "merge", "merge the shard folders of one --shard run: reports byte-identical to one run");
-  std::vector<std::string> shard_dirs, merge_maps;
-  std::string merge_out;
-  bool merge_no_pictures = false, merge_traces = false;
   merge->add_option("--out", merge_out, "output folder")->required();
   merge->add_option("--maps", merge_maps,
                     "where the area's bundle is now (default: the path the shards recorded)");
@@ -255,7 +257,6 @@ int main(int argc, char** argv) {
                  "dataset annotator's neighbour rule), gnbench (exact rooms, the start unjudged, "
                  "gnbench's stuck rule) or gnbench_neighbour")
       ->check(CLI::IsMember({"authors", "neighbour", "gnbench", "gnbench_neighbour"}));
-  std::string random_starts = "node";
   app.add_option("--random-starts", random_starts,
                  "with random:N, where starts lie: node (the start room's node) or room (anywhere "
                  "clear in the room, as "
@@ -263,137 +264,172 @@ int main(int argc, char** argv) {
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   app.add_flag("--traces", traces,
                "also write traces.csv: every step's pose, command, node and behaviours");
+  return merge;
+}
+
+// The task list --tasks names (random tasks drawn as the server draws a job's: a room node in a
+// wall is never a start); `scene` is compiled when drawing them needed it.
+std::vector<NavTask> LoadTasks(EvalFlags& f, const Area& area, const std::string& yaml,
+                               std::shared_ptr<const CompiledScene>* scene) {
+  const StartPlacement starts = StartPlacementFromName(f.random_starts, "--random-starts");
+  if (starts != StartPlacement::kNode && f.tasks_spec.rfind("random:", 0) != 0) {
+    throw std::invalid_argument("--random-starts: applies to --tasks random:N only, got --tasks " +
+                                f.tasks_spec);
+  }
+  std::vector<NavTask> tasks;
+  if (f.tasks_spec == "authors") {
+    const fs::path t = fs::path(yaml).parent_path() / (f.area_name + "_tasks.json");
+    if (!fs::exists(t)) throw std::invalid_argument("--tasks authors: no " + t.string());
+    tasks = AuthorsTasks(area, t.string());
+  } else if (f.tasks_spec.rfind("random:", 0) == 0) {
+    int n = 0;
+    try {
+      n = std::stoi(f.tasks_spec.substr(7));
+    } catch (...) {
+      throw std::invalid_argument("--tasks: random:N needs a count, got '" + f.tasks_spec + "'");
+    }
+    if (n < 1 || n > 100000)
+      throw std::invalid_argument("--tasks: random:N needs 1 <= N <= 100000");
+    RandomTaskFilter filter;
+    filter.start = starts;
+    if (f.difficulty == "I") filter.difficulty = Difficulty::kI;
+    if (f.difficulty == "II") filter.difficulty = Difficulty::kII;
+    if (f.difficulty == "III") filter.difficulty = Difficulty::kIII;
+    // Only tasks that can run, drawn as the server draws a job's (a room node in a wall is
+    // never a start).
+    *scene = CompiledScene::Compile(area);
+    Sim check(*scene);
+    filter.runnable = [&](const NavTask& t) { return TaskProblem(area, check, t).empty(); };
+    tasks = RandomTasks(area, n, f.seed, filter);
+    f.tasks_spec = RandomTaskSpec(n, filter.start);
+  } else {
+    std::string text;
+    try {
+      text = ReadFile(f.tasks_spec);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--tasks: ") + e.what());
+    }
+    if (text.find("\"start_px\"") != std::string::npos) {
+      tasks = AuthorsTasks(area, f.tasks_spec);
+    } else {
+      tasks = TasksFromJson(text, f.tasks_spec);
+    }
+  }
+  return tasks;
+}
+
+// What every shard of one run agrees on.
+nlohmann::ordered_json ShardSpec(const EvalFlags& f, const Area& area, const std::string& yaml,
+                                 const std::vector<NavTask>& tasks) {
+  nlohmann::ordered_json shard_spec;
+  shard_spec["area"] = area.name;
+  shard_spec["area_digest"] = FilesDigest(BundleFiles(area, yaml));
+  shard_spec["agent"] = f.agent;
+  shard_spec["models_digest"] = FolderDigest(f.models);
+  shard_spec["tasks_spec"] = f.tasks_spec;
+  shard_spec["tasks_digest"] = Sha256Hex({TasksToJson(tasks)});
+  shard_spec["tasks"] = tasks.size();
+  shard_spec["seed"] = f.seed;
+  shard_spec["protocol"] = f.protocol;
+  shard_spec["max_steps"] = f.max_steps;
+  return shard_spec;
+}
+
+// A progress bar on a terminal, a line per episode otherwise.
+std::function<void(int, int, const EpisodeRecord&)> Progress() {
+  const bool tty = isatty(2);
+  const auto t0 = std::chrono::steady_clock::now();
+  return [tty, t0](int done, int total, const EpisodeRecord& e) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double eta = done ? el / done * (total - done) : 0;
+    if (tty) {
+      const int width = 30, filled = width * done / total;
+      std::fprintf(stderr, "\r[%s%s] %d/%d  ETA %.0fs  ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done, total, eta);
+      if (done == total) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "episode %d/%d: task %d %s\n", done, total, e.task_id,
+                   OutcomeName(e.outcome));
+    }
+  };
+}
+
+void PrintSummary(const EvalFlags& f, const Area& area, const RunSummary& summary) {
+  const auto sr = summary.success.value();
+  const auto ceiling = summary.ceiling.value();
+  std::printf(
+      "%s on %s (%s protocol): %d episodes, success %s, plan completion %s, protocol ceiling "
+      "%s\n",
+      f.agent.c_str(), area.name.c_str(), f.protocol.c_str(), summary.episodes,
+      sr ? (std::to_string(100 * *sr).substr(0, 5) + "%").c_str() : "-",
+      summary.plan_completion()
+          ? (std::to_string(100 * *summary.plan_completion()).substr(0, 5) + "%").c_str()
+          : "-",
+      ceiling ? (std::to_string(100 * *ceiling).substr(0, 5) + "%").c_str() : "-");
+  std::printf("reports in %s\n", f.out_dir.c_str());
+}
+
+int RunEval(EvalFlags& f, const AgentRegistry& registry) {
+  f.maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
+  const std::string yaml = FindAreaYaml(f.maps_dirs, f.area_name, "--area");
+  const Area area = LoadArea(yaml);
+  std::shared_ptr<const CompiledScene> scene;
+  std::vector<NavTask> tasks = LoadTasks(f, area, yaml, &scene);
+  if (tasks.empty()) throw std::invalid_argument("--tasks: the task list is empty");
+  const MakeAgentFn make_agent = [&] { return registry.Make(f.agent); };
+  make_agent();  // an unknown agent or unreadable weights fail before the scene is compiled
+  if (!scene) scene = CompiledScene::Compile(area);
+  SuiteOptions options;
+  options.workers = f.workers;
+  options.seed = f.seed;
+  options.episode.max_steps = f.max_steps;
+  options.episode.protocol = ProtocolFromName(f.protocol);
+  Shard shard;
+  if (!f.shard_text.empty()) shard = Shard::Parse(f.shard_text);
+  const auto [first, last] = shard.Range(static_cast<int>(tasks.size()));
+  nlohmann::ordered_json shard_spec;
+  if (shard.count > 1) shard_spec = ShardSpec(f, area, yaml, tasks);
+  const std::vector<NavTask> all_tasks = tasks;
+  tasks = std::vector<NavTask>(all_tasks.begin() + first, all_tasks.begin() + last);
+  options.progress = Progress();
+  const std::vector<EpisodeRecord> records = RunSuite({&area, scene}, tasks, make_agent, options);
+  if (shard.count > 1) {
+    WriteShard(f.out_dir, shard, shard_spec, yaml, all_tasks, records, first);
+    std::printf("%s on %s: shard %d/%d, tasks %d to %d of %zu, written to %s\n", f.agent.c_str(),
+                area.name.c_str(), shard.index, shard.count, first, last - 1, all_tasks.size(),
+                f.out_dir.c_str());
+    return 0;
+  }
+  const RunSummary summary = WriteReports(f.out_dir, area, tasks, records, f.seed, f.tasks_spec,
+                                          f.protocol, !f.no_pictures, f.traces);
+  PrintSummary(f, area, summary);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gnbench-eval: run a navigation task suite and report the paper's metrics"};
+  EvalFlags f;
+  CLI::App* merge = f.Add(app);
   CLI11_PARSE(app, argc, argv);
   if (merge->parsed()) {
     try {
-      return Merge(shard_dirs, merge_out, merge_maps, !merge_no_pictures, merge_traces);
+      return Merge(f.shard_dirs, f.merge_out, f.merge_maps, !f.merge_no_pictures, f.merge_traces);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gnbench-eval: %s\n", e.what());
       return 2;
     }
   }
-  if (out_dir.empty()) {
+  if (f.out_dir.empty()) {
     std::fprintf(stderr, "gnbench-eval: --out is required\n");
     return 2;
   }
-  const AgentRegistry registry = BuiltinAgents(models);
+  const AgentRegistry registry = BuiltinAgents(f.models);
   try {
-    maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
-    const std::string yaml = FindAreaYaml(maps_dirs, area_name, "--area");
-    const Area area = LoadArea(yaml);
-    const StartPlacement starts = StartPlacementFromName(random_starts, "--random-starts");
-    if (starts != StartPlacement::kNode && tasks_spec.rfind("random:", 0) != 0) {
-      throw std::invalid_argument(
-          "--random-starts: applies to --tasks random:N only, got --tasks " + tasks_spec);
-    }
-    std::vector<NavTask> tasks;
-    std::shared_ptr<const CompiledScene> scene;
-    if (tasks_spec == "authors") {
-      const fs::path t = fs::path(yaml).parent_path() / (area_name + "_tasks.json");
-      if (!fs::exists(t)) throw std::invalid_argument("--tasks authors: no " + t.string());
-      tasks = AuthorsTasks(area, t.string());
-    } else if (tasks_spec.rfind("random:", 0) == 0) {
-      int n = 0;
-      try {
-        n = std::stoi(tasks_spec.substr(7));
-      } catch (...) {
-        throw std::invalid_argument("--tasks: random:N needs a count, got '" + tasks_spec + "'");
-      }
-      if (n < 1 || n > 100000)
-        throw std::invalid_argument("--tasks: random:N needs 1 <= N <= 100000");
-      RandomTaskFilter filter;
-      filter.start = starts;
-      if (difficulty == "I") filter.difficulty = Difficulty::kI;
-      if (difficulty == "II") filter.difficulty = Difficulty::kII;
-      if (difficulty == "III") filter.difficulty = Difficulty::kIII;
-      // Only tasks that can run, drawn as the server draws a job's (a room node in a wall is
-      // never a start).
-      scene = CompiledScene::Compile(area);
-      Sim check(scene);
-      filter.runnable = [&](const NavTask& t) { return TaskProblem(area, check, t).empty(); };
-      tasks = RandomTasks(area, n, seed, filter);
-      tasks_spec = RandomTaskSpec(n, filter.start);
-    } else {
-      std::string text;
-      try {
-        text = ReadFile(tasks_spec);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(std::string("--tasks: ") + e.what());
-      }
-      if (text.find("\"start_px\"") != std::string::npos) {
-        tasks = AuthorsTasks(area, tasks_spec);
-      } else {
-        tasks = TasksFromJson(text, tasks_spec);
-      }
-    }
-    if (tasks.empty()) throw std::invalid_argument("--tasks: the task list is empty");
-    const MakeAgentFn make_agent = [&] { return registry.Make(agent); };
-    make_agent();  // an unknown agent or unreadable weights fail before the scene is compiled
-    if (!scene) scene = CompiledScene::Compile(area);
-    SuiteOptions options;
-    options.workers = workers;
-    options.seed = seed;
-    options.episode.max_steps = max_steps;
-    options.episode.protocol = ProtocolFromName(protocol);
-    Shard shard;
-    if (!shard_text.empty()) shard = Shard::Parse(shard_text);
-    const auto [first, last] = shard.Range(static_cast<int>(tasks.size()));
-    nlohmann::ordered_json shard_spec;
-    if (shard.count > 1) {  // what every shard of one run agrees on
-      shard_spec["area"] = area.name;
-      shard_spec["area_digest"] = FilesDigest(BundleFiles(area, yaml));
-      shard_spec["agent"] = agent;
-      shard_spec["models_digest"] = FolderDigest(models);
-      shard_spec["tasks_spec"] = tasks_spec;
-      shard_spec["tasks_digest"] = Sha256Hex({TasksToJson(tasks)});
-      shard_spec["tasks"] = tasks.size();
-      shard_spec["seed"] = seed;
-      shard_spec["protocol"] = protocol;
-      shard_spec["max_steps"] = max_steps;
-    }
-    const std::vector<NavTask> all_tasks = tasks;
-    tasks = std::vector<NavTask>(all_tasks.begin() + first, all_tasks.begin() + last);
-    const bool tty = isatty(2);
-    const auto t0 = std::chrono::steady_clock::now();
-    options.progress = [&](int done, int total, const EpisodeRecord& e) {
-      const double el =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double eta = done ? el / done * (total - done) : 0;
-      if (tty) {
-        const int width = 30, filled = width * done / total;
-        std::fprintf(stderr, "\r[%s%s] %d/%d  ETA %.0fs  ", std::string(filled, '#').c_str(),
-                     std::string(width - filled, '.').c_str(), done, total, eta);
-        if (done == total) std::fprintf(stderr, "\n");
-      } else {
-        std::fprintf(stderr, "episode %d/%d: task %d %s\n", done, total, e.task_id,
-                     OutcomeName(e.outcome));
-      }
-    };
-    const std::vector<EpisodeRecord> records = RunSuite({&area, scene}, tasks, make_agent, options);
-    if (shard.count > 1) {
-      WriteShard(out_dir, shard, shard_spec, yaml, all_tasks, records, first);
-      std::printf("%s on %s: shard %d/%d, tasks %d to %d of %zu, written to %s\n", agent.c_str(),
-                  area.name.c_str(), shard.index, shard.count, first, last - 1, all_tasks.size(),
-                  out_dir.c_str());
-      return 0;
-    }
-    const RunSummary summary = WriteReports(out_dir, area, tasks, records, seed, tasks_spec,
-                                            protocol, !no_pictures, traces);
-    const auto sr = summary.success.value();
-    const auto ceiling = summary.ceiling.value();
-    std::printf(
-        "%s on %s (%s protocol): %d episodes, success %s, plan completion %s, protocol ceiling "
-        "%s\n",
-        agent.c_str(), area.name.c_str(), protocol.c_str(), summary.episodes,
-        sr ? (std::to_string(100 * *sr).substr(0, 5) + "%").c_str() : "-",
-        summary.plan_completion()
-            ? (std::to_string(100 * *summary.plan_completion()).substr(0, 5) + "%").c_str()
-            : "-",
-        ceiling ? (std::to_string(100 * *ceiling).substr(0, 5) + "%").c_str() : "-");
-    std::printf("reports in %s\n", out_dir.c_str());
+    return RunEval(f, registry);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-eval: %s\n", e.what());
     return 2;
   }
-  return 0;
 }
