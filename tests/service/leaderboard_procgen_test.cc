@@ -54,10 +54,15 @@ TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
   }
   // procgen-v1 would write 150 floors: this server reads pg and the demo suite alone.
   fs::remove(suites / "procgen-v1.yaml");
+  // A fixed secret: every run of this test draws the same hidden floors (the database's own
+  // secret, a random one, is tried last).
+  const fs::path secret = tmp_.path() / "secret";
+  std::ofstream(secret) << "procgen-test-secret\n";
   std::string digest[2];
   proto::SuiteSplit val;
   for (int run = 0; run < 2; ++run) {
-    testing::RunningServer server = Start({"--suites", suites.string(), "--procgen"});
+    testing::RunningServer server =
+        Start({"--suites", suites.string(), "--procgen", "--leaderboard-secret", secret.string()});
     ASSERT_FALSE(server.address.empty());
     Board b(server.address);
     const proto::ListSuitesResponse r = b.Suites();
@@ -130,14 +135,14 @@ TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
       EXPECT_EQ(areas->RenderDepth(&ctx2, d, &img).error_code(), StatusCode::PERMISSION_DENIED);
     }
     if (run == 0) {
-      // The expert on the hidden floors: it succeeds on 96 % of generated floors' tasks
-      // (docs/floors.md), here on at least 9 of 12.
+      // The expert on the hidden floors the fixed secret draws: it succeeds on all 12 tasks (on
+      // a floor drawn at random, on 75 % to 100 %: docs/floors.md).
       proto::SubmissionStatus sub;
       ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub, "pg").ok());
       const proto::GetSubmissionResponse g = b.WaitEnd(sub.job().id());
       ASSERT_EQ(g.submission().job().state(), proto::JOB_DONE);
       EXPECT_EQ(g.score().success().attempts(), 12);
-      EXPECT_GE(g.score().success().successes(), 9);
+      EXPECT_EQ(g.score().success().successes(), 12);
       EXPECT_EQ(g.score().per_area().at("pg_test_003").attempts(), 4);
       EXPECT_EQ(g.score().outcomes(), "") << "no per-episode outcome of a hidden split";
       EXPECT_EQ(g.submission().job().spec().seed(), 0u) << "a hidden split's seed is cleared";
@@ -147,7 +152,7 @@ TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
     }
   }
   EXPECT_EQ(digest[0], digest[1]);
-  // Another database, another secret: other hidden floors; the public ones stay.
+  // Another database, its own secret: other hidden floors; the public ones stay.
   testing::RunningServer other = testing::StartServer(
       {"--workers", "1", "--suites", suites.string(), "--procgen", "--db",
        (tmp_.path() / "other.sqlite").string(), "--hidden-maps", hidden_.string()});

@@ -106,9 +106,11 @@ mkdir -p "$work/suites"
 cp "$src/maps/suites/demo-v1.yaml" "$work/suites/"
 printf 'name: pg\nversion: 1\nsplits:\n  - {name: test, hidden: true, procgen: {floors: 2, tasks: 3}}\n' \
   >"$work/suites/pg.yaml"
+# A fixed secret: the hidden split's floors are drawn from it, so every run judges the same ones.
+echo "slurm-test-secret" >"$work/secret"
 start_server slurm 0 --workers 0 --executor slurm --slurm-workers 2 --lease-s 2 \
   --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db" \
-  --suites "$work/suites" --procgen
+  --suites "$work/suites" --procgen --leaderboard-secret "$work/secret"
 slurm_address=$address
 grep -q "2 on slurm" "$work/slurm.out" || fail "the server does not say it runs 2 workers on slurm"
 name=
@@ -225,7 +227,7 @@ echo "killed the server at $done_now/600 episodes of $job2"
 [[ $(squeue -h -n "$name" -t RUNNING -o %i | wc -l) == 2 ]] || fail "the worker jobs did not outlive the server"
 start_server slurm2 "${slurm_address##*:}" --workers 0 --executor slurm --slurm-workers 2 \
   --lease-s 2 --tokens "$work/users" --worker-tokens "$work/workers" --db "$work/slurm.db" \
-  --suites "$work/suites" --procgen
+  --suites "$work/suites" --procgen --leaderboard-secret "$work/secret"
 [[ "$address" == "$slurm_address" ]] || fail "the restarted server is on $address, not $slurm_address"
 grep -q "job $job2 resumed" "$work/slurm2.err" || fail "the job was not resumed"
 GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" watch "$job2" \
@@ -239,14 +241,15 @@ fi
 echo "server restarted mid-job: resumed on the same 2 worker jobs, byte-identical"
 
 # 6. A hidden procgen split's floors (written beside the database) reach the workers: its
-#    submission runs there, every episode judged (the expert, which succeeds on 96 % of floors'
-#    tasks: at least 4 of 6 here).
+#    submission runs there, every episode judged. The fixed secret draws the same two floors each
+#    run; the expert succeeds on all 6 of their tasks (a drawn pair can hold a floor where it
+#    fails on half: floors range from 75 % to 100 %).
 grep -q "pg/test: 2 floors kept in $work/slurm.db.procgen/pg/test" "$work/slurm2.err" \
   || fail "the restarted server did not keep the split's floors"
 GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" run --suite pg \
   --split test --name Expert --agent expert --min-success 0.66 >"$work/procgen.log" 2>&1 \
   || fail "the procgen submission on the workers: $(tail -3 "$work/procgen.log")"
-grep -q "success [456]/6 " "$work/procgen.log" || fail "procgen: $(tail -3 "$work/procgen.log")"
+grep -q "success 6/6 " "$work/procgen.log" || fail "procgen: $(tail -3 "$work/procgen.log")"
 echo "procgen: $(grep -o 'success [0-9]*/6[^.]*' "$work/procgen.log") on the Slurm workers"
 
 # 7. SIGTERM: the server cancels its worker jobs.
