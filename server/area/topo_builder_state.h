@@ -83,12 +83,41 @@ struct Station {
   int forward = -1, backward = -1;  // node indices: towards b, towards a
 };
 
+// A node and an edge of the map written (Builder::Emit).
+struct OutNode {
+  std::string name;
+  Vec pos;           // pixels
+  std::string kind;  // "room", "door" or "corridor"
+};
+
+struct OutEdge {
+  int source, target;
+  Behavior behavior;
+};
+
+nlohmann::json GraphJson(const std::vector<OutNode>& nodes, const std::vector<OutEdge>& edges);
+
+// The stages run in Run's order; each reads what the ones before it left in the build state.
+// Public for the stages' unit tests (tests/area/topo_*_test.cc), which run a prefix of them on a
+// small grid and read the state through the accessors.
 class Builder {
  public:
   Builder(const Area& area, const TopoBuildOptions& o)
       : area_(area), o_(o), res_(area.resolution()), rows_(area.rows), cols_(area.cols) {}
 
   TopoBuildResult Run();
+
+  // The build state.
+  const Grid<uint8_t>& passable() const { return passable_; }
+  const Grid<int>& label() const { return label_; }
+  const Grid<uint8_t>& corridor() const { return corridor_; }
+  const Grid<uint8_t>& skeleton() const { return skeleton_; }
+  const Grid<int>& region() const { return region_; }
+  const std::vector<Door>& doors() const { return doors_; }
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+  const std::vector<Branch>& branches() const { return branches_; }
+  const std::vector<Station>& stations() const { return stations_; }
+  const std::set<int>& branchless() const { return branchless_; }
 
  private:
   const Area& area_;
@@ -106,7 +135,10 @@ class Builder {
   std::vector<Branch> branches_;
   std::vector<Station> stations_;
   TopoBuildStats stats_;
+  std::set<int> branchless_;  // corridor rooms whose skeleton has no branch (ConnectRegions)
+  Grid<uint8_t> scratch_;
 
+ public:
   bool In(int r, int c) const { return r >= 0 && c >= 0 && r < rows_ && c < cols_; }
   Kind KindAt(int r, int c) const;
   double Clearance(const Vec& p) const;
@@ -127,13 +159,19 @@ class Builder {
 
   // ------------------------------------------------------------------ corridor skeleton
   void Skeleton();
+  std::unordered_map<int, int> RoomIndexOfId() const;  // room id -> index into area.rooms
+  // The corridor rooms' cells, shaped by their walls, not their furniture.
+  void MarkCorridors(const std::unordered_map<int, int>& index_of_id);
+  void FillHoles();  // small enclosed holes (furniture, pillars) become corridor
+  // Each corridor cell's corridor room; the skeleton starts as the corridors less their borders.
+  void AssignRegions(const std::unordered_map<int, int>& index_of_id);
+  void Thin();  // Zhang-Suen thinning of each corridor room on its own
 
   // Open spaces (lounge, openspace) are hubs: their medial axis wanders among their furniture and
   // corners, so they are crossed in straight lines between their openings instead. So is a
   // corridor room that thins to no branch at all (a lobby about as wide as it is long thins to a
   // point): without it the corridors that open onto it would not meet.
   bool IsHub(int region) const;
-  std::set<int> branchless_;  // corridor rooms whose skeleton has no branch (ConnectRegions)
 
   int SkeletonDegree(int r, int c) const;
 
@@ -142,6 +180,9 @@ class Builder {
   int AddBranch(int a, int b, std::vector<Pixel> path);
 
   void BuildGraph();
+  Grid<int> ClusterVertices();
+  void TraceBranch(int v, const Pixel& from, const Pixel& first, const Grid<int>& vertex_of,
+                   Grid<uint8_t>& visited);
 
   int Degree(int v) const { return static_cast<int>(vertices_[v].branches.size()); }
 
@@ -156,6 +197,16 @@ class Builder {
   // Where two corridor rooms meet (an opening between their cells), a branch joins the nearest
   // points of their centre lines through the opening's middle.
   void ConnectRegions();
+  void FindBranchless();
+  struct Opening {  // cells where corridor rooms a < b meet
+    std::vector<Pixel> cells;
+    int a, b;
+  };
+  std::vector<Opening> FindOpenings() const;
+  // The skeleton vertex of `region` nearest `mid` through its cells (splitting a branch), or -1.
+  int NearestSkeletonVertex(int region, const Pixel& mid);
+  void JoinOpening(const Opening& o, std::map<int, std::vector<int>>& hub_portals);
+  void CrossHub(int region, std::vector<int>& portals);
 
   void Detach(int b);
 
@@ -181,7 +232,6 @@ class Builder {
   void PruneDoorless();
 
   void AttachDoors();
-  Grid<uint8_t> scratch_;
 
   void Join(int door, int vertex);
 
@@ -218,6 +268,18 @@ class Builder {
 
   // The station of branch b nearest its end at vertex v (side a when at_a).
   int NearStation(int b, bool at_a) const;
+
+  // The behaviour of a turn (radians, left positive) at a transition, none past a U-turn.
+  std::optional<Behavior> BehaviorOf(double turn, bool into_room) const;
+  std::vector<int> EmitRooms(std::vector<OutNode>& nodes, std::vector<OutEdge>& edges);
+  void EmitStations(std::vector<OutNode>& nodes);
+  void EmitCorridorEdges(std::vector<OutEdge>& edges) const;
+  struct End {
+    int station, arrive, depart;
+    double in;  // world heading arriving at the vertex
+  };
+  std::vector<End> EndsAt(int v) const;
+  void EmitTransition(int v, const std::vector<int>& room_node, std::vector<OutEdge>& edges);
 
   TopoBuildResult Emit();
 };

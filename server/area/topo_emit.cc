@@ -51,27 +51,17 @@ int Builder::NearStation(int b, bool at_a) const {
   return best;
 }
 
-TopoBuildResult Builder::Emit() {
-  struct OutNode {
-    std::string name;
-    Vec pos;
-    std::string kind;
-  };
-  std::vector<OutNode> nodes;
-  struct OutEdge {
-    int source, target;
-    Behavior behavior;
-  };
-  std::vector<OutEdge> edges;
-  auto behavior_of = [&](double turn, bool into_room) -> std::optional<Behavior> {
-    const double a = std::abs(turn);
-    if (a > Radians(o_.u_turn_angle)) return std::nullopt;
-    if (a <= Radians(o_.straight_angle))
-      return into_room ? Behavior::kStraight : Behavior::kCorridorFollow;
-    return turn > 0 ? Behavior::kTurnLeft : Behavior::kTurnRight;
-  };
+std::optional<Behavior> Builder::BehaviorOf(double turn, bool into_room) const {
+  const double a = std::abs(turn);
+  if (a > Radians(o_.u_turn_angle)) return std::nullopt;
+  if (a <= Radians(o_.straight_angle))
+    return into_room ? Behavior::kStraight : Behavior::kCorridorFollow;
+  return turn > 0 ? Behavior::kTurnLeft : Behavior::kTurnRight;
+}
 
-  // Rooms with at least one attached door: a room node and a door node per door.
+// Rooms with at least one attached door: a room node and a door node per door. The room node of
+// each room index, -1 for none.
+std::vector<int> Builder::EmitRooms(std::vector<OutNode>& nodes, std::vector<OutEdge>& edges) {
   std::vector<int> room_node(area_.rooms.size(), -1);
   std::map<int, std::vector<int>> doors_of_room;
   for (size_t k = 0; k < doors_.size(); ++k) {
@@ -107,7 +97,11 @@ TopoBuildResult Builder::Emit() {
       ++stats_.doors;
     }
   }
-  // Stations, numbered per corridor room in image order.
+  return room_node;
+}
+
+// Stations, numbered per corridor room in image order: a node for each direction.
+void Builder::EmitStations(std::vector<OutNode>& nodes) {
   std::vector<int> order(stations_.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int x, int y) {
@@ -130,7 +124,10 @@ TopoBuildResult Builder::Emit() {
     }
   }
   stats_.stations = static_cast<int>(stations_.size());
-  // Along each branch: cf between its stations.
+}
+
+// Along each branch: cf between its stations.
+void Builder::EmitCorridorEdges(std::vector<OutEdge>& edges) const {
   for (size_t b = 0; b < branches_.size(); ++b) {
     if (!branches_[b].alive) continue;
     std::vector<int> on;
@@ -145,84 +142,80 @@ TopoBuildResult Builder::Emit() {
           {stations_[on[i + 1]].backward, stations_[on[i]].backward, Behavior::kCorridorFollow});
     }
   }
-  // At each transition.
-  struct End {
-    int station, arrive, depart;
-    double in;  // world heading arriving at the vertex
-  };
-  for (size_t v = 0; v < vertices_.size(); ++v) {
-    const Vertex& vx = vertices_[v];
-    if (!vx.alive || vx.branches.empty()) continue;
-    switch (vx.kind) {
-      case VertexKind::kCorner:
-        ++stats_.corners;
-        break;
-      case VertexKind::kDoor:
-        break;
-      default:
-        if (Degree(static_cast<int>(v)) >= 3) ++stats_.junctions;
-        if (Degree(static_cast<int>(v)) == 1) ++stats_.dead_ends;
-    }
-    std::vector<End> ends;
-    std::set<int> seen_branch;
-    for (int b : vx.branches) {
-      const Branch& br = branches_[b];
-      // A self-loop has both its ends here.
-      std::vector<bool> sides;
-      if (br.a == static_cast<int>(v)) sides.push_back(true);
-      if (br.b == static_cast<int>(v)) sides.push_back(false);
-      if (!seen_branch.insert(b).second) continue;
-      for (bool at_a : sides) {
-        const int s = NearStation(b, at_a);
-        if (s < 0) continue;
-        ends.push_back({s, at_a ? stations_[s].backward : stations_[s].forward,
-                        at_a ? stations_[s].forward : stations_[s].backward,
-                        WrapAngle(EndHeading(br, at_a) + kPi)});
-      }
-    }
-    for (const End& e1 : ends) {
-      for (const End& e2 : ends) {
-        if (&e1 == &e2 || e1.station == e2.station) continue;
-        if (auto bh = behavior_of(WrapAngle(e2.in + kPi - e1.in), false)) {
-          edges.push_back({e1.arrive, e2.depart, *bh});
-        }
-      }
-    }
-    for (int k : vx.doors) {
-      const Door& door = doors_[k];
-      if (door.node_index < 0) continue;
-      const int room = room_node[door.room];
-      const double out = WrapAngle(door.inward + kPi);
-      for (const End& e : ends) {
-        if (auto bh = behavior_of(WrapAngle(door.inward - e.in), true)) {
-          edges.push_back({e.arrive, room, *bh});
-        }
-        // Not to a station that lies behind the corridor's direction from the door node: a
-        // door joined to a junction beyond that station would send the robot back past it.
-        const double back = WrapAngle(HeadingOf(stations_[e.station].pos - door.node) - e.in);
-        if (std::abs(back) < kPi - Radians(o_.exit_back_angle)) continue;
-        if (auto bh = behavior_of(WrapAngle(e.in + kPi - out), false)) {
-          edges.push_back({door.node_index, e.depart, *bh});
-        }
-      }
-      // No edge from a door node into the room of another door here (the authors' s straight
-      // across a corridor): the robot crossing passes the corridor's stations, which the
-      // annotator takes for nodes off the plan; on procedural floors the expert's success fell
-      // from 95.5 % to 93-94 % with them (docs/topo.md).
+}
+
+// The ends of the branches at vertex v that have a station: where the robot arrives and departs.
+std::vector<Builder::End> Builder::EndsAt(int v) const {
+  const Vertex& vx = vertices_[v];
+  std::vector<End> ends;
+  std::set<int> seen_branch;
+  for (int b : vx.branches) {
+    const Branch& br = branches_[b];
+    // A self-loop has both its ends here.
+    std::vector<bool> sides;
+    if (br.a == v) sides.push_back(true);
+    if (br.b == v) sides.push_back(false);
+    if (!seen_branch.insert(b).second) continue;
+    for (bool at_a : sides) {
+      const int s = NearStation(b, at_a);
+      if (s < 0) continue;
+      ends.push_back({s, at_a ? stations_[s].backward : stations_[s].forward,
+                      at_a ? stations_[s].forward : stations_[s].backward,
+                      WrapAngle(EndHeading(br, at_a) + kPi)});
     }
   }
-  // One edge per ordered pair (the first made), in a stable order.
-  std::sort(edges.begin(), edges.end(), [&](const OutEdge& a, const OutEdge& b) {
-    return std::tie(nodes[a.source].name, nodes[a.target].name) <
-           std::tie(nodes[b.source].name, nodes[b.target].name);
-  });
-  edges.erase(std::unique(edges.begin(), edges.end(),
-                          [](const OutEdge& a, const OutEdge& b) {
-                            return a.source == b.source && a.target == b.target;
-                          }),
-              edges.end());
+  return ends;
+}
 
-  TopoBuildResult result;
+// At a transition: turns between its corridors, and into and out of its doors' rooms.
+void Builder::EmitTransition(int v, const std::vector<int>& room_node,
+                             std::vector<OutEdge>& edges) {
+  const Vertex& vx = vertices_[v];
+  switch (vx.kind) {
+    case VertexKind::kCorner:
+      ++stats_.corners;
+      break;
+    case VertexKind::kDoor:
+      break;
+    default:
+      if (Degree(v) >= 3) ++stats_.junctions;
+      if (Degree(v) == 1) ++stats_.dead_ends;
+  }
+  const std::vector<End> ends = EndsAt(v);
+  for (const End& e1 : ends) {
+    for (const End& e2 : ends) {
+      if (&e1 == &e2 || e1.station == e2.station) continue;
+      if (auto bh = BehaviorOf(WrapAngle(e2.in + kPi - e1.in), false)) {
+        edges.push_back({e1.arrive, e2.depart, *bh});
+      }
+    }
+  }
+  for (int k : vx.doors) {
+    const Door& door = doors_[k];
+    if (door.node_index < 0) continue;
+    const int room = room_node[door.room];
+    const double out = WrapAngle(door.inward + kPi);
+    for (const End& e : ends) {
+      if (auto bh = BehaviorOf(WrapAngle(door.inward - e.in), true)) {
+        edges.push_back({e.arrive, room, *bh});
+      }
+      // Not to a station that lies behind the corridor's direction from the door node: a
+      // door joined to a junction beyond that station would send the robot back past it.
+      const double back = WrapAngle(HeadingOf(stations_[e.station].pos - door.node) - e.in);
+      if (std::abs(back) < kPi - Radians(o_.exit_back_angle)) continue;
+      if (auto bh = BehaviorOf(WrapAngle(e.in + kPi - out), false)) {
+        edges.push_back({door.node_index, e.depart, *bh});
+      }
+    }
+    // No edge from a door node into the room of another door here (the authors' s straight
+    // across a corridor): the robot crossing passes the corridor's stations, which the
+    // annotator takes for nodes off the plan; on procedural floors the expert's success fell
+    // from 95.5 % to 93-94 % with them (docs/topo.md).
+  }
+}
+
+// The authors' json: an oval and a name per node, a line and a behaviour per edge.
+nlohmann::json GraphJson(const std::vector<OutNode>& nodes, const std::vector<OutEdge>& edges) {
   nlohmann::json ovals = nlohmann::json::array(), texts = nlohmann::json::array(),
                  lines = nlohmann::json::array();
   auto round = [](double x) { return std::round(x * 1000.0) / 1000.0; };
@@ -249,7 +242,32 @@ TopoBuildResult Builder::Emit() {
                      round((a.x() + b.x()) / 2),
                      {{"text", BehaviorName(e.behavior)}, {"tags", tags}, {"fill", "blue"}}});
   }
-  result.graph = {{"oval", ovals}, {"text", texts}, {"line", lines}};
+  return {{"oval", ovals}, {"text", texts}, {"line", lines}};
+}
+
+TopoBuildResult Builder::Emit() {
+  std::vector<OutNode> nodes;
+  std::vector<OutEdge> edges;
+  const std::vector<int> room_node = EmitRooms(nodes, edges);
+  EmitStations(nodes);
+  EmitCorridorEdges(edges);
+  for (size_t v = 0; v < vertices_.size(); ++v) {
+    const Vertex& vx = vertices_[v];
+    if (!vx.alive || vx.branches.empty()) continue;
+    EmitTransition(static_cast<int>(v), room_node, edges);
+  }
+  // One edge per ordered pair (the first made), in a stable order.
+  std::sort(edges.begin(), edges.end(), [&](const OutEdge& a, const OutEdge& b) {
+    return std::tie(nodes[a.source].name, nodes[a.target].name) <
+           std::tie(nodes[b.source].name, nodes[b.target].name);
+  });
+  edges.erase(std::unique(edges.begin(), edges.end(),
+                          [](const OutEdge& a, const OutEdge& b) {
+                            return a.source == b.source && a.target == b.target;
+                          }),
+              edges.end());
+  TopoBuildResult result;
+  result.graph = GraphJson(nodes, edges);
   result.stats = stats_;
   return result;
 }

@@ -28,7 +28,8 @@ int Builder::VertexAt(int b, size_t i) {
   return Split(b, i, VertexKind::kJunction);
 }
 
-void Builder::ConnectRegions() {
+// Corridor rooms whose skeleton has no branch.
+void Builder::FindBranchless() {
   std::set<int> with_branch;
   for (const Branch& b : branches_) {
     if (b.alive)
@@ -38,6 +39,9 @@ void Builder::ConnectRegions() {
     if (kind_[i] == Kind::kCorridor && !with_branch.count(static_cast<int>(i)))
       branchless_.insert(static_cast<int>(i));
   }
+}
+
+std::vector<Builder::Opening> Builder::FindOpenings() const {
   Grid<int> portal(rows_, cols_, -1);  // index of the (a, b) pair
   std::vector<std::pair<int, int>> pairs;
   std::map<std::pair<int, int>, int> pair_index;
@@ -57,10 +61,6 @@ void Builder::ConnectRegions() {
     }
   }
   Grid<uint8_t> seen(rows_, cols_, 0);
-  struct Opening {
-    std::vector<Pixel> cells;
-    int a, b;
-  };
   std::vector<Opening> openings;
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
@@ -84,101 +84,108 @@ void Builder::ConnectRegions() {
       if (o.cells.size() >= 3) openings.push_back(std::move(o));
     }
   }
-  std::map<int, std::vector<int>> hub_portals;  // by hub region: vertices at its openings
-  for (const Opening& o : openings) {
-    // The opening's middle: its cell nearest its centroid.
-    Vec centroid(0, 0);
-    for (const Pixel& p : o.cells) centroid += Vec(p.row, p.col);
-    centroid /= static_cast<double>(o.cells.size());
-    Pixel mid = o.cells[0];
-    for (const Pixel& p : o.cells) {
-      if ((Vec(p.row, p.col) - centroid).norm() < (Vec(mid.row, mid.col) - centroid).norm())
-        mid = p;
+  return openings;
+}
+
+int Builder::NearestSkeletonVertex(int region, const Pixel& mid) {
+  std::map<std::pair<int, int>, std::pair<int, size_t>> where;
+  for (size_t b = 0; b < branches_.size(); ++b) {
+    if (!branches_[b].alive) continue;
+    const auto& path = branches_[b].path;
+    if (region_.at(path[path.size() / 2].row, path[path.size() / 2].col) != region) continue;
+    for (size_t i = 0; i < path.size(); ++i) {
+      where.emplace(std::make_pair(path[i].row, path[i].col),
+                    std::make_pair(static_cast<int>(b), i));
     }
-    int portal_vertex = -1;
-    auto at_mid = [&]() {
-      if (portal_vertex < 0) portal_vertex = NewVertex(Vec(mid.row, mid.col));
-      return portal_vertex;
-    };
-    // The nearest skeleton pixel of each room, through that room's cells; a hub's is the
-    // opening itself.
-    int ends[2] = {-1, -1};
-    for (int side = 0; side < 2; ++side) {
-      const int region = side == 0 ? o.a : o.b;
-      if (IsHub(region)) {
-        ends[side] = at_mid();
-        hub_portals[region].push_back(ends[side]);
-        continue;
-      }
-      std::map<std::pair<int, int>, std::pair<int, size_t>> where;
-      for (size_t b = 0; b < branches_.size(); ++b) {
-        if (!branches_[b].alive) continue;
-        const auto& path = branches_[b].path;
-        if (region_.at(path[path.size() / 2].row, path[path.size() / 2].col) != region) continue;
-        for (size_t i = 0; i < path.size(); ++i) {
-          where.emplace(std::make_pair(path[i].row, path[i].col),
-                        std::make_pair(static_cast<int>(b), i));
-        }
-      }
-      std::set<std::pair<int, int>> visited{{mid.row, mid.col}};
-      std::deque<Pixel> queue{mid};
-      while (!queue.empty()) {
-        const Pixel p = queue.front();
-        queue.pop_front();
-        auto w = where.find({p.row, p.col});
-        if (w != where.end()) {
-          ends[side] = VertexAt(w->second.first, w->second.second);
-          break;
-        }
-        for (const auto& d : kN4) {
-          const int r = p.row + d[0], c = p.col + d[1];
-          if (!In(r, c) || !corridor_.at(r, c) || region_.at(r, c) != region) continue;
-          if (visited.insert({r, c}).second) queue.push_back({r, c});
-        }
-      }
-    }
-    if (ends[0] < 0 || ends[1] < 0 || ends[0] == ends[1]) continue;
-    // A door opposite any part of a wide opening opens onto the junction it makes.
-    double width = 0;
-    for (const Pixel& p : o.cells) {
-      width = std::max(width, (Vec(p.row, p.col) - Vec(mid.row, mid.col)).norm() * res_);
-    }
-    for (int v : ends) vertices_[v].reach = std::max(vertices_[v].reach, width);
-    // A straight path from one to the other through the opening's middle.
-    std::vector<Pixel> path = Line(vertices_[ends[0]].pos, Vec(mid.row, mid.col));
-    const std::vector<Pixel> rest = Line(Vec(mid.row, mid.col), vertices_[ends[1]].pos);
-    path.insert(path.end(), rest.begin() + 1, rest.end());
-    if (path.size() >= 2) AddBranch(ends[0], ends[1], std::move(path));
   }
-  // Each hub: straight between two openings; from each to its middle when it has more; from
-  // its one opening to its clearest cell.
-  for (auto& [region, portals] : hub_portals) {
-    std::sort(portals.begin(), portals.end());
-    portals.erase(std::unique(portals.begin(), portals.end()), portals.end());
-    if (portals.size() == 2) {
-      AddBranch(portals[0], portals[1], Line(vertices_[portals[0]].pos, vertices_[portals[1]].pos));
+  std::set<std::pair<int, int>> visited{{mid.row, mid.col}};
+  std::deque<Pixel> queue{mid};
+  while (!queue.empty()) {
+    const Pixel p = queue.front();
+    queue.pop_front();
+    auto w = where.find({p.row, p.col});
+    if (w != where.end()) return VertexAt(w->second.first, w->second.second);
+    for (const auto& d : kN4) {
+      const int r = p.row + d[0], c = p.col + d[1];
+      if (!In(r, c) || !corridor_.at(r, c) || region_.at(r, c) != region) continue;
+      if (visited.insert({r, c}).second) queue.push_back({r, c});
+    }
+  }
+  return -1;
+}
+
+void Builder::JoinOpening(const Opening& o, std::map<int, std::vector<int>>& hub_portals) {
+  // The opening's middle: its cell nearest its centroid.
+  Vec centroid(0, 0);
+  for (const Pixel& p : o.cells) centroid += Vec(p.row, p.col);
+  centroid /= static_cast<double>(o.cells.size());
+  Pixel mid = o.cells[0];
+  for (const Pixel& p : o.cells) {
+    if ((Vec(p.row, p.col) - centroid).norm() < (Vec(mid.row, mid.col) - centroid).norm()) mid = p;
+  }
+  int portal_vertex = -1;
+  // The nearest skeleton pixel of each room, through that room's cells; a hub's is the
+  // opening itself.
+  int ends[2] = {-1, -1};
+  for (int side = 0; side < 2; ++side) {
+    const int region = side == 0 ? o.a : o.b;
+    if (IsHub(region)) {
+      if (portal_vertex < 0) portal_vertex = NewVertex(Vec(mid.row, mid.col));
+      ends[side] = portal_vertex;
+      hub_portals[region].push_back(ends[side]);
       continue;
     }
-    Vec centre(0, 0);
-    if (portals.size() == 1) {
-      double best = -1;
-      for (int r = 0; r < rows_; ++r) {
-        for (int c = 0; c < cols_; ++c) {
-          if (region_.at(r, c) != region || !passable_.at(r, c)) continue;
-          if (area_.clearance.at(r, c) > best) {
-            best = area_.clearance.at(r, c);
-            centre = Vec(r, c);
-          }
+    ends[side] = NearestSkeletonVertex(region, mid);
+  }
+  if (ends[0] < 0 || ends[1] < 0 || ends[0] == ends[1]) return;
+  // A door opposite any part of a wide opening opens onto the junction it makes.
+  double width = 0;
+  for (const Pixel& p : o.cells) {
+    width = std::max(width, (Vec(p.row, p.col) - Vec(mid.row, mid.col)).norm() * res_);
+  }
+  for (int v : ends) vertices_[v].reach = std::max(vertices_[v].reach, width);
+  // A straight path from one to the other through the opening's middle.
+  std::vector<Pixel> path = Line(vertices_[ends[0]].pos, Vec(mid.row, mid.col));
+  const std::vector<Pixel> rest = Line(Vec(mid.row, mid.col), vertices_[ends[1]].pos);
+  path.insert(path.end(), rest.begin() + 1, rest.end());
+  if (path.size() >= 2) AddBranch(ends[0], ends[1], std::move(path));
+}
+
+// Each hub: straight between two openings; from each to its middle when it has more; from its
+// one opening to its clearest cell.
+void Builder::CrossHub(int region, std::vector<int>& portals) {
+  std::sort(portals.begin(), portals.end());
+  portals.erase(std::unique(portals.begin(), portals.end()), portals.end());
+  if (portals.size() == 2) {
+    AddBranch(portals[0], portals[1], Line(vertices_[portals[0]].pos, vertices_[portals[1]].pos));
+    return;
+  }
+  Vec centre(0, 0);
+  if (portals.size() == 1) {
+    double best = -1;
+    for (int r = 0; r < rows_; ++r) {
+      for (int c = 0; c < cols_; ++c) {
+        if (region_.at(r, c) != region || !passable_.at(r, c)) continue;
+        if (area_.clearance.at(r, c) > best) {
+          best = area_.clearance.at(r, c);
+          centre = Vec(r, c);
         }
       }
-      if (best < 0) continue;
-    } else {
-      for (int v : portals) centre += vertices_[v].pos;
-      centre /= static_cast<double>(portals.size());
     }
-    const int hub = NewVertex(centre);
-    for (int v : portals) AddBranch(v, hub, Line(vertices_[v].pos, centre));
+    if (best < 0) return;
+  } else {
+    for (int v : portals) centre += vertices_[v].pos;
+    centre /= static_cast<double>(portals.size());
   }
+  const int hub = NewVertex(centre);
+  for (int v : portals) AddBranch(v, hub, Line(vertices_[v].pos, centre));
+}
+
+void Builder::ConnectRegions() {
+  FindBranchless();
+  std::map<int, std::vector<int>> hub_portals;  // by hub region: vertices at its openings
+  for (const Opening& o : FindOpenings()) JoinOpening(o, hub_portals);
+  for (auto& [region, portals] : hub_portals) CrossHub(region, portals);
 }
 
 void Builder::Detach(int b) {

@@ -4,7 +4,13 @@
 
 namespace gnbench::topo {
 
-void Builder::Skeleton() {
+std::unordered_map<int, int> Builder::RoomIndexOfId() const {
+  std::unordered_map<int, int> index_of_id;
+  for (size_t i = 0; i < area_.rooms.size(); ++i) index_of_id[area_.rooms[i].id] = i;
+  return index_of_id;
+}
+
+void Builder::MarkCorridors(const std::unordered_map<int, int>& index_of_id) {
   // The corridors' shape is their walls' (the .mat's full-height occupancy and what the png
   // leaves unknown), not their furniture's: a lounge full of tables is still one corridor.
   Grid<uint8_t> wall(rows_, cols_, 0);
@@ -14,8 +20,6 @@ void Builder::Skeleton() {
     }
   }
   const Grid<float> wall_distance = DistanceTransform(wall);
-  std::unordered_map<int, int> index_of_id;
-  for (size_t i = 0; i < area_.rooms.size(); ++i) index_of_id[area_.rooms[i].id] = i;
   corridor_ = Grid<uint8_t>(rows_, cols_, 0);
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
@@ -29,6 +33,9 @@ void Builder::Skeleton() {
                             (label_.at(r, c) < 0 || KindAt(r, c) == Kind::kCorridor));
     }
   }
+}
+
+void Builder::FillHoles() {
   // Fill small enclosed holes (furniture, pillars).
   const double max_cells = o_.max_hole_area / (res_ * res_);
   Grid<uint8_t> seen(rows_, cols_, 0);
@@ -56,6 +63,9 @@ void Builder::Skeleton() {
       }
     }
   }
+}
+
+void Builder::AssignRegions(const std::unordered_map<int, int>& index_of_id) {
   // Each corridor room is thinned on its own, so that a wide room meeting a corridor does not
   // pull the corridor's centre line into it; ConnectRegions joins them where they meet.
   region_ = Grid<int>(rows_, cols_, -1);
@@ -84,6 +94,9 @@ void Builder::Skeleton() {
       queue.push_back({r, c});
     }
   }
+}
+
+void Builder::Thin() {
   skeleton_ = corridor_;
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
@@ -130,12 +143,18 @@ void Builder::Skeleton() {
   }
 }
 
+void Builder::Skeleton() {
+  const std::unordered_map<int, int> index_of_id = RoomIndexOfId();
+  MarkCorridors(index_of_id);
+  FillHoles();
+  AssignRegions(index_of_id);
+  Thin();
+}
+
 bool Builder::IsHub(int region) const {
   return region >= 0 &&
          (area_.rooms[region].category == PlaceCategory::kOpenSpace || branchless_.count(region));
 }
-
-std::set<int> branchless_;  // corridor rooms whose skeleton has no branch (ConnectRegions)
 
 int Builder::SkeletonDegree(int r, int c) const {
   int n = 0;
@@ -167,14 +186,10 @@ int Builder::AddBranch(int a, int b, std::vector<Pixel> path) {
   return id;
 }
 
-void Builder::BuildGraph() {
-  for (int r = 0; r < rows_; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      if (skeleton_.at(r, c) && IsHub(region_.at(r, c))) skeleton_.at(r, c) = 0;
-    }
-  }
+// Vertex pixels: ends and junctions of the skeleton, clustered (8-connected); the vertex of
+// each pixel, -1 for none.
+Grid<int> Builder::ClusterVertices() {
   Grid<int> vertex_of(rows_, cols_, -1);
-  // Vertex pixels: ends and junctions of the skeleton, clustered (8-connected).
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
       if (!skeleton_.at(r, c) || vertex_of.at(r, c) >= 0 || SkeletonDegree(r, c) == 2) continue;
@@ -201,34 +216,48 @@ void Builder::BuildGraph() {
       vertices_[id].pos = sum / n;
     }
   }
-  Grid<uint8_t> visited(rows_, cols_, 0);
-  auto trace = [&](int v, const Pixel& from, const Pixel& first) {
-    std::vector<Pixel> path{from, first};
-    visited.at(first.row, first.col) = 1;
-    Pixel prev = from, cur = first;
-    for (;;) {
-      bool moved = false;
-      for (const auto& d : kN8) {
-        const int rr = cur.row + d[0], cc = cur.col + d[1];
-        if (!In(rr, cc) || !skeleton_.at(rr, cc) || (rr == prev.row && cc == prev.col)) continue;
-        if (vertex_of.at(rr, cc) >= 0) {
-          // The cluster it started from, seen again at once, is not the other end.
-          if (vertex_of.at(rr, cc) == v && path.size() <= 3) continue;
-          path.push_back({rr, cc});
-          AddBranch(v, vertex_of.at(rr, cc), std::move(path));
-          return;
-        }
-        if (visited.at(rr, cc)) continue;
-        visited.at(rr, cc) = 1;
+  return vertex_of;
+}
+
+// Follows the skeleton from vertex v's pixel `from` through `first` to the next vertex, and adds
+// the branch.
+void Builder::TraceBranch(int v, const Pixel& from, const Pixel& first, const Grid<int>& vertex_of,
+                          Grid<uint8_t>& visited) {
+  std::vector<Pixel> path{from, first};
+  visited.at(first.row, first.col) = 1;
+  Pixel prev = from, cur = first;
+  for (;;) {
+    bool moved = false;
+    for (const auto& d : kN8) {
+      const int rr = cur.row + d[0], cc = cur.col + d[1];
+      if (!In(rr, cc) || !skeleton_.at(rr, cc) || (rr == prev.row && cc == prev.col)) continue;
+      if (vertex_of.at(rr, cc) >= 0) {
+        // The cluster it started from, seen again at once, is not the other end.
+        if (vertex_of.at(rr, cc) == v && path.size() <= 3) continue;
         path.push_back({rr, cc});
-        prev = cur;
-        cur = {rr, cc};
-        moved = true;
-        break;
+        AddBranch(v, vertex_of.at(rr, cc), std::move(path));
+        return;
       }
-      if (!moved) return;  // ran into pixels traced from the other side: dropped
+      if (visited.at(rr, cc)) continue;
+      visited.at(rr, cc) = 1;
+      path.push_back({rr, cc});
+      prev = cur;
+      cur = {rr, cc};
+      moved = true;
+      break;
     }
-  };
+    if (!moved) return;  // ran into pixels traced from the other side: dropped
+  }
+}
+
+void Builder::BuildGraph() {
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      if (skeleton_.at(r, c) && IsHub(region_.at(r, c))) skeleton_.at(r, c) = 0;
+    }
+  }
+  Grid<int> vertex_of = ClusterVertices();
+  Grid<uint8_t> visited(rows_, cols_, 0);
   std::set<std::pair<int, int>> direct;
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
@@ -244,7 +273,7 @@ void Builder::BuildGraph() {
           }
           continue;
         }
-        if (!visited.at(rr, cc)) trace(v, {r, c}, {rr, cc});
+        if (!visited.at(rr, cc)) TraceBranch(v, {r, c}, {rr, cc}, vertex_of, visited);
       }
     }
   }
@@ -260,7 +289,7 @@ void Builder::BuildGraph() {
       for (const auto& d : kN8) {
         const int rr = r + d[0], cc = c + d[1];
         if (In(rr, cc) && skeleton_.at(rr, cc) && !visited.at(rr, cc)) {
-          trace(id, {r, c}, {rr, cc});
+          TraceBranch(id, {r, c}, {rr, cc}, vertex_of, visited);
           break;
         }
       }

@@ -7,3 +7,6 @@ add_dependencies(demo_area_test gnbench-make-demo-area)
 gnbench_test(maps_cli_test SOURCES maps_cli_test.cc LIBS gnbench_area nlohmann_json::nlohmann_json)
 add_dependencies(maps_cli_test gnbench-maps)
 gnbench_test(topo_builder_test SOURCES topo_builder_test.cc LIBS gnbench_area)
+# One file per stage of the topological map builder, each on small drawn areas.
+gnbench_test(topo_stages_test SOURCES drawn_area.cc topo_label_test.cc topo_skeleton_test.cc
+  topo_regions_test.cc topo_geometry_test.cc topo_emit_test.cc LIBS gnbench_area)
