@@ -59,7 +59,8 @@ grpc::Status BenchmarkService::ListJobs(grpc::ServerContext* context,
 grpc::Status RemoteAgentService::Run(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>* stream) {
-  return HandleRemoteRun(ctx_, *context, stream);
+  GrpcAgentStream s(stream, *context);
+  return HandleRemoteRun(ctx_, CallerOf(*context), s);
 }
 
 }  // namespace gnbench

@@ -16,10 +16,9 @@
 #include "server/eval/agent.h"
 #include "server/eval/episode.h"
 #include "server/jobs/job_engine.h"
+#include "server/service/agent_stream.h"
 
 namespace gnbench {
-
-using RemoteStream = grpc::ServerReaderWriter<proto::ServerMessage, proto::AgentMessage>;
 
 // The client's actions, read on a thread of their own so that waiting for one has a deadline.
 class Mailbox {
@@ -73,7 +72,7 @@ class Mailbox {
 // blocks the episode loop.
 class Outbox {
  public:
-  explicit Outbox(RemoteStream* stream) : stream_(stream), thread_([this] { Loop(); }) {}
+  explicit Outbox(AgentStream* stream) : stream_(stream), thread_([this] { Loop(); }) {}
   ~Outbox() {
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -116,7 +115,7 @@ class Outbox {
       cv_.notify_all();
     }
   }
-  RemoteStream* stream_;
+  AgentStream* stream_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::deque<proto::ServerMessage> queue_;

@@ -1,5 +1,6 @@
 # In process: the services' handlers against a fake of the job engine's interface.
 gnbench_test(handlers_test SOURCES handlers_test.cc LIBS gnbench_service)
+gnbench_test(remote_run_handler_test SOURCES remote_run_handler_test.cc LIBS gnbench_service)
 gnbench_test(leaderboard_handlers_test SOURCES leaderboard_handlers_test.cc LIBS gnbench_service)
 gnbench_test(service_test SOURCES service_test.cc LIBS gnbench_sim gnbench_proto gRPC::grpc++)
 add_dependencies(service_test gnbench-server gnbench)

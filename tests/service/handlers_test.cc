@@ -21,122 +21,13 @@
 #include "server/service/handlers/watch_handler.h"
 #include "server/service/service_context.h"
 #include "server/service/worker_service.h"
+#include "tests/service/fake_job_engine.h"
 #include "tests/support/test_support.h"
 
 namespace gnbench {
 namespace {
 
 namespace fs = std::filesystem;
-
-// The job engine as the handlers see it: jobs held in a list, every call recorded.
-class FakeJobEngine : public JobEngine {
- public:
-  std::vector<proto::JobInfo> jobs;     // what List, Find, Cancel and Report know
-  std::vector<proto::JobEvent> events;  // what WaitEvents gives, then the job's end
-  bool ended = true;                    // WaitEvents: the job ends after the events
-  std::vector<std::string> calls;       // "Submit owner quota_key", "List owner", ...
-
-  proto::JobInfo& AddJob(const std::string& id, const std::string& owner, const std::string& area) {
-    proto::JobInfo j;
-    j.set_id(id);
-    j.set_owner(owner);
-    j.mutable_spec()->add_areas(area);
-    j.mutable_spec()->set_seed(42);
-    jobs.push_back(j);
-    return jobs.back();
-  }
-  const proto::JobInfo* Known(const std::string& id) const {
-    for (const proto::JobInfo& j : jobs)
-      if (j.id() == id) return &j;
-    return nullptr;
-  }
-  grpc::Status Unknown(const std::string& id) const {
-    return {grpc::StatusCode::NOT_FOUND, "job: no job " + id};
-  }
-
-  grpc::Status Submit(const std::string& owner, const std::string& quota_key,
-                      const proto::JobSpec& spec, proto::JobInfo* out,
-                      const proto::JobInfo*) override {
-    calls.push_back("Submit " + owner + " " + quota_key);
-    out->set_id("job-000001-fake");
-    out->set_owner(owner);
-    *out->mutable_spec() = spec;
-    return grpc::Status::OK;
-  }
-  grpc::Status Cancel(const std::string& caller, bool check_owner, const std::string& id,
-                      proto::JobInfo* out) override {
-    calls.push_back("Cancel " + caller + (check_owner ? " checked " : " unchecked ") + id);
-    const proto::JobInfo* j = Known(id);
-    if (!j) return Unknown(id);
-    *out = *j;
-    return grpc::Status::OK;
-  }
-  std::vector<proto::JobInfo> List(const std::string& owner) override {
-    calls.push_back("List " + owner);
-    std::vector<proto::JobInfo> out;
-    for (const proto::JobInfo& j : jobs)
-      if (owner.empty() || j.owner() == owner) out.push_back(j);
-    return out;
-  }
-  grpc::Status Report(const std::string& id,
-                      std::shared_ptr<const proto::JobReport>* out) override {
-    calls.push_back("Report " + id);
-    const proto::JobInfo* j = Known(id);
-    if (!j) return Unknown(id);
-    auto r = std::make_shared<proto::JobReport>();
-    *r->mutable_job() = *j;
-    r->set_markdown("# the report of " + id);
-    r->set_json("{}");
-    *out = r;
-    return grpc::Status::OK;
-  }
-  grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out, bool episodes) override {
-    calls.push_back("Find " + id + (episodes ? " with episodes" : ""));
-    const proto::JobInfo* j = Known(id);
-    if (!j) return Unknown(id);
-    *out = std::make_shared<Job>();
-    (*out)->info = *j;
-    return grpc::Status::OK;
-  }
-  bool WaitEvents(const std::shared_ptr<Job>&, size_t* cursor, std::vector<proto::JobEvent>* out,
-                  std::chrono::milliseconds) override {
-    for (; *cursor < events.size(); ++*cursor) out->push_back(events[*cursor]);
-    return ended;
-  }
-  proto::JobEvent Snapshot(const std::shared_ptr<Job>& job) override {
-    proto::JobEvent e;
-    *e.mutable_job() = job->info;
-    return e;
-  }
-  // Not used by the handlers tested here (the remote run's stream: remote_agent_test).
-  grpc::Status CreateRemote(const std::string&, const std::string&, const proto::JobSpec&,
-                            std::shared_ptr<Job>*, const proto::JobInfo*) override {
-    return {grpc::StatusCode::UNIMPLEMENTED, "fake"};
-  }
-  grpc::Status AcquireRemoteSlot(const std::string&) override { return grpc::Status::OK; }
-  void ReleaseRemoteSlot(const std::string&) override {}
-  grpc::Status FinishRemoteEpisode(const std::shared_ptr<Job>&, int,
-                                   const EpisodeRecord&) override {
-    return grpc::Status::OK;
-  }
-  void EndRemote(const std::shared_ptr<Job>&, proto::JobState, const std::string&) override {}
-  bool IsCancelled(const std::shared_ptr<Job>&) override { return false; }
-  grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
-                     proto::EpisodeLease*) override {
-    calls.push_back("Lease " + worker + " " + std::to_string(wait.count()) + " ms");
-    return grpc::Status::OK;
-  }
-  grpc::Status Renew(const std::string& lease) override {
-    calls.push_back("Renew " + lease);
-    return grpc::Status::OK;
-  }
-  grpc::Status Complete(const std::string& lease, const proto::EpisodeResult&,
-                        const std::string& error) override {
-    calls.push_back("Complete " + lease + (error.empty() ? "" : " failed: " + error));
-    return grpc::Status::OK;
-  }
-  grpc::Status StorageStatus() override { return grpc::Status::OK; }
-};
 
 // The events a test's Watch wrote, and when the client goes.
 class ListSink : public EventSink {
@@ -161,7 +52,7 @@ class HandlersTest : public ::testing::Test {
   const std::string demo_dir = fs::path(testing::DemoYaml()).parent_path().string();
   const AreaRegistry public_areas{{demo_dir}};
   const AreaRegistry hidden_areas{{}, {demo_dir}};
-  FakeJobEngine engine;
+  testing::FakeJobEngine engine;
   ServerLimits limits;
   TokenTable open;  // no tokens: everyone is anonymous
   TokenTable tokens = Tokens();
