@@ -4,7 +4,7 @@ add_library(gnbench_image image_io.cc depth_colour.cc)
 target_include_directories(gnbench_image PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gnbench_image PRIVATE PNG::PNG)
 
-add_library(gnbench_area area.cc area_proto.cc bundle.cc draw.cc mat_writer.cc planner.cc tasks.cc topo_builder.cc topo_compare.cc
+add_library(gnbench_area area.cc area_proto.cc bundle.cc bundle_graph.cc bundle_mat.cc draw.cc mat_writer.cc planner.cc tasks.cc topo_builder.cc topo_compare.cc
   topo_emit.cc topo_geometry.cc topo_label.cc topo_regions.cc topo_skeleton.cc
   topo_map.cc)
 target_include_directories(gnbench_area PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,29 +1,24 @@
-// Reading the upstream GraphNav bundle (yaml, png, .mat layers, graph json) into an Area. Over 400
-// lines for a reason: every check of the four files and its error message naming the file and
-// the item lives here, beside the field it checks (tests/area/area_bad_input_test.cc covers each).
+// Reading the upstream GraphNav bundle (yaml, png, .mat layers, graph json) into an Area: the yaml
+// and the whole here, the .mat in bundle_mat.cc, the graph json in bundle_graph.cc.
 #include "server/area/bundle.h"
 
-#include <matio.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <memory>
-#include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 #include <unordered_map>
 
+#include "server/area/bundle_readers.h"
 #include "server/area/errors.h"
 #include "server/area/image_io.h"
 
 namespace gnbench {
 namespace fs = std::filesystem;
+namespace bundle {
 namespace {
 
-// ---------------------------------------------------------------- yaml
 template <typename T>
 T YamlScalar(const YAML::Node& root, const std::string& key, const std::string& file) {
   const YAML::Node n = root[key];
@@ -34,6 +29,8 @@ T YamlScalar(const YAML::Node& root, const std::string& key, const std::string& 
     throw BundleError(file, key, "bad value '" + YAML::Dump(n) + "'");
   }
 }
+
+}  // namespace
 
 MapYaml ReadYaml(const std::string& file, YAML::Node& root, bool need_graph) {
   try {
@@ -79,350 +76,19 @@ MapYaml ReadYaml(const std::string& file, YAML::Node& root, bool need_graph) {
   return m;
 }
 
-// Resolves a file named by the yaml relative to the yaml's folder. Absolute names are used as they
-// are, as map_server does.
 std::string Beside(const std::string& yaml, const std::string& name) {
   const fs::path p(name);
   if (p.is_absolute()) return p.string();
   return (fs::path(yaml).parent_path() / p).string();
 }
 
-// ---------------------------------------------------------------- mat
-struct MatCloser {
-  void operator()(mat_t* m) const {
-    if (m) Mat_Close(m);
-  }
-};
-struct VarFree {
-  void operator()(matvar_t* v) const {
-    if (v) Mat_VarFree(v);
-  }
-};
+}  // namespace bundle
 
-bool IsNumeric(const matvar_t* v) {
-  switch (v->class_type) {
-    case MAT_C_DOUBLE:
-    case MAT_C_SINGLE:
-    case MAT_C_INT8:
-    case MAT_C_UINT8:
-    case MAT_C_INT16:
-    case MAT_C_UINT16:
-    case MAT_C_INT32:
-    case MAT_C_UINT32:
-    case MAT_C_INT64:
-    case MAT_C_UINT64:
-      return v->data != nullptr && !v->isComplex;
-    default:
-      return false;
-  }
-}
-
-size_t NumElements(const matvar_t* v) {
-  size_t n = 1;
-  for (int i = 0; i < v->rank; ++i) n *= v->dims[i];
-  return n;
-}
-
-double MatAt(const matvar_t* v, size_t i) {
-  switch (v->class_type) {
-    case MAT_C_DOUBLE:
-      return static_cast<const double*>(v->data)[i];
-    case MAT_C_SINGLE:
-      return static_cast<const float*>(v->data)[i];
-    case MAT_C_INT8:
-      return static_cast<const int8_t*>(v->data)[i];
-    case MAT_C_UINT8:
-      return static_cast<const uint8_t*>(v->data)[i];
-    case MAT_C_INT16:
-      return static_cast<const int16_t*>(v->data)[i];
-    case MAT_C_UINT16:
-      return static_cast<const uint16_t*>(v->data)[i];
-    case MAT_C_INT32:
-      return static_cast<const int32_t*>(v->data)[i];
-    case MAT_C_UINT32:
-      return static_cast<const uint32_t*>(v->data)[i];
-    case MAT_C_INT64:
-      return static_cast<double>(static_cast<const int64_t*>(v->data)[i]);
-    case MAT_C_UINT64:
-      return static_cast<double>(static_cast<const uint64_t*>(v->data)[i]);
-    default:
-      return 0.0;
-  }
-}
-
-matvar_t* Field(matvar_t* s, const char* name, size_t index, const std::string& file,
-                const std::string& where) {
-  matvar_t* f = Mat_VarGetStructFieldByName(s, name, index);
-  if (!f) throw BundleError(file, where + "." + name, "missing field");
-  return f;
-}
-
-// Reads an H x W numeric layer (MATLAB stores columns first).
-template <typename T, typename Fn>
-Grid<T> ReadLayer(matvar_t* area_data, const char* name, int rows, int cols,
-                  const std::string& file, Fn convert) {
-  matvar_t* v = Field(area_data, name, 0, file, "area_data");
-  if (!IsNumeric(v) || v->rank != 2) {
-    throw BundleError(file, std::string("area_data.") + name, "must be a real numeric matrix");
-  }
-  if (static_cast<int>(v->dims[0]) != rows || static_cast<int>(v->dims[1]) != cols) {
-    std::ostringstream msg;
-    msg << "size " << v->dims[0] << " x " << v->dims[1] << " differs from the png's " << rows
-        << " x " << cols;
-    throw BundleError(file, std::string("area_data.") + name, msg.str());
-  }
-  Grid<T> g(rows, cols);
-  for (int c = 0; c < cols; ++c) {
-    for (int r = 0; r < rows; ++r)
-      g.at(r, c) = convert(MatAt(v, static_cast<size_t>(c) * rows + r));
-  }
-  return g;
-}
-
-std::string MatString(const matvar_t* v) {
-  if (v->class_type != MAT_C_CHAR || !v->data) return "";
-  const size_t n = NumElements(v);
-  std::string s;
-  if (v->data_type == MAT_T_UINT16 || v->data_type == MAT_T_UTF16) {
-    const auto* d = static_cast<const uint16_t*>(v->data);
-    for (size_t i = 0; i < n; ++i) s.push_back(static_cast<char>(d[i]));
-  } else {
-    s.assign(static_cast<const char*>(v->data), n);
-  }
-  return s;
-}
-
-void ReadMat(const std::string& file, Area& area, double yaml_resolution) {
-  std::unique_ptr<mat_t, MatCloser> mat(Mat_Open(file.c_str(), MAT_ACC_RDONLY));
-  if (!mat) {
-    throw BundleError(file, "mat", fs::exists(file) ? "not a readable MAT file" : "file not found");
-  }
-  std::unique_ptr<matvar_t, VarFree> data(Mat_VarRead(mat.get(), "area_data"));
-  if (!data) throw BundleError(file, "area_data", "missing variable");
-  if (data->class_type != MAT_C_STRUCT) throw BundleError(file, "area_data", "must be a struct");
-  const int rows = area.rows, cols = area.cols;
-  area.walls = ReadLayer<uint8_t>(data.get(), "occupancy_grid", rows, cols, file,
-                                  [](double v) -> uint8_t { return v == 0.0 ? 1 : 0; });
-  area.clutter = ReadLayer<uint8_t>(data.get(), "clutter_grid", rows, cols, file,
-                                    [](double v) -> uint8_t { return v == 1.0 ? 1 : 0; });
-  area.semantic = ReadLayer<int>(data.get(), "semantic_map", rows, cols, file,
-                                 [](double v) { return static_cast<int>(std::lround(v)); });
-  matvar_t* res = Field(data.get(), "resolution", 0, file, "area_data");
-  if (!IsNumeric(res) || NumElements(res) != 1) {
-    throw BundleError(file, "area_data.resolution", "must be a number");
-  }
-  if (std::abs(MatAt(res, 0) - yaml_resolution) > 1e-9) {
-    std::ostringstream msg;
-    msg << MatAt(res, 0) << " differs from the yaml's " << yaml_resolution;
-    throw BundleError(file, "area_data.resolution", msg.str());
-  }
-  matvar_t* rooms = Field(data.get(), "rooms", 0, file, "area_data");
-  if (rooms->class_type != MAT_C_STRUCT)
-    throw BundleError(file, "area_data.rooms", "must be a struct array");
-  const size_t n = NumElements(rooms);
-  std::set<int> ids;
-  for (size_t i = 0; i < n; ++i) {
-    const std::string where = "area_data.rooms(" + std::to_string(i + 1) + ")";
-    Room room;
-    room.name = MatString(Field(rooms, "name", i, file, where));
-    if (room.name.empty()) throw BundleError(file, where + ".name", "must be a non-empty string");
-    matvar_t* id = Field(rooms, "id", i, file, where);
-    if (!IsNumeric(id) || NumElements(id) != 1)
-      throw BundleError(file, where + ".id", "must be a number");
-    room.id = static_cast<int>(std::lround(MatAt(id, 0)));
-    if (room.id <= 0 || !ids.insert(room.id).second) {
-      throw BundleError(file, where + ".id",
-                        "must be a positive id used once, got " + std::to_string(room.id));
-    }
-    Field(rooms, "points", i, file, where);
-    matvar_t* bb = Field(rooms, "bounding_box", i, file, where);
-    if (bb->class_type != MAT_C_STRUCT)
-      throw BundleError(file, where + ".bounding_box", "must be a struct");
-    matvar_t* ul = Field(bb, "upper_left_px", 0, file, where + ".bounding_box");
-    matvar_t* lr = Field(bb, "lower_right_px", 0, file, where + ".bounding_box");
-    if (!IsNumeric(ul) || NumElements(ul) != 2 || !IsNumeric(lr) || NumElements(lr) != 2) {
-      throw BundleError(file, where + ".bounding_box", "corners must be [row, col] pairs");
-    }
-    // The .mat holds MATLAB's 1-based (row, col).
-    room.bbox_min = {static_cast<int>(std::lround(MatAt(ul, 0))) - 1,
-                     static_cast<int>(std::lround(MatAt(ul, 1))) - 1};
-    room.bbox_max = {static_cast<int>(std::lround(MatAt(lr, 0))) - 1,
-                     static_cast<int>(std::lround(MatAt(lr, 1))) - 1};
-    room.prefix = NamePrefix(room.name);
-    const auto category = CategoryOfPrefix(room.prefix);
-    if (!category)
-      throw BundleError(file, where + ".name", "unknown room category of '" + room.name + "'");
-    room.category = *category;
-    room.enclosed = IsEnclosedRoomPrefix(room.prefix);
-    area.rooms.push_back(std::move(room));
-  }
-}
-
-// ---------------------------------------------------------------- graph json
-std::vector<std::string> SplitTags(const std::string& tags) {
-  std::istringstream in(tags);
-  std::vector<std::string> out;
-  for (std::string t; in >> t;) out.push_back(t);
-  return out;
-}
-
-double JsonNumber(const nlohmann::json& a, size_t i, const std::string& file,
-                  const std::string& item) {
-  if (!a.is_array() || a.size() <= i || !a[i].is_number()) {
-    throw BundleError(file, item, "coordinate " + std::to_string(i) + " must be a number");
-  }
-  return a[i].get<double>();
-}
-
-const nlohmann::json& JsonOptions(const nlohmann::json& a, size_t i, const std::string& file,
-                                  const std::string& item) {
-  if (!a.is_array() || a.size() <= i || !a[i].is_object() || !a[i].contains("tags") ||
-      !a[i]["tags"].is_string()) {
-    throw BundleError(file, item, "entry lacks its options object with \"tags\"");
-  }
-  return a[i];
-}
-
-void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::string& yaml_file,
-               Area& area) {
-  std::ifstream in(file);
-  if (!in) throw BundleError(file, "graph", "file not found or unreadable");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw BundleError(file, "graph", std::string("JSON parse error: ") + e.what());
-  }
-  for (const char* key : {"oval", "line", "text"}) {
-    if (!j.is_object() || !j.contains(key) || !j[key].is_array()) {
-      throw BundleError(file, key, "missing list");
-    }
-  }
-  // Texts by tags: node names and edge labels.
-  std::unordered_map<std::string, std::string> text_by_tags;
-  for (size_t i = 0; i < j["text"].size(); ++i) {
-    const auto& t = j["text"][i];
-    const auto& opt = JsonOptions(t, 2, file, "text[" + std::to_string(i) + "]");
-    if (!opt.contains("text") || !opt["text"].is_string()) continue;
-    text_by_tags.emplace(opt["tags"].get<std::string>(), opt["text"].get<std::string>());
-  }
-  TopoMap& topo = area.topo;
-  std::unordered_map<std::string, int> node_by_tag;
-  for (size_t i = 0; i < j["oval"].size(); ++i) {
-    const auto& o = j["oval"][i];
-    const std::string item = "oval[" + std::to_string(i) + "]";
-    const auto& opt = JsonOptions(o, 4, file, item);
-    std::string tag;
-    for (const auto& t : SplitTags(opt["tags"].get<std::string>())) {
-      if (t.rfind("node_", 0) == 0) tag = t;
-    }
-    if (tag.empty()) throw BundleError(file, item, "tags name no node_K");
-    if (node_by_tag.count(tag)) throw BundleError(file, tag, "node tag used twice");
-    Node n;
-    n.index = static_cast<int>(topo.nodes.size());
-    n.tag = tag;
-    const double x0 = JsonNumber(o, 0, file, tag), y0 = JsonNumber(o, 1, file, tag);
-    const double x1 = JsonNumber(o, 2, file, tag), y1 = JsonNumber(o, 3, file, tag);
-    n.pixel = {(x0 + x1) / 2, (y0 + y1) / 2};  // canvas (x, y) = pixel (col, row)
-    auto name = text_by_tags.find(tag);
-    if (name == text_by_tags.end() || name->second.empty()) {
-      throw BundleError(file, tag, "node has no name text");
-    }
-    n.name = name->second;
-    const Pixel p{static_cast<int>(std::lround(n.pixel.y())),
-                  static_cast<int>(std::lround(n.pixel.x()))};
-    if (!area.InImage(p)) {
-      std::ostringstream msg;
-      msg << "node '" << n.name << "' at pixel (row " << p.row << ", col " << p.col
-          << ") lies outside the " << area.rows << " x " << area.cols << " image";
-      throw BundleError(file, tag, msg.str());
-    }
-    n.world = area.PixelToWorld(n.pixel.y(), n.pixel.x());
-    n.prefix = NamePrefix(n.name);
-    const auto category = CategoryOfPrefix(n.prefix);
-    if (!category)
-      throw BundleError(file, tag, "node '" + n.name + "' has an unknown category prefix");
-    n.category = *category;
-    const NodeNameParts parts = ParseNodeName(n.name);
-    n.kind = parts.kind;
-    n.direction = parts.direction;
-    n.room = parts.room;
-    node_by_tag.emplace(tag, n.index);
-    topo.nodes.push_back(std::move(n));
-  }
-  std::set<std::string> names;
-  for (const Node& n : topo.nodes) {
-    if (!names.insert(n.name).second)
-      throw BundleError(file, n.tag, "duplicate node name '" + n.name + "'");
-  }
-  for (size_t i = 0; i < j["line"].size(); ++i) {
-    const auto& l = j["line"][i];
-    const std::string item = "line[" + std::to_string(i) + "]";
-    const auto& opt = JsonOptions(l, 4, file, item);
-    const std::string tags = opt["tags"].get<std::string>();
-    const auto parts = SplitTags(tags);
-    if (parts.size() != 3 || parts[0].rfind("edge_", 0) != 0) {
-      throw BundleError(file, item, "tags '" + tags + "' are not \"edge_J node_A node_B\"");
-    }
-    Edge e;
-    e.index = static_cast<int>(topo.edges.size());
-    e.tag = tags;
-    for (int k = 0; k < 2; ++k) {
-      auto it = node_by_tag.find(parts[1 + k]);
-      if (it == node_by_tag.end())
-        throw BundleError(file, parts[0], "names no node '" + parts[1 + k] + "'");
-      (k == 0 ? e.source : e.target) = it->second;
-    }
-    auto label = text_by_tags.find(tags);
-    if (label == text_by_tags.end())
-      throw BundleError(file, parts[0], "edge has no behaviour label");
-    e.label = label->second;
-    const auto behavior = ParseBehavior(e.label);
-    if (!behavior) throw BundleError(file, parts[0], "unknown behaviour label '" + e.label + "'");
-    e.behavior = *behavior;
-    const Eigen::Vector2d d = topo.nodes[e.target].world - topo.nodes[e.source].world;
-    e.heading = std::atan2(d.y(), d.x());
-    e.length = d.norm();
-    topo.edges.push_back(std::move(e));
-  }
-  topo.Index();
-  // node_sizes: per-node scale of the node distance.
-  if (const YAML::Node sizes = yaml["node_sizes"]) {
-    if (!sizes.IsMap()) throw BundleError(yaml_file, "node_sizes", "must map node names to sizes");
-    for (const auto& kv : sizes) {
-      const std::string key = kv.first.as<std::string>();
-      double size = 0;
-      try {
-        size = kv.second.as<double>();
-      } catch (const YAML::Exception&) {
-        throw BundleError(yaml_file, "node_sizes." + key, "must be a number");
-      }
-      if (!(size > 0) || !std::isfinite(size)) {
-        throw BundleError(yaml_file, "node_sizes." + key, "must be positive");
-      }
-      const int n = topo.FindNode(key);
-      if (n < 0) {
-        area.warnings.push_back(yaml_file + ": node_sizes." + key + ": names no node; ignored");
-        continue;
-      }
-      topo.nodes[n].size = size;
-    }
-  }
-}
-
-// The graph's nodes named as rooms become those rooms' nodes.
-void LinkRoomsAndNodes(Area& area) {
-  for (Node& n : area.topo.nodes) {
-    if (const Room* r = area.FindRoom(n.room)) n.room_id = r->id;
-  }
-  for (Room& room : area.rooms) {
-    room.node = -1;
-    const int n = area.topo.FindNode(room.name);
-    if (n >= 0 && area.topo.nodes[n].kind == NodeKind::kRoom) room.node = n;
-  }
-}
-
-}  // namespace
+using bundle::Beside;
+using bundle::LinkRoomsAndNodes;
+using bundle::ReadGraph;
+using bundle::ReadMat;
+using bundle::ReadYaml;
 
 void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes) {
   area.topo = TopoMap{};
@@ -460,6 +126,19 @@ void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::str
   f << out.c_str() << "\n";
   f.close();
   if (!f) throw BundleError(out_yaml, "yaml", "cannot write the file");
+}
+
+std::string GeneratedBundleYaml(const std::string& stem, const std::string& graph_file) {
+  std::string y = "image: " + stem + ".png\n" +
+                  "resolution: 0.050000\n"
+                  "origin: [0.000000, 0.000000, 0.000000]\n"
+                  "negate: 0\n"
+                  "occupied_thresh: 0.65\n"
+                  "free_thresh: 0.196\n"
+                  "mat_filepath: " +
+                  stem + ".mat\n";
+  if (!graph_file.empty()) y += "graph_filepath: " + graph_file + "\n";
+  return y;
 }
 
 Area LoadArea(const std::string& yaml_path, GraphLoad graph) {

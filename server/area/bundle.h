@@ -26,6 +26,11 @@ void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes = 
 // Throws BundleError naming `out_yaml` when it cannot be written.
 void WriteAreaYaml(const Area& area, const std::string& out_yaml, const std::string& graph_json);
 
+// The yaml of a bundle gnbench writes itself (the demo area, procedural floors): STEM.png and
+// STEM.mat at 0.05 m per pixel, origin 0, the thresholds 0.65 and 0.196; graph_filepath when
+// `graph_file` is given. Ends with a newline, so that keys may follow.
+std::string GeneratedBundleYaml(const std::string& stem, const std::string& graph_file = "");
+
 // The path of NAME.yaml in the first of `folders` that holds one. Throws std::invalid_argument
 // "FLAG: unknown area 'NAME' (no NAME.yaml in any --maps folder)" when none does.
 std::string FindAreaYaml(const std::vector<std::string>& folders, const std::string& name,

@@ -38,13 +38,7 @@ FloorResult FloorBuilder::Files(const std::string& out_dir) {
   const std::string yaml = (dir / (stem + ".yaml")).string();
   {
     std::ofstream y(yaml);
-    y << "image: " << stem << ".png\n"
-      << "resolution: 0.050000\n"
-      << "origin: [0.000000, 0.000000, 0.000000]\n"
-      << "negate: 0\n"
-      << "occupied_thresh: 0.65\n"
-      << "free_thresh: 0.196\n"
-      << "mat_filepath: " << stem << ".mat\n";
+    y << GeneratedBundleYaml(stem);
     if (!y) throw std::runtime_error(yaml + ": cannot write the file");
   }
   {
