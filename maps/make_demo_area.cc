@@ -217,18 +217,10 @@ void WriteMat(const std::string& path, const Layers& L, const std::vector<RoomSp
   WriteAreaMat(path, L.occupancy, L.clutter, semantic, list, kRes);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Writes the gnbench demo area bundle"};
-  std::string out = "maps/demo";
-  app.add_option("--out", out, "output folder")->required();
-  CLI11_PARSE(app, argc, argv);
-  fs::create_directories(out);
-
-  // ---- places: rooms (rule 1: each gets one node) with one door each (rule 2)
+// The places: rooms (rule 1: each gets one node) with one door each (rule 2).
+std::vector<RoomSpec> DemoRooms() {
   const Eigen::Vector2d N(0, 1), S(0, -1), E(1, 0), W(-1, 0);
-  std::vector<RoomSpec> rooms = {
+  return {
       {"hallway_1", {1, 6, 23, 8}, 0, 0, {0, 0}, {0, 0}},
       {"hallway_2", {11, 8, 13, 15}, 0, 0, {0, 0}, {0, 0}},
       {"office_1", {1, 1, 6, 6}, 3.5, 6, N, {3.5, 3.8}},
@@ -240,6 +232,11 @@ int main(int argc, char** argv) {
       {"WC_1", {13, 8, 17, 15}, 13, 12, W, {14.8, 12.5}},
       {"office_5", {17, 8, 23, 15}, 20, 8, S, {20, 11.5}},
   };
+}
+
+// The png, .mat occupancy, clutter and semantic layers: walls around each room, its door, the
+// T-junction and the furniture.
+Layers DrawLayers(const std::vector<RoomSpec>& rooms) {
   Layers L;
   ForCells({1, 1, 23, 15}, [&](int r, int c) { L.png.at(r, c) = 254; });
   for (size_t i = 0; i < rooms.size(); ++i) {
@@ -304,7 +301,12 @@ int main(int argc, char** argv) {
   // An overhead sign across hallway_1: in clutter_grid (seen from above), free at robot height.
   ForCells({9.9, 6.05, 10.1, 7.95}, [&](int r, int c) { L.clutter.at(r, c) = 1; });
 
-  // ---- topological map
+  return L;
+}
+
+// The topological map by the authors' rules.
+Graph BuildDemoGraph(const std::vector<RoomSpec>& rooms) {
+  const Eigen::Vector2d E(1, 0), N(0, 1), S(0, -1);
   Graph g;
   std::map<std::string, int> room_node, door_node;
   for (size_t i = 2; i < rooms.size(); ++i) {
@@ -356,10 +358,10 @@ int main(int argc, char** argv) {
   }
   PruneDeadEnds(g, corridor_nodes);
 
-  // ---- write the bundle
-  const std::string stem = "demo";
-  WritePngGray((fs::path(out) / (stem + ".png")).string(), L.png);
-  WriteMat((fs::path(out) / (stem + ".mat")).string(), L, rooms);
+  return g;
+}
+
+void WriteGraphJson(const Graph& g, const fs::path& path) {
   nlohmann::ordered_json graph;
   graph["oval"] = nlohmann::json::array();
   graph["text"] = nlohmann::json::array();
@@ -386,33 +388,28 @@ int main(int argc, char** argv) {
                              (a.y() + b.y()) / 2,
                              {{"text", e.label}, {"tags", tags}, {"fill", "green"}}});
   }
-  const std::string graph_name = stem + "_graph_v1.json";
-  std::ofstream(fs::path(out) / graph_name) << graph.dump() << "\n";
-  const std::string yaml_path = (fs::path(out) / (stem + ".yaml")).string();
-  {
-    std::ofstream y(yaml_path);
-    y << "image: " << stem << ".png\n"
-      << "resolution: 0.050000\n"
-      << "origin: [0.000000, 0.000000, 0.000000]\n"
-      << "negate: 0\n"
-      << "occupied_thresh: 0.65\n"
-      << "free_thresh: 0.196\n"
-      << "mat_filepath: " << stem << ".mat\n"
-      << "graph_filepath: " << graph_name << "\n"
-      << "node_sizes:\n"
-      << "    conferenceRoom_1: 1.2\n";
-    // Doors with a straight edge across a corridor: larger, so that the robot crossing the
-    // corridor stays nearer its door than the corridor nodes beside it (as the authors size
-    // their nodes).
-    std::set<std::string> straight_doors;
-    for (const auto& e : g.edges) {
-      if (e.label == "s") straight_doors.insert(g.nodes[e.s].name);
-    }
-    for (const auto& d : straight_doors) y << "    " << d << ": 1.6\n";
+  std::ofstream(path) << graph.dump() << "\n";
+}
+
+void WriteDemoYaml(const Graph& g, const std::string& yaml_path, const std::string& stem,
+                   const std::string& graph_name) {
+  std::ofstream y(yaml_path);
+  y << GeneratedBundleYaml(stem, graph_name) << "node_sizes:\n"
+    << "    conferenceRoom_1: 1.2\n";
+  // Doors with a straight edge across a corridor: larger, so that the robot crossing the
+  // corridor stays nearer its door than the corridor nodes beside it (as the authors size
+  // their nodes).
+  std::set<std::string> straight_doors;
+  for (const auto& e : g.edges) {
+    if (e.label == "s") straight_doors.insert(g.nodes[e.s].name);
   }
-  // ---- the standard suite: 24 room-to-room tasks in the authors' tasks json format, starting at
-  // the room node facing the plan's first edge with a fixed offset within 20 degrees.
-  const Area area = LoadArea(yaml_path);
+  for (const auto& d : straight_doors) y << "    " << d << ": 1.6\n";
+}
+
+// The standard suite: 24 room-to-room tasks in the authors' tasks json format, starting at the
+// room node facing the plan's first edge with a fixed offset within 20 degrees.
+nlohmann::ordered_json DemoTasks(const Area& area, const std::vector<RoomSpec>& rooms,
+                                 const std::string& stem) {
   std::vector<std::string> names;
   for (size_t i = 2; i < rooms.size(); ++i) names.push_back(rooms[i].name);
   nlohmann::ordered_json tasks;
@@ -439,6 +436,29 @@ int main(int argc, char** argv) {
                                 {"start_orientation", heading}});
     }
   }
+  return tasks;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Writes the gnbench demo area bundle"};
+  std::string out = "maps/demo";
+  app.add_option("--out", out, "output folder")->required();
+  CLI11_PARSE(app, argc, argv);
+  fs::create_directories(out);
+  const std::vector<RoomSpec> rooms = DemoRooms();
+  const Layers L = DrawLayers(rooms);
+  const Graph g = BuildDemoGraph(rooms);
+  const std::string stem = "demo";
+  WritePngGray((fs::path(out) / (stem + ".png")).string(), L.png);
+  WriteMat((fs::path(out) / (stem + ".mat")).string(), L, rooms);
+  const std::string graph_name = stem + "_graph_v1.json";
+  WriteGraphJson(g, fs::path(out) / graph_name);
+  const std::string yaml_path = (fs::path(out) / (stem + ".yaml")).string();
+  WriteDemoYaml(g, yaml_path, stem, graph_name);
+  const Area area = LoadArea(yaml_path);
+  const nlohmann::ordered_json tasks = DemoTasks(area, rooms, stem);
   std::ofstream(fs::path(out) / (stem + "_tasks.json")) << tasks.dump(1) << "\n";
   std::printf("wrote %s: %zu nodes, %zu edges, %zu rooms, %zu tasks\n", yaml_path.c_str(),
               area.topo.nodes.size(), area.topo.edges.size(), area.rooms.size(),
