@@ -51,6 +51,133 @@ double Rate(int threads, double seconds, const std::function<bool()>& call) {
   return n / Since(t0);
 }
 
+struct Row {
+  std::string what;
+  double value;
+};
+
+std::vector<std::string> ServerArgs(const fs::path& dir) {
+  return {"--port",
+          "0",
+          "--http-port",
+          "0",
+          "--workers",
+          "2",
+          "--db",
+          (dir / "jobs.db").string(),
+          "--suites",
+          (dir / "suites").string(),
+          "--max-jobs-per-owner",
+          "100000"};
+}
+
+// Submits `submissions` entries of four agents in turn and waits for each to finish.
+void Fill(const std::string& address, int submissions) {
+  const char* agents[] = {"expert", "gtl", "phasenet", "behavrnn"};
+  auto board =
+      proto::Leaderboard::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  std::vector<std::string> ids;
+  for (int i = 0; i < submissions; ++i) {
+    grpc::ClientContext ctx;
+    proto::SubmitEntryRequest q;
+    q.set_suite("bench-v1");
+    q.set_split("val");
+    q.set_agent(agents[i % 4]);
+    q.mutable_entry()->set_name(std::string(agents[i % 4]) + " #" + std::to_string(i));
+    proto::SubmitEntryResponse r;
+    if (const auto s = board->Submit(&ctx, q, &r); !s.ok())
+      throw std::runtime_error("submit: " + s.error_message());
+    ids.push_back(r.submission().job().id());
+  }
+  for (const std::string& id : ids) {
+    for (;;) {
+      grpc::ClientContext ctx;
+      proto::GetSubmissionRequest q;
+      q.set_id(id);
+      proto::GetSubmissionResponse r;
+      if (const auto s = board->GetSubmission(&ctx, q, &r); !s.ok())
+        throw std::runtime_error("get: " + s.error_message());
+      if (r.submission().job().state() == proto::JOB_DONE) break;
+      if (r.submission().job().state() != proto::JOB_QUEUED &&
+          r.submission().job().state() != proto::JOB_RUNNING)
+        throw std::runtime_error(id + ": " + r.submission().summary());
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+}
+
+// The requests per second of each kind against a server on the filled store; the first
+// Standings' seconds in *cold_s.
+std::vector<Row> Measure(const Child& server, int submissions, double seconds, double* cold_s) {
+  auto channel = grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials());
+  auto board = proto::Leaderboard::NewStub(channel);
+  std::string some_id;
+  auto standings = [&] {
+    grpc::ClientContext ctx;
+    proto::StandingsRequest q;
+    q.set_suite("bench-v1");
+    q.set_split("val");
+    proto::StandingsResponse r;
+    const bool ok = board->Standings(&ctx, q, &r).ok();
+    if (ok && some_id.empty() && r.rows_size() > 0) some_id = r.rows(r.rows_size() / 2).job().id();
+    return ok && r.rows_size() == submissions;
+  };
+  const auto t = Clock::now();
+  if (!standings()) throw std::runtime_error("standings: not every submission ranked");
+  *cold_s = Since(t);
+  auto suites = [&] {
+    grpc::ClientContext ctx;
+    proto::ListSuitesResponse r;
+    return board->ListSuites(&ctx, {}, &r).ok();
+  };
+  const std::string host = server.http_address.substr(0, server.http_address.rfind(':'));
+  const int port = std::stoi(server.http_address.substr(server.http_address.rfind(':') + 1));
+  auto http = [&](const std::string& path) {
+    return [&, path] {
+      thread_local std::unique_ptr<httplib::Client> client;
+      if (!client) client = std::make_unique<httplib::Client>(host, port);
+      auto res = client->Get(path);
+      return res && res->status == 200;
+    };
+  };
+  std::vector<Row> rows;
+  rows.push_back({"gRPC ListSuites (baseline)", Rate(1, seconds, suites)});
+  rows.push_back({"gRPC Standings", Rate(1, seconds, standings)});
+  rows.push_back({"gRPC Standings, 4 clients", Rate(4, seconds, standings)});
+  rows.push_back({"GET / (the page)", Rate(1, seconds, http("/"))});
+  rows.push_back(
+      {"GET /api/standings/bench-v1/val", Rate(1, seconds, http("/api/standings/bench-v1/val"))});
+  rows.push_back(
+      {"GET /api/standings/..., 4 clients", Rate(4, seconds, http("/api/standings/bench-v1/val"))});
+  rows.push_back(
+      {"GET /api/submissions/ID", Rate(1, seconds, http("/api/submissions/" + some_id))});
+  rows.push_back({"GET /api/submissions?suite=&split= (all 500)",
+                  Rate(1, seconds, http("/api/submissions?suite=bench-v1&split=val"))});
+  return rows;
+}
+
+void Print(const std::vector<Row>& rows, int submissions, double seconds, double fill_s,
+           double cold_s, bool json) {
+  if (json) {
+    nlohmann::ordered_json j = {{"submissions", submissions},
+                                {"fill_s", fill_s},
+                                {"first_standings_after_restart_s", cold_s}};
+    for (const Row& r : rows) j["per_second"][r.what] = r.value;
+    std::printf("%s\n", j.dump(1).c_str());
+    return;
+  }
+  std::printf(
+      "bench_leaderboard: %d finished submissions (2 episodes each, filled in %.0f s), "
+      "%.1f s per figure, loopback\n",
+      submissions, fill_s, seconds);
+  std::printf("first Standings after a restart (every score built from the store): %.3f s\n",
+              cold_s);
+  std::printf("%-40s %12s %12s\n", "requests", "per second", "vs baseline");
+  const double base = rows[0].value;
+  for (const Row& r : rows)
+    std::printf("%-40s %12.1f %12.3f\n", r.what.c_str(), r.value, r.value / base);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,134 +197,21 @@ int main(int argc, char** argv) {
   std::ofstream(dir / "suites" / "bench-v1.yaml")
       << "name: bench-v1\nversion: 1\nsplits:\n  - name: val\n    areas: [demo]\n"
          "    tasks: {random: {count: 2, starts: node}}\n    seed: 5\n    max_steps: 30\n";
-  const std::vector<std::string> args = {"--port",
-                                         "0",
-                                         "--http-port",
-                                         "0",
-                                         "--workers",
-                                         "2",
-                                         "--db",
-                                         (dir / "jobs.db").string(),
-                                         "--suites",
-                                         (dir / "suites").string(),
-                                         "--max-jobs-per-owner",
-                                         "100000"};
   try {
-    const char* agents[] = {"expert", "gtl", "phasenet", "behavrnn"};
-    auto t = Clock::now();
+    const auto t = Clock::now();
     {
       Child server;
-      StartServer(exe, args, &server, true);
-      auto board = proto::Leaderboard::NewStub(
-          grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
-      std::vector<std::string> ids;
-      for (int i = 0; i < submissions; ++i) {
-        grpc::ClientContext ctx;
-        proto::SubmitEntryRequest q;
-        q.set_suite("bench-v1");
-        q.set_split("val");
-        q.set_agent(agents[i % 4]);
-        q.mutable_entry()->set_name(std::string(agents[i % 4]) + " #" + std::to_string(i));
-        proto::SubmitEntryResponse r;
-        if (const auto s = board->Submit(&ctx, q, &r); !s.ok())
-          throw std::runtime_error("submit: " + s.error_message());
-        ids.push_back(r.submission().job().id());
-      }
-      for (const std::string& id : ids) {
-        for (;;) {
-          grpc::ClientContext ctx;
-          proto::GetSubmissionRequest q;
-          q.set_id(id);
-          proto::GetSubmissionResponse r;
-          if (const auto s = board->GetSubmission(&ctx, q, &r); !s.ok())
-            throw std::runtime_error("get: " + s.error_message());
-          if (r.submission().job().state() == proto::JOB_DONE) break;
-          if (r.submission().job().state() != proto::JOB_QUEUED &&
-              r.submission().job().state() != proto::JOB_RUNNING)
-            throw std::runtime_error(id + ": " + r.submission().summary());
-          std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        }
-      }
+      StartServer(exe, ServerArgs(dir), &server, true);
+      Fill(server.address, submissions);
     }
     const double fill_s = Since(t);
     // Measured on a server restarted on the filled database: nothing cached.
     Child server;
-    StartServer(exe, args, &server, true);
-    auto channel = grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials());
-    auto board = proto::Leaderboard::NewStub(channel);
-    auto standings = [&] {
-      grpc::ClientContext ctx;
-      proto::StandingsRequest q;
-      q.set_suite("bench-v1");
-      q.set_split("val");
-      proto::StandingsResponse r;
-      const bool ok = board->Standings(&ctx, q, &r).ok();
-      return ok && r.rows_size() == submissions;
-    };
-    t = Clock::now();
-    if (!standings()) throw std::runtime_error("standings: not every submission ranked");
-    const double cold_s = Since(t);
-    std::string some_id;
-    {
-      grpc::ClientContext ctx;
-      proto::StandingsRequest q;
-      q.set_suite("bench-v1");
-      q.set_split("val");
-      proto::StandingsResponse r;
-      board->Standings(&ctx, q, &r);
-      some_id = r.rows(r.rows_size() / 2).job().id();
-    }
-    auto suites = [&] {
-      grpc::ClientContext ctx;
-      proto::ListSuitesResponse r;
-      return board->ListSuites(&ctx, {}, &r).ok();
-    };
-    const std::string host = server.http_address.substr(0, server.http_address.rfind(':'));
-    const int port = std::stoi(server.http_address.substr(server.http_address.rfind(':') + 1));
-    auto http = [&](const std::string& path) {
-      return [&, path] {
-        thread_local std::unique_ptr<httplib::Client> client;
-        if (!client) client = std::make_unique<httplib::Client>(host, port);
-        auto res = client->Get(path);
-        return res && res->status == 200;
-      };
-    };
-    struct Row {
-      std::string what;
-      double value;
-    };
-    std::vector<Row> rows;
-    const double base = Rate(1, seconds, suites);
-    rows.push_back({"gRPC ListSuites (baseline)", base});
-    rows.push_back({"gRPC Standings", Rate(1, seconds, standings)});
-    rows.push_back({"gRPC Standings, 4 clients", Rate(4, seconds, standings)});
-    rows.push_back({"GET / (the page)", Rate(1, seconds, http("/"))});
-    rows.push_back(
-        {"GET /api/standings/bench-v1/val", Rate(1, seconds, http("/api/standings/bench-v1/val"))});
-    rows.push_back({"GET /api/standings/..., 4 clients",
-                    Rate(4, seconds, http("/api/standings/bench-v1/val"))});
-    rows.push_back(
-        {"GET /api/submissions/ID", Rate(1, seconds, http("/api/submissions/" + some_id))});
-    rows.push_back({"GET /api/submissions?suite=&split= (all 500)",
-                    Rate(1, seconds, http("/api/submissions?suite=bench-v1&split=val"))});
+    StartServer(exe, ServerArgs(dir), &server, true);
+    double cold_s = 0;
+    const std::vector<Row> rows = Measure(server, submissions, seconds, &cold_s);
     fs::remove_all(dir);
-    if (json) {
-      nlohmann::ordered_json j = {{"submissions", submissions},
-                                  {"fill_s", fill_s},
-                                  {"first_standings_after_restart_s", cold_s}};
-      for (const Row& r : rows) j["per_second"][r.what] = r.value;
-      std::printf("%s\n", j.dump(1).c_str());
-      return 0;
-    }
-    std::printf(
-        "bench_leaderboard: %d finished submissions (2 episodes each, filled in %.0f s), "
-        "%.1f s per figure, loopback\n",
-        submissions, fill_s, seconds);
-    std::printf("first Standings after a restart (every score built from the store): %.3f s\n",
-                cold_s);
-    std::printf("%-40s %12s %12s\n", "requests", "per second", "vs baseline");
-    for (const Row& r : rows)
-      std::printf("%-40s %12.1f %12.3f\n", r.what.c_str(), r.value, r.value / base);
+    Print(rows, submissions, seconds, fill_s, cold_s, json);
   } catch (const std::exception& e) {
     fs::remove_all(dir);
     std::fprintf(stderr, "bench_leaderboard: %s\n", e.what());

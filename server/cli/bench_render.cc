@@ -58,6 +58,135 @@ std::vector<double> TimeEach(const std::vector<Pose2>& poses, Fn fn) {
   return ms;
 }
 
+// What one area measures.
+struct Figures {
+  std::string area;
+  size_t boxes = 0, naive_boxes = 0;
+  std::vector<double> naive_ms, fast_ms, step_ms, naive_step_ms;
+  double agreement = 0;
+};
+
+// Agreement with the reference (MuJoCo's renderer on the same merged scene, no multisampling):
+// the share of pixels within 1 cm.
+double Agreement(const std::shared_ptr<const CompiledScene>& scene, const CameraSpec& camera,
+                 const std::vector<Pose2>& poses, RayCastRenderer& fast) {
+  OsmesaRenderer reference(scene, camera, /*multisample=*/false);
+  DepthImage img, ref;
+  size_t agree = 0, total = 0;
+  for (const Pose2& p : poses) {
+    fast.Render(p, img);
+    reference.Render(p, ref);
+    for (size_t i = 0; i < img.depth.size(); ++i)
+      agree += std::abs(img.depth[i] - ref.depth[i]) <= 0.01f;
+    total += img.depth.size();
+  }
+  return static_cast<double>(agree) / total;
+}
+
+// Physics: from each pose, five 0.2 s steps of a gentle arc (stopping at a collision).
+std::vector<double> SimStepMs(const std::shared_ptr<const CompiledScene>& scene,
+                              const std::vector<Pose2>& poses) {
+  Sim sim(scene);
+  std::vector<double> step_ms;
+  for (const Pose2& p : poses) {
+    sim.Reset(p);
+    for (int k = 0; k < 5; ++k) {
+      const auto t0 = Clock::now();
+      const StepResult r = sim.Step(0.3, 0.4);
+      step_ms.push_back(Ms(Clock::now() - t0));
+      if (r.collided) break;
+    }
+  }
+  return step_ms;
+}
+
+// Baseline physics: mj_step on the full scene, every obstacle box in contact with the robot (what
+// Sim avoids with its proxies), the same commands from the same poses.
+std::vector<double> NaiveStepMs(const std::shared_ptr<const CompiledScene>& scene,
+                                const std::vector<Pose2>& poses) {
+  mjModel* full = mj_copyModel(nullptr, scene->model());
+  mjData* fd = mj_makeData(full);
+  std::vector<double> naive_step_ms;
+  const int substeps =
+      static_cast<int>(std::lround(RobotSpec::kControlPeriod / full->opt.timestep));
+  for (const Pose2& p : poses) {
+    mj_resetData(full, fd);
+    fd->qpos[scene->joint_x()] = p.x;
+    fd->qpos[scene->joint_y()] = p.y;
+    fd->qpos[scene->joint_yaw()] = p.yaw;
+    for (int k = 0; k < 5; ++k) {
+      const auto t0 = Clock::now();
+      bool hit = false;
+      for (int i = 0; i < substeps && !hit; ++i) {
+        const double yaw = fd->qpos[scene->joint_yaw()];
+        fd->qvel[0] = 0.3 * std::cos(yaw);
+        fd->qvel[1] = 0.3 * std::sin(yaw);
+        fd->qvel[2] = 0.4;
+        mj_step(full, fd);
+        hit = fd->ncon > 0;
+      }
+      naive_step_ms.push_back(Ms(Clock::now() - t0));
+      if (hit) break;
+    }
+  }
+  mj_deleteData(fd);
+  mj_deleteModel(full);
+  return naive_step_ms;
+}
+
+Figures Measure(const std::string& yaml, int n, unsigned seed) {
+  const Area area = LoadArea(yaml);
+  const CameraSpec camera;
+  SceneOptions naive_options;
+  naive_options.merge = SceneOptions::Merge::kRowRuns;
+  const auto naive_scene = CompiledScene::Compile(area, naive_options, camera);
+  const auto scene = CompiledScene::Compile(area, {}, camera);
+  const std::vector<Pose2> poses = SamplePoses(area, n, seed);
+  Figures f;
+  f.area = area.name;
+  f.boxes = scene->geometry().boxes.size();
+  f.naive_boxes = naive_scene->geometry().boxes.size();
+  DepthImage img;
+  OsmesaRenderer naive(naive_scene, camera, /*multisample=*/true);
+  f.naive_ms = TimeEach(poses, [&](const Pose2& p) { naive.Render(p, img); });
+  RayCastRenderer fast(scene, camera);
+  f.fast_ms = TimeEach(poses, [&](const Pose2& p) { fast.Render(p, img); });
+  f.agreement = Agreement(scene, camera, poses, fast);
+  f.step_ms = SimStepMs(scene, poses);
+  f.naive_step_ms = NaiveStepMs(scene, poses);
+  return f;
+}
+
+void Print(const Figures& f, int n, bool json) {
+  const double naive_med = Percentile(f.naive_ms, 0.5), fast_med = Percentile(f.fast_ms, 0.5);
+  const double step_med = Percentile(f.step_ms, 0.5),
+               naive_step_med = Percentile(f.naive_step_ms, 0.5);
+  if (json) {
+    nlohmann::ordered_json j = {{"area", f.area},
+                                {"poses", n},
+                                {"boxes", f.boxes},
+                                {"naive_boxes", f.naive_boxes},
+                                {"naive_ms_median", naive_med},
+                                {"naive_ms_p95", Percentile(f.naive_ms, 0.95)},
+                                {"fast_ms_median", fast_med},
+                                {"fast_ms_p95", Percentile(f.fast_ms, 0.95)},
+                                {"ratio", naive_med / fast_med},
+                                {"pixel_agreement", f.agreement},
+                                {"step_ms_median", step_med},
+                                {"step_ms_p95", Percentile(f.step_ms, 0.95)},
+                                {"naive_step_ms_median", naive_step_med},
+                                {"step_ratio", naive_step_med / step_med}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf(
+        "%-8s %6d %8zu | %10.2f %10.2f | %10.3f %10.3f %8.1f | %8.3f%% | %10.3f %10.4f %8.1f\n",
+        f.area.c_str(), n, f.boxes, naive_med, Percentile(f.naive_ms, 0.95), fast_med,
+        Percentile(f.fast_ms, 0.95), naive_med / fast_med, 100 * f.agreement, naive_step_med,
+        step_med, naive_step_med / step_med);
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,98 +207,7 @@ int main(int argc, char** argv) {
   }
   for (const std::string& yaml : yamls) {
     try {
-      const Area area = LoadArea(yaml);
-      const CameraSpec camera;
-      SceneOptions naive_options;
-      naive_options.merge = SceneOptions::Merge::kRowRuns;
-      const auto naive_scene = CompiledScene::Compile(area, naive_options, camera);
-      const auto scene = CompiledScene::Compile(area, {}, camera);
-      const std::vector<Pose2> poses = SamplePoses(area, n, seed);
-      DepthImage img, ref;
-      OsmesaRenderer naive(naive_scene, camera, /*multisample=*/true);
-      const auto naive_ms = TimeEach(poses, [&](const Pose2& p) { naive.Render(p, img); });
-      RayCastRenderer fast(scene, camera);
-      const auto fast_ms = TimeEach(poses, [&](const Pose2& p) { fast.Render(p, img); });
-      // Agreement with the reference (MuJoCo's renderer on the same merged scene, no
-      // multisampling).
-      OsmesaRenderer reference(scene, camera, /*multisample=*/false);
-      size_t agree = 0, total = 0;
-      for (const Pose2& p : poses) {
-        fast.Render(p, img);
-        reference.Render(p, ref);
-        for (size_t i = 0; i < img.depth.size(); ++i)
-          agree += std::abs(img.depth[i] - ref.depth[i]) <= 0.01f;
-        total += img.depth.size();
-      }
-      // Physics: from each pose, five 0.2 s steps of a gentle arc (stopping at a collision).
-      Sim sim(scene);
-      std::vector<double> step_ms;
-      for (const Pose2& p : poses) {
-        sim.Reset(p);
-        for (int k = 0; k < 5; ++k) {
-          const auto t0 = Clock::now();
-          const StepResult r = sim.Step(0.3, 0.4);
-          step_ms.push_back(Ms(Clock::now() - t0));
-          if (r.collided) break;
-        }
-      }
-      // Baseline physics: mj_step on the full scene, every obstacle box in contact with the robot
-      // (what Sim avoids with its proxies), the same commands from the same poses.
-      mjModel* full = mj_copyModel(nullptr, scene->model());
-      mjData* fd = mj_makeData(full);
-      std::vector<double> naive_step_ms;
-      const int substeps =
-          static_cast<int>(std::lround(RobotSpec::kControlPeriod / full->opt.timestep));
-      for (const Pose2& p : poses) {
-        mj_resetData(full, fd);
-        fd->qpos[scene->joint_x()] = p.x;
-        fd->qpos[scene->joint_y()] = p.y;
-        fd->qpos[scene->joint_yaw()] = p.yaw;
-        for (int k = 0; k < 5; ++k) {
-          const auto t0 = Clock::now();
-          bool hit = false;
-          for (int i = 0; i < substeps && !hit; ++i) {
-            const double yaw = fd->qpos[scene->joint_yaw()];
-            fd->qvel[0] = 0.3 * std::cos(yaw);
-            fd->qvel[1] = 0.3 * std::sin(yaw);
-            fd->qvel[2] = 0.4;
-            mj_step(full, fd);
-            hit = fd->ncon > 0;
-          }
-          naive_step_ms.push_back(Ms(Clock::now() - t0));
-          if (hit) break;
-        }
-      }
-      mj_deleteData(fd);
-      mj_deleteModel(full);
-      const double naive_med = Percentile(naive_ms, 0.5), fast_med = Percentile(fast_ms, 0.5);
-      const double step_med = Percentile(step_ms, 0.5),
-                   naive_step_med = Percentile(naive_step_ms, 0.5);
-      const double agreement = static_cast<double>(agree) / total;
-      if (json) {
-        nlohmann::ordered_json j = {{"area", area.name},
-                                    {"poses", n},
-                                    {"boxes", scene->geometry().boxes.size()},
-                                    {"naive_boxes", naive_scene->geometry().boxes.size()},
-                                    {"naive_ms_median", naive_med},
-                                    {"naive_ms_p95", Percentile(naive_ms, 0.95)},
-                                    {"fast_ms_median", fast_med},
-                                    {"fast_ms_p95", Percentile(fast_ms, 0.95)},
-                                    {"ratio", naive_med / fast_med},
-                                    {"pixel_agreement", agreement},
-                                    {"step_ms_median", step_med},
-                                    {"step_ms_p95", Percentile(step_ms, 0.95)},
-                                    {"naive_step_ms_median", naive_step_med},
-                                    {"step_ratio", naive_step_med / step_med}};
-        std::printf("%s\n", j.dump().c_str());
-      } else {
-        std::printf(
-            "%-8s %6d %8zu | %10.2f %10.2f | %10.3f %10.3f %8.1f | %8.3f%% | %10.3f %10.4f %8.1f\n",
-            area.name.c_str(), n, scene->geometry().boxes.size(), naive_med,
-            Percentile(naive_ms, 0.95), fast_med, Percentile(fast_ms, 0.95), naive_med / fast_med,
-            100 * agreement, naive_step_med, step_med, naive_step_med / step_med);
-      }
-      std::fflush(stdout);
+      Print(Measure(yaml, n, seed), n, json);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bench_render: %s\n", e.what());
       return 2;

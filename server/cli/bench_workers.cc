@@ -101,6 +101,108 @@ double MeanResultBytes(const std::string& db, const std::string& job) {
   return episodes.empty() ? 0 : bytes / static_cast<double>(episodes.size());
 }
 
+// A Slurm cluster of our own for the run (its folder), unless $SLURM_CONF names one ("").
+std::string StartCluster(const fs::path& tmp) {
+  if (std::getenv("SLURM_CONF")) return "";
+  const std::string cluster = (tmp / "cluster").string();
+  const std::string script = std::string(GNBENCH_SOURCE_DIR) + "/scripts/slurm/local-cluster";
+  FILE* p = popen((script + " start " + cluster).c_str(), "r");
+  char line[512] = {0};
+  std::string out;
+  while (p && fgets(line, sizeof line, p)) out += line;
+  if (!p || pclose(p) != 0) throw std::runtime_error("local-cluster start failed: " + out);
+  setenv("SLURM_CONF", (cluster + "/slurm.conf").c_str(), 1);
+  return cluster;
+}
+
+void StopCluster(const std::string& cluster) {
+  if (cluster.empty()) return;
+  std::system(
+      (std::string(GNBENCH_SOURCE_DIR) + "/scripts/slurm/local-cluster stop " + cluster).c_str());
+}
+
+// One setup: a server with `n` local threads or Slurm workers, a warm-up job, then the measured
+// one.
+Row MeasureSetup(const fs::path& bin, const fs::path& tmp, const std::string& maps,
+                 const std::string& setup, int n, int episodes) {
+  const std::string db = (tmp / (setup + std::to_string(n) + ".db")).string();
+  std::vector<std::string> args = {"--port", "0", "--db", db};
+  if (!maps.empty()) args.insert(args.end(), {"--maps", fs::absolute(maps).string()});
+  if (setup == "local") {
+    args.insert(args.end(), {"--workers", std::to_string(n)});
+  } else {
+    args.insert(args.end(),
+                {"--workers", "0", "--executor", "slurm", "--slurm-workers", std::to_string(n)});
+  }
+  Row row;
+  row.setup = setup == "local" ? "local pool" : "slurm workers";
+  row.workers = n;
+  row.episodes = episodes;
+  std::string id;
+  {
+    Child server;
+    StartServer(bin / "gnbench-server", args, &server, true);
+    RunJob(server.address, Job(4, 100), &id);  // the workers up and warm
+    const double cpu0 = CpuSeconds(server.pid);
+    row.wall_s = RunJob(server.address, Job(episodes, 101), &id);  // the same job each time
+    row.server_cpu_s = CpuSeconds(server.pid) - cpu0;
+  }  // stopped: its store may be opened
+  row.result_bytes = MeanResultBytes(db, id);
+  return row;
+}
+
+// The store alone: results of the measured size (the last setup's) committed one by one, as the
+// server does; results per second.
+double StoreRate(const fs::path& tmp) {
+  const std::string db = (tmp / "store.db").string();
+  JobStore store(db);
+  JobStore src((tmp / "slurm2.db").string());
+  const auto jobs = src.ListJobs("");
+  const auto sample = src.LoadEpisodes(jobs.front().id());
+  proto::JobInfo info;
+  info.set_owner("bench");
+  const std::string job = store.CreateJob(info);
+  const int n = 2000;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    proto::EpisodeResult r = sample[static_cast<size_t>(i) % sample.size()];
+    r.set_index(i);
+    store.SaveEpisode(job, r);
+  }
+  return n / Since(t0);
+}
+
+void Print(const std::vector<Row>& rows, double store_rate, bool json) {
+  if (json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
+    for (const Row& r : rows) {
+      j.push_back({{"setup", r.setup},
+                   {"workers", r.workers},
+                   {"episodes", r.episodes},
+                   {"episodes_per_s", r.eps()},
+                   {"server_cpu_ms_per_episode", r.cost_ms()},
+                   {"result_bytes", r.result_bytes},
+                   {"workers_one_core_feeds", r.feedable()}});
+    }
+    std::printf(
+        "%s\n",
+        nlohmann::ordered_json{{"runs", j}, {"store_results_per_s", store_rate}}.dump(1).c_str());
+    return;
+  }
+  std::printf("%-14s %7s %9s %11s %12s %13s %14s\n", "setup", "workers", "episodes", "episodes/s",
+              "vs local 1", "server ms/ep", "result bytes");
+  for (const Row& r : rows) {
+    std::printf("%-14s %7d %9d %11.1f %11.2fx %13.2f %14.0f\n", r.setup.c_str(), r.workers,
+                r.episodes, r.eps(), r.eps() / rows[0].eps(), r.cost_ms(), r.result_bytes);
+  }
+  const Row& s = rows.back();
+  std::printf(
+      "\ncoordinator (slurm, 2 workers): %.2f ms of server CPU per episode result; a worker "
+      "returns %.1f results/s,\nso one server core feeds about %.0f such workers. SQLite "
+      "alone commits %.0f results/s (%.0f bytes each).\n",
+      s.cost_ms(), s.eps() / s.workers, s.feedable(), store_rate, s.result_bytes);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -119,102 +221,19 @@ int main(int argc, char** argv) {
   fs::create_directories(tmp);
   std::string cluster;
   try {
-    if (!std::getenv("SLURM_CONF")) {  // a cluster of our own for the run
-      cluster = (tmp / "cluster").string();
-      const std::string script = std::string(GNBENCH_SOURCE_DIR) + "/scripts/slurm/local-cluster";
-      FILE* p = popen((script + " start " + cluster).c_str(), "r");
-      char line[512] = {0};
-      std::string out;
-      while (p && fgets(line, sizeof line, p)) out += line;
-      if (!p || pclose(p) != 0) throw std::runtime_error("local-cluster start failed: " + out);
-      setenv("SLURM_CONF", (cluster + "/slurm.conf").c_str(), 1);
-    }
+    cluster = StartCluster(tmp);
     std::vector<Row> rows;
     for (const auto& [setup, n] : std::vector<std::pair<std::string, int>>{
              {"local", 1}, {"local", 2}, {"slurm", 1}, {"slurm", 2}}) {
-      const std::string db = (tmp / (setup + std::to_string(n) + ".db")).string();
-      std::vector<std::string> args = {"--port", "0", "--db", db};
-      if (!maps.empty()) args.insert(args.end(), {"--maps", fs::absolute(maps).string()});
-      if (setup == "local") {
-        args.insert(args.end(), {"--workers", std::to_string(n)});
-      } else {
-        args.insert(args.end(), {"--workers", "0", "--executor", "slurm", "--slurm-workers",
-                                 std::to_string(n)});
-      }
-      Row row;
-      row.setup = setup == "local" ? "local pool" : "slurm workers";
-      row.workers = n;
-      row.episodes = episodes;
-      std::string id;
-      {
-        Child server;
-        StartServer(bin / "gnbench-server", args, &server, true);
-        RunJob(server.address, Job(4, 100), &id);  // the workers up and warm
-        const double cpu0 = CpuSeconds(server.pid);
-        row.wall_s = RunJob(server.address, Job(episodes, 101), &id);  // the same job each time
-        row.server_cpu_s = CpuSeconds(server.pid) - cpu0;
-      }  // stopped: its store may be opened
-      row.result_bytes = MeanResultBytes(db, id);
-      rows.push_back(row);
+      rows.push_back(MeasureSetup(bin, tmp, maps, setup, n, episodes));
     }
-    // The store alone: results of the measured size committed one by one, as the server does.
-    double store_rate = 0;
-    {
-      const std::string db = (tmp / "store.db").string();
-      JobStore store(db);
-      JobStore src((tmp / "slurm2.db").string());
-      const auto jobs = src.ListJobs("");
-      const auto sample = src.LoadEpisodes(jobs.front().id());
-      proto::JobInfo info;
-      info.set_owner("bench");
-      const std::string job = store.CreateJob(info);
-      const int n = 2000;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int i = 0; i < n; ++i) {
-        proto::EpisodeResult r = sample[static_cast<size_t>(i) % sample.size()];
-        r.set_index(i);
-        store.SaveEpisode(job, r);
-      }
-      store_rate = n / Since(t0);
-    }
-    if (json) {
-      nlohmann::ordered_json j = nlohmann::ordered_json::array();
-      for (const Row& r : rows) {
-        j.push_back({{"setup", r.setup},
-                     {"workers", r.workers},
-                     {"episodes", r.episodes},
-                     {"episodes_per_s", r.eps()},
-                     {"server_cpu_ms_per_episode", r.cost_ms()},
-                     {"result_bytes", r.result_bytes},
-                     {"workers_one_core_feeds", r.feedable()}});
-      }
-      std::printf(
-          "%s\n",
-          nlohmann::ordered_json{{"runs", j}, {"store_results_per_s", store_rate}}.dump(1).c_str());
-    } else {
-      std::printf("%-14s %7s %9s %11s %12s %13s %14s\n", "setup", "workers", "episodes",
-                  "episodes/s", "vs local 1", "server ms/ep", "result bytes");
-      for (const Row& r : rows) {
-        std::printf("%-14s %7d %9d %11.1f %11.2fx %13.2f %14.0f\n", r.setup.c_str(), r.workers,
-                    r.episodes, r.eps(), r.eps() / rows[0].eps(), r.cost_ms(), r.result_bytes);
-      }
-      const Row& s = rows.back();
-      std::printf(
-          "\ncoordinator (slurm, 2 workers): %.2f ms of server CPU per episode result; a worker "
-          "returns %.1f results/s,\nso one server core feeds about %.0f such workers. SQLite "
-          "alone commits %.0f results/s (%.0f bytes each).\n",
-          s.cost_ms(), s.eps() / s.workers, s.feedable(), store_rate, s.result_bytes);
-    }
+    Print(rows, StoreRate(tmp), json);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_workers: %s\n", e.what());
-    if (!cluster.empty())
-      std::system((std::string(GNBENCH_SOURCE_DIR) + "/scripts/slurm/local-cluster stop " + cluster)
-                      .c_str());
+    StopCluster(cluster);
     return 1;
   }
-  if (!cluster.empty())
-    std::system(
-        (std::string(GNBENCH_SOURCE_DIR) + "/scripts/slurm/local-cluster stop " + cluster).c_str());
+  StopCluster(cluster);
   std::error_code ec;
   fs::remove_all(tmp, ec);
   return 0;

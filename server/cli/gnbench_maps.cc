@@ -170,123 +170,150 @@ int CompareTopo(const std::string& yaml, const std::string& auto_json,
   return 0;
 }
 
+struct MapsFlags {
+  std::string yaml, start, goal, tasks_json, out_png;
+  int scale = 2;
+  bool json = false;
+  std::vector<std::string> draw_plan;
+  std::string graph_out, yaml_out, auto_json, authors_json;
+  std::vector<std::string> topo_params;
+  double radius = 1.0;
+  bool compare_json = false;
+  CLI::App *info, *plan, *tasks, *draw, *topo, *compare;  // the subcommands
+};
+
+void AddFlags(CLI::App& app, MapsFlags& f) {
+  app.require_subcommand(1);
+  f.info = app.add_subcommand("info", "nodes, edges per behaviour, rooms per category, size");
+  f.info->add_option("AREA_YAML", f.yaml, "area_X.yaml")->required();
+  f.info->add_flag("--json", f.json,
+                   "print the whole area (rooms, nodes, edges) as JSON of proto AreaInfo");
+  f.plan = app.add_subcommand("plan", "shortest plan (fewest edges) between two nodes");
+  f.plan->add_option("AREA_YAML", f.yaml)->required();
+  f.plan->add_option("START", f.start, "start node name")->required();
+  f.plan->add_option("GOAL", f.goal, "goal node name")->required();
+  f.tasks = app.add_subcommand("tasks", "convert an authors' task list and report each plan");
+  f.tasks->add_option("AREA_YAML", f.yaml)->required();
+  f.tasks->add_option("TASKS_JSON", f.tasks_json)->required();
+  f.draw = app.add_subcommand("draw", "PNG of walls, clutter, rooms, nodes and edges");
+  f.draw->add_option("AREA_YAML", f.yaml)->required();
+  f.draw->add_option("-o,--output", f.out_png, "output PNG")->required();
+  f.draw->add_option("--scale", f.scale, "image pixels per map cell")->check(CLI::Range(1, 8));
+  f.draw->add_option("--plan", f.draw_plan, "START GOAL: highlight their plan")->expected(2);
+  f.topo = app.add_subcommand(
+      "topo", "build a topological map (authors' json) from the area's png and .mat alone");
+  f.topo->add_option("AREA_YAML", f.yaml)->required();
+  f.topo->add_option("-o,--output", f.graph_out, "output graph json")->required();
+  f.topo->add_option("--yaml", f.yaml_out,
+                     "also write a bundle yaml for the area's png and .mat with this graph");
+  f.topo
+      ->add_option("--param", f.topo_params,
+                   "NAME=VALUE: a builder option other than its default (docs/topo.md), repeatable")
+      ->allow_extra_args(false);
+  f.compare = app.add_subcommand(
+      "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
+  f.compare->add_option("AREA_YAML", f.yaml)->required();
+  f.compare->add_option("AUTO_JSON", f.auto_json, "the built graph json")->required();
+  f.compare->add_option("AUTHORS_JSON", f.authors_json, "the hand-made graph json")->required();
+  f.compare->add_option("--tasks", f.tasks_json,
+                        "tasks json (default: AREA_tasks.json beside the yaml)");
+  f.compare->add_option("--radius", f.radius, "metres within which nodes of a kind match")
+      ->check(CLI::PositiveNumber);
+  f.compare->add_flag("--json", f.compare_json,
+                      "print one JSON object (plan_agreement: a fraction)");
+}
+
+int RunPlan(const Area& area, const MapsFlags& f) {
+  const int s = NodeOrFail(area, f.start), g = NodeOrFail(area, f.goal);
+  const auto p = PlanPath(area.topo, s, g);
+  if (!p) {
+    std::printf("no plan: %s is unreachable from %s\n", f.goal.c_str(), f.start.c_str());
+    return 1;
+  }
+  PrintPlan(area, *p);
+  return 0;
+}
+
+int RunTasks(const Area& area, const std::string& tasks_json) {
+  const auto list = LoadAuthorTasks(tasks_json);
+  int with_plan = 0, without = 0, broken = 0;
+  std::printf("%5s  %-18s %-18s %-20s %-20s %6s %8s\n", "task", "start_room", "end_room",
+              "start_node", "goal_node", "edges", "length_m");
+  for (const AuthorTask& t : list) {
+    const ConvertedTask c = ConvertAuthorTask(area, t);
+    if (!c.error.empty()) {
+      ++broken;
+      std::printf("%5d  %-18s %-18s error: %s\n", t.index, t.start_room.c_str(), t.end_room.c_str(),
+                  c.error.c_str());
+      continue;
+    }
+    const std::string& sn = area.topo.nodes[c.start_node].name;
+    const std::string& gn = area.topo.nodes[c.goal_node].name;
+    if (c.plan) {
+      ++with_plan;
+      std::printf("%5d  %-18s %-18s %-20s %-20s %6zu %8.2f\n", t.index, t.start_room.c_str(),
+                  t.end_room.c_str(), sn.c_str(), gn.c_str(), c.plan->edges.size(),
+                  c.plan->length_m);
+    } else {
+      ++without;
+      std::printf("%5d  %-18s %-18s %-20s %-20s %6s %8s\n", t.index, t.start_room.c_str(),
+                  t.end_room.c_str(), sn.c_str(), gn.c_str(), "-", "no plan");
+    }
+  }
+  const double n = static_cast<double>(list.size());
+  std::printf("tasks: %zu, with a plan: %d (%.1f%%), without a plan: %d, not convertible: %d\n",
+              list.size(), with_plan, n > 0 ? 100.0 * with_plan / n : 0.0, without, broken);
+  return 0;
+}
+
+int RunDraw(const Area& area, const MapsFlags& f) {
+  DrawOptions options;
+  options.scale = f.scale;
+  std::optional<Plan> p;
+  if (!f.draw_plan.empty()) {
+    p = PlanPath(area.topo, NodeOrFail(area, f.draw_plan[0]), NodeOrFail(area, f.draw_plan[1]));
+    if (!p) {
+      std::fprintf(stderr, "no plan: %s is unreachable from %s\n", f.draw_plan[1].c_str(),
+                   f.draw_plan[0].c_str());
+      return 1;
+    }
+    options.plan = &*p;
+  }
+  WritePngRgb(f.out_png, DrawArea(area, options));
+  std::printf("wrote %s\n", f.out_png.c_str());
+  return 0;
+}
+
+int Run(const MapsFlags& f) {
+  if (*f.topo) return BuildTopo(f.yaml, f.graph_out, f.yaml_out, f.topo_params);
+  if (*f.compare)
+    return CompareTopo(f.yaml, f.auto_json, f.authors_json, f.tasks_json, f.radius, f.compare_json);
+  const Area area = LoadArea(f.yaml);
+  if (*f.info) {
+    if (f.json) {
+      std::printf("%s", ToJson(ToProto(area)).c_str());
+    } else {
+      PrintInfo(area);
+    }
+    return 0;
+  }
+  if (*f.plan) return RunPlan(area, f);
+  if (*f.tasks) return RunTasks(area, f.tasks_json);
+  if (*f.draw) return RunDraw(area, f);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"gnbench-maps: inspect a GraphNav map bundle (area_X.yaml and the files it names)"};
-  app.require_subcommand(1);
-  std::string yaml, start, goal, tasks_json, out_png;
-  int scale = 2;
-  auto* info = app.add_subcommand("info", "nodes, edges per behaviour, rooms per category, size");
-  info->add_option("AREA_YAML", yaml, "area_X.yaml")->required();
-  bool json = false;
-  info->add_flag("--json", json,
-                 "print the whole area (rooms, nodes, edges) as JSON of proto AreaInfo");
-  auto* plan = app.add_subcommand("plan", "shortest plan (fewest edges) between two nodes");
-  plan->add_option("AREA_YAML", yaml)->required();
-  plan->add_option("START", start, "start node name")->required();
-  plan->add_option("GOAL", goal, "goal node name")->required();
-  auto* tasks = app.add_subcommand("tasks", "convert an authors' task list and report each plan");
-  tasks->add_option("AREA_YAML", yaml)->required();
-  tasks->add_option("TASKS_JSON", tasks_json)->required();
-  auto* draw = app.add_subcommand("draw", "PNG of walls, clutter, rooms, nodes and edges");
-  draw->add_option("AREA_YAML", yaml)->required();
-  draw->add_option("-o,--output", out_png, "output PNG")->required();
-  draw->add_option("--scale", scale, "image pixels per map cell")->check(CLI::Range(1, 8));
-  std::vector<std::string> draw_plan;
-  draw->add_option("--plan", draw_plan, "START GOAL: highlight their plan")->expected(2);
-  std::string graph_out, yaml_out, auto_json, authors_json;
-  auto* topo = app.add_subcommand(
-      "topo", "build a topological map (authors' json) from the area's png and .mat alone");
-  topo->add_option("AREA_YAML", yaml)->required();
-  topo->add_option("-o,--output", graph_out, "output graph json")->required();
-  topo->add_option("--yaml", yaml_out,
-                   "also write a bundle yaml for the area's png and .mat with this graph");
-  std::vector<std::string> topo_params;
-  topo->add_option("--param", topo_params,
-                   "NAME=VALUE: a builder option other than its default (docs/topo.md), repeatable")
-      ->allow_extra_args(false);
-  auto* compare = app.add_subcommand(
-      "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
-  compare->add_option("AREA_YAML", yaml)->required();
-  compare->add_option("AUTO_JSON", auto_json, "the built graph json")->required();
-  compare->add_option("AUTHORS_JSON", authors_json, "the hand-made graph json")->required();
-  compare->add_option("--tasks", tasks_json,
-                      "tasks json (default: AREA_tasks.json beside the yaml)");
-  double radius = 1.0;
-  compare->add_option("--radius", radius, "metres within which nodes of a kind match")
-      ->check(CLI::PositiveNumber);
-  bool compare_json = false;
-  compare->add_flag("--json", compare_json, "print one JSON object (plan_agreement: a fraction)");
+  MapsFlags f;
+  AddFlags(app, f);
   CLI11_PARSE(app, argc, argv);
-
   try {
-    if (*topo) return BuildTopo(yaml, graph_out, yaml_out, topo_params);
-    if (*compare)
-      return CompareTopo(yaml, auto_json, authors_json, tasks_json, radius, compare_json);
-    const Area area = LoadArea(yaml);
-    if (*info) {
-      if (json) {
-        std::printf("%s", ToJson(ToProto(area)).c_str());
-      } else {
-        PrintInfo(area);
-      }
-    } else if (*plan) {
-      const int s = NodeOrFail(area, start), g = NodeOrFail(area, goal);
-      const auto p = PlanPath(area.topo, s, g);
-      if (!p) {
-        std::printf("no plan: %s is unreachable from %s\n", goal.c_str(), start.c_str());
-        return 1;
-      }
-      PrintPlan(area, *p);
-    } else if (*tasks) {
-      const auto list = LoadAuthorTasks(tasks_json);
-      int with_plan = 0, without = 0, broken = 0;
-      std::printf("%5s  %-18s %-18s %-20s %-20s %6s %8s\n", "task", "start_room", "end_room",
-                  "start_node", "goal_node", "edges", "length_m");
-      for (const AuthorTask& t : list) {
-        const ConvertedTask c = ConvertAuthorTask(area, t);
-        if (!c.error.empty()) {
-          ++broken;
-          std::printf("%5d  %-18s %-18s error: %s\n", t.index, t.start_room.c_str(),
-                      t.end_room.c_str(), c.error.c_str());
-          continue;
-        }
-        const std::string& sn = area.topo.nodes[c.start_node].name;
-        const std::string& gn = area.topo.nodes[c.goal_node].name;
-        if (c.plan) {
-          ++with_plan;
-          std::printf("%5d  %-18s %-18s %-20s %-20s %6zu %8.2f\n", t.index, t.start_room.c_str(),
-                      t.end_room.c_str(), sn.c_str(), gn.c_str(), c.plan->edges.size(),
-                      c.plan->length_m);
-        } else {
-          ++without;
-          std::printf("%5d  %-18s %-18s %-20s %-20s %6s %8s\n", t.index, t.start_room.c_str(),
-                      t.end_room.c_str(), sn.c_str(), gn.c_str(), "-", "no plan");
-        }
-      }
-      const double n = static_cast<double>(list.size());
-      std::printf("tasks: %zu, with a plan: %d (%.1f%%), without a plan: %d, not convertible: %d\n",
-                  list.size(), with_plan, n > 0 ? 100.0 * with_plan / n : 0.0, without, broken);
-    } else if (*draw) {
-      DrawOptions options;
-      options.scale = scale;
-      std::optional<Plan> p;
-      if (!draw_plan.empty()) {
-        p = PlanPath(area.topo, NodeOrFail(area, draw_plan[0]), NodeOrFail(area, draw_plan[1]));
-        if (!p) {
-          std::fprintf(stderr, "no plan: %s is unreachable from %s\n", draw_plan[1].c_str(),
-                       draw_plan[0].c_str());
-          return 1;
-        }
-        options.plan = &*p;
-      }
-      WritePngRgb(out_png, DrawArea(area, options));
-      std::printf("wrote %s\n", out_png.c_str());
-    }
+    return Run(f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gnbench-maps: %s\n", e.what());
     return 2;
   }
-  return 0;
 }
