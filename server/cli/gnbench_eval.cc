@@ -111,60 +111,100 @@ nlohmann::ordered_json ReadJsonFile(const fs::path& p) {
   }
 }
 
-// gnbench-eval merge: checks the shards are of one run and cover its tasks exactly once, then
-// writes the reports as the unsharded run does.
-int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
-          std::vector<std::string> maps_dirs, bool pictures, bool traces) {
+// The shards of one run as they are read: the first's spec, area and tasks, and each task
+// position's result with the shard it came from.
+struct Shards {
   nlohmann::ordered_json spec;
   std::string spec_from, yaml, tasks_text;
   std::vector<std::optional<proto::EpisodeResult>> results;
   std::vector<std::string> from;
+};
+
+// One shard's spec (the first's, or checked against it) and episodes.
+void ReadShard(const std::string& dir, const nlohmann::ordered_json& j, const fs::path& p,
+               Shards& sh) {
+  if (j.at("format") != "gnbench-eval shard 1")
+    throw std::invalid_argument("format is " + j.at("format").dump());
+  const nlohmann::ordered_json& s = j.at("spec");
+  if (sh.spec_from.empty()) {
+    sh.spec = s;
+    sh.spec_from = p.string();
+    sh.yaml = j.at("area_yaml").get<std::string>();
+    sh.tasks_text = ReadFile(fs::path(dir) / "tasks.json");
+    sh.results.resize(sh.spec.at("tasks").get<size_t>());
+    sh.from.resize(sh.results.size());
+  } else {
+    for (auto& [k, v] : sh.spec.items()) {
+      if (!s.contains(k) || s.at(k) != v) {
+        throw std::invalid_argument("field '" + k + "' is " +
+                                    (s.contains(k) ? s.at(k).dump() : "missing") + ", " +
+                                    sh.spec_from + " has " + v.dump() + ": not one run's shards");
+      }
+    }
+  }
+  std::string bytes = ReadFile(fs::path(dir) / "episodes.pb");
+  proto::EpisodeShard episodes;
+  if (!episodes.ParseFromString(bytes)) throw std::invalid_argument("episodes.pb does not parse");
+  for (proto::EpisodeResult& r : *episodes.mutable_episodes()) {
+    const int i = r.index();
+    if (i < 0 || i >= static_cast<int>(sh.results.size()))
+      throw std::invalid_argument("episode at task position " + std::to_string(i) +
+                                  " is beyond the " + std::to_string(sh.results.size()) + " tasks");
+    if (sh.results[i]) {
+      throw std::invalid_argument("task position " + std::to_string(i) + " is also in " +
+                                  sh.from[i] + " (doubled)");
+    }
+    sh.results[i] = std::move(r);
+    sh.from[i] = dir;
+  }
+}
+
+Shards ReadShards(const std::vector<std::string>& shard_dirs) {
+  Shards sh;
   for (const std::string& dir : shard_dirs) {
     const fs::path p = fs::path(dir) / "shard.json";
     const nlohmann::ordered_json j = ReadJsonFile(p);
     try {
-      if (j.at("format") != "gnbench-eval shard 1")
-        throw std::invalid_argument("format is " + j.at("format").dump());
-      const nlohmann::ordered_json& s = j.at("spec");
-      if (spec_from.empty()) {
-        spec = s;
-        spec_from = p.string();
-        yaml = j.at("area_yaml").get<std::string>();
-        tasks_text = ReadFile(fs::path(dir) / "tasks.json");
-        results.resize(spec.at("tasks").get<size_t>());
-        from.resize(results.size());
-      } else {
-        for (auto& [k, v] : spec.items()) {
-          if (!s.contains(k) || s.at(k) != v) {
-            throw std::invalid_argument("field '" + k + "' is " +
-                                        (s.contains(k) ? s.at(k).dump() : "missing") + ", " +
-                                        spec_from + " has " + v.dump() + ": not one run's shards");
-          }
-        }
-      }
-      std::string bytes = ReadFile(fs::path(dir) / "episodes.pb");
-      proto::EpisodeShard episodes;
-      if (!episodes.ParseFromString(bytes))
-        throw std::invalid_argument("episodes.pb does not parse");
-      for (proto::EpisodeResult& r : *episodes.mutable_episodes()) {
-        const int i = r.index();
-        if (i < 0 || i >= static_cast<int>(results.size()))
-          throw std::invalid_argument("episode at task position " + std::to_string(i) +
-                                      " is beyond the " + std::to_string(results.size()) +
-                                      " tasks");
-        if (results[i]) {
-          throw std::invalid_argument("task position " + std::to_string(i) + " is also in " +
-                                      from[i] + " (doubled)");
-        }
-        results[i] = std::move(r);
-        from[i] = dir;
-      }
+      ReadShard(dir, j, p, sh);
     } catch (const nlohmann::json::exception& e) {
       throw std::invalid_argument("merge: " + p.string() + ": " + e.what());
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("merge: " + p.string() + ": " + e.what());
     }
   }
+  return sh;
+}
+
+// The records by task position; every position must be in some shard.
+std::vector<EpisodeRecord> Records(const Shards& sh, const std::vector<NavTask>& tasks) {
+  std::vector<EpisodeRecord> records;
+  std::string missing;
+  int n_missing = 0;
+  for (size_t i = 0; i < sh.results.size(); ++i) {
+    if (!sh.results[i]) {
+      if (++n_missing <= 20)
+        missing +=
+            (missing.empty() ? "" : ", ") + std::to_string(i < tasks.size() ? tasks[i].id : i);
+      continue;
+    }
+    records.push_back(DecodeEpisode(*sh.results[i]));
+  }
+  if (n_missing) {
+    throw std::invalid_argument("merge: " + std::to_string(n_missing) + " of " +
+                                std::to_string(sh.results.size()) +
+                                " tasks are in no shard given (task ids " + missing +
+                                (n_missing > 20 ? ", ..." : "") + ")");
+  }
+  return records;
+}
+
+// gnbench-eval merge: checks the shards are of one run and cover its tasks exactly once, then
+// writes the reports as the unsharded run does.
+int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+          std::vector<std::string> maps_dirs, bool pictures, bool traces) {
+  const Shards sh = ReadShards(shard_dirs);
+  const nlohmann::ordered_json& spec = sh.spec;
+  std::string yaml = sh.yaml;
   const std::string area_name = spec.at("area").get<std::string>();
   if (!maps_dirs.empty()) {
     maps_dirs.push_back(GNBENCH_DEMO_MAPS_DIR);
@@ -173,31 +213,14 @@ int Merge(const std::vector<std::string>& shard_dirs, const std::string& out_dir
   const Area area = LoadArea(yaml);
   if (FilesDigest(BundleFiles(area, yaml)) != spec.at("area_digest")) {
     throw std::invalid_argument("merge: " + yaml + ": the area's files differ from those the " +
-                                "shards ran on (area_digest of " + spec_from + ")");
+                                "shards ran on (area_digest of " + sh.spec_from + ")");
   }
-  std::vector<NavTask> tasks = TasksFromJson(tasks_text, spec_from + " tasks.json");
+  std::vector<NavTask> tasks = TasksFromJson(sh.tasks_text, sh.spec_from + " tasks.json");
   {  // a list's ids are its positions; the run's tasks keep the ids they had
-    const auto j = nlohmann::json::parse(tasks_text);
+    const auto j = nlohmann::json::parse(sh.tasks_text);
     for (size_t i = 0; i < tasks.size(); ++i) tasks[i].id = j["tasks"][i].value("id", tasks[i].id);
   }
-  std::vector<EpisodeRecord> records;
-  std::string missing;
-  int n_missing = 0;
-  for (size_t i = 0; i < results.size(); ++i) {
-    if (!results[i]) {
-      if (++n_missing <= 20)
-        missing +=
-            (missing.empty() ? "" : ", ") + std::to_string(i < tasks.size() ? tasks[i].id : i);
-      continue;
-    }
-    records.push_back(DecodeEpisode(*results[i]));
-  }
-  if (n_missing) {
-    throw std::invalid_argument("merge: " + std::to_string(n_missing) + " of " +
-                                std::to_string(results.size()) +
-                                " tasks are in no shard given (task ids " + missing +
-                                (n_missing > 20 ? ", ..." : "") + ")");
-  }
+  const std::vector<EpisodeRecord> records = Records(sh, tasks);
   const RunSummary summary =
       WriteReports(out_dir, area, tasks, records, spec.at("seed").get<unsigned>(),
                    spec.at("tasks_spec").get<std::string>(), spec.at("protocol").get<std::string>(),
