@@ -108,6 +108,85 @@ grpc::Status CheckTaskSpec(const proto::TaskSpec& ts, const std::string& field, 
   return grpc::Status::OK;
 }
 
+// The spec's areas count, agent, step limit and protocol.
+grpc::Status CheckHeader(const proto::JobSpec& spec, const ServerLimits& limits,
+                         const AgentRegistry* agents, bool allow_hidden) {
+  if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
+  if (!allow_hidden && spec.areas_size() > limits.max_areas_per_job) {
+    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "areas: " + std::to_string(spec.areas_size()) +
+                                                      " areas, the limit is " +
+                                                      std::to_string(limits.max_areas_per_job)};
+  }
+  if (spec.agent().size() > 100) {
+    return Invalid("agent: " + Quote(spec.agent()) + " is not an agent name (over 100 characters)");
+  }
+  if (agents) {
+    try {
+      agents->Make(spec.agent());
+    } catch (const std::invalid_argument& e) {
+      return Invalid(std::string("agent: ") + e.what());
+    }
+  } else if (!ValidLabel(spec.agent())) {
+    return Invalid("agent: " + Quote(spec.agent()) +
+                   " is not a name (1-64 letters, digits, '_', '-', '.')");
+  }
+  if (spec.max_steps() < 0) return Invalid("max_steps: negative");
+  if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
+  if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
+  return grpc::Status::OK;
+}
+
+// The tasks of one area as the task spec `ts` (field `tfield`) gives them; every task is checked
+// as the executor will run it: refused here, not left out of a score.
+grpc::Status ExpandArea(const proto::JobSpec& spec, const proto::TaskSpec& ts,
+                        const std::string& tfield, const std::string& name,
+                        const AreaRegistry& registry, AreaTasks& at) {
+  const Area* area = at.area;
+  Sim sim(registry.Scene(name));
+  switch (ts.kind_case()) {
+    case proto::TaskSpec::kAuthors: {
+      const std::string file = registry.AuthorsTasksFile(name);
+      if (file.empty())
+        return Invalid(tfield + ".authors: area '" + name + "' has no authors' task file");
+      at.tasks = AuthorsTasks(*area, file);
+      for (const NavTask& t : at.tasks) {
+        if (const std::string p = TaskProblem(*area, sim, t); !p.empty()) {
+          return {grpc::StatusCode::FAILED_PRECONDITION,
+                  tfield + ".authors: " + name + " task " + std::to_string(t.id) + " (" + t.source +
+                      ") cannot run, a defect of the area's task file: " + p};
+        }
+      }
+      at.task_spec = "authors";
+      break;
+    }
+    case proto::TaskSpec::kRandom: {
+      RandomTaskFilter filter;
+      const std::string& d = ts.random().difficulty();
+      if (d == "I") filter.difficulty = Difficulty::kI;
+      if (d == "II") filter.difficulty = Difficulty::kII;
+      if (d == "III") filter.difficulty = Difficulty::kIII;
+      if (!ts.random().starts().empty())
+        filter.start = StartPlacementFromName(ts.random().starts(), tfield + ".random.starts");
+      filter.runnable = [&](const NavTask& t) { return TaskProblem(*area, sim, t).empty(); };
+      try {
+        at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
+      } catch (const std::invalid_argument& e) {
+        return Invalid(tfield + ".random: " + name + ": " + e.what());
+      }
+      at.task_spec = RandomTaskSpec(ts.random().count(), filter.start);
+      break;
+    }
+    case proto::TaskSpec::kList: {
+      if (grpc::Status s = ListTasks(ts.list(), *area, sim, &at.tasks); !s.ok()) return s;
+      at.task_spec = "list";
+      break;
+    }
+    default:
+      break;
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace
 
 EpisodeOptions EpisodeOptionsOf(const proto::JobSpec& spec) {
@@ -132,28 +211,7 @@ EpisodeOptions EpisodeOptionsOf(const proto::JobSpec& spec) {
 grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
                        const ServerLimits& limits, const AgentRegistry* agents, ExpandedJob* out,
                        bool allow_hidden) {
-  if (spec.areas().empty()) return Invalid("areas: empty (name at least one area)");
-  if (!allow_hidden && spec.areas_size() > limits.max_areas_per_job) {
-    return {grpc::StatusCode::RESOURCE_EXHAUSTED, "areas: " + std::to_string(spec.areas_size()) +
-                                                      " areas, the limit is " +
-                                                      std::to_string(limits.max_areas_per_job)};
-  }
-  if (spec.agent().size() > 100) {
-    return Invalid("agent: " + Quote(spec.agent()) + " is not an agent name (over 100 characters)");
-  }
-  if (agents) {
-    try {
-      agents->Make(spec.agent());
-    } catch (const std::invalid_argument& e) {
-      return Invalid(std::string("agent: ") + e.what());
-    }
-  } else if (!ValidLabel(spec.agent())) {
-    return Invalid("agent: " + Quote(spec.agent()) +
-                   " is not a name (1-64 letters, digits, '_', '-', '.')");
-  }
-  if (spec.max_steps() < 0) return Invalid("max_steps: negative");
-  if (spec.max_steps() > 100000) return Invalid("max_steps: at most 100000");
-  if (!proto::Protocol_IsValid(spec.protocol())) return Invalid("protocol: unknown value");
+  if (grpc::Status s = CheckHeader(spec, limits, agents, allow_hidden); !s.ok()) return s;
   out->episode = EpisodeOptionsOf(spec);
   const bool per_area = spec.area_tasks_size() > 0;
   if (per_area && spec.has_tasks())
@@ -185,49 +243,7 @@ grpc::Status ExpandJob(const proto::JobSpec& spec, const AreaRegistry& registry,
     if (!seen.insert(name).second) return Invalid(field + ": area '" + name + "' named twice");
     AreaTasks at;
     at.area = area;
-    // Every task is checked as the executor will run it: refused here, not left out of a score.
-    Sim sim(registry.Scene(name));
-    switch (ts.kind_case()) {
-      case proto::TaskSpec::kAuthors: {
-        const std::string file = registry.AuthorsTasksFile(name);
-        if (file.empty())
-          return Invalid(tfield + ".authors: area '" + name + "' has no authors' task file");
-        at.tasks = AuthorsTasks(*area, file);
-        for (const NavTask& t : at.tasks) {
-          if (const std::string p = TaskProblem(*area, sim, t); !p.empty()) {
-            return {grpc::StatusCode::FAILED_PRECONDITION,
-                    tfield + ".authors: " + name + " task " + std::to_string(t.id) + " (" +
-                        t.source + ") cannot run, a defect of the area's task file: " + p};
-          }
-        }
-        at.task_spec = "authors";
-        break;
-      }
-      case proto::TaskSpec::kRandom: {
-        RandomTaskFilter filter;
-        const std::string& d = ts.random().difficulty();
-        if (d == "I") filter.difficulty = Difficulty::kI;
-        if (d == "II") filter.difficulty = Difficulty::kII;
-        if (d == "III") filter.difficulty = Difficulty::kIII;
-        if (!ts.random().starts().empty())
-          filter.start = StartPlacementFromName(ts.random().starts(), tfield + ".random.starts");
-        filter.runnable = [&](const NavTask& t) { return TaskProblem(*area, sim, t).empty(); };
-        try {
-          at.tasks = RandomTasks(*area, ts.random().count(), spec.seed(), filter);
-        } catch (const std::invalid_argument& e) {
-          return Invalid(tfield + ".random: " + name + ": " + e.what());
-        }
-        at.task_spec = RandomTaskSpec(ts.random().count(), filter.start);
-        break;
-      }
-      case proto::TaskSpec::kList: {
-        if (grpc::Status s = ListTasks(ts.list(), *area, sim, &at.tasks); !s.ok()) return s;
-        at.task_spec = "list";
-        break;
-      }
-      default:
-        break;
-    }
+    if (grpc::Status s = ExpandArea(spec, ts, tfield, name, registry, at); !s.ok()) return s;
     out->total += static_cast<int>(at.tasks.size());
     if (out->total > limits.max_tasks_per_job) {
       return {grpc::StatusCode::RESOURCE_EXHAUSTED, "tasks: " + std::to_string(out->total) +
