@@ -115,6 +115,9 @@ class FloorBuilder {
   Rect bounds_;
 
   void Raster();
+  void ShiftToBounds();
+  void PaintRegions(int rows, int cols);
+  void DrawWalls(int rows, int cols);
 
   void Block(const Rect& r, bool overhead = false);
 
@@ -123,6 +126,9 @@ class FloorBuilder {
   // Desks and shelves along the walls, a table in larger rooms; bins along the corridors; now and
   // then an overhead sign that only the .mat's clutter shows.
   void Furnish();
+  void FurnishOpenSpace(const Rect& in);
+  void FurnishHallway(const Region& g, const Rect& in);
+  void FurnishRoom(const Rect& in);
 
   // ------------------------------------------------------------------ files
   FloorResult Files(const std::string& out_dir);
