@@ -29,10 +29,16 @@ struct TrajectoryStats {
   long unlabelled = 0, agreeing = 0, compared = 0, learner = 0;
 };
 
-TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executor,
-                                RayCastRenderer& renderer, const NodeAnnotator& annotator,
-                                int index, const DatasetOptions& options, const fs::path& path) {
-  const Area& area = *where.area;
+// The episode of trajectory `index` and what it was labelled with. A plan the expert cannot keep
+// (no plan-consistent path) gives no frames: the next draw.
+struct Driven {
+  EpisodeRecord rec;
+  std::vector<bool> by_learner;  // per step, with --learner
+  std::vector<Command> labels;   // the expert's command of each step
+};
+
+Driven DriveEpisode(const AreaScene& where, EpisodeExecutor& executor, int index,
+                    const DatasetOptions& options) {
   const unsigned seed = EpisodeSeed(options.seed, index);
   EpisodeOptions eo;
   eo.protocol =
@@ -41,13 +47,10 @@ TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executo
   filter.min_plan_nodes = options.min_plan_nodes;
   if (options.max_plan_nodes > 0) filter.max_plan_nodes = options.max_plan_nodes;
   filter.start = options.starts;
-  // A plan the expert cannot keep (no plan-consistent path) gives no frames: the next draw.
-  EpisodeRecord rec;
-  std::vector<bool> driven_by_learner;
-  std::vector<Command> labels;
-  for (unsigned attempt = 0; attempt < 20 && rec.trace.empty(); ++attempt) {
+  Driven d;
+  for (unsigned attempt = 0; attempt < 20 && d.rec.trace.empty(); ++attempt) {
     const unsigned s = seed + attempt * 7919u;
-    NavTask task = RandomTasks(area, 1, s, filter).front();
+    NavTask task = RandomTasks(*where.area, 1, s, filter).front();
     task.id = index;
     ExpertOptions expert;
     expert.pursuit = options.pursuit;
@@ -59,53 +62,102 @@ TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executo
           std::make_unique<ExpertAgent>(expert),
           options.registry->Make({options.learner, options.learner_models}), options.relabel);
     }
-    rec = executor.Run(where, task, *agent, s, eo);
-    labels = agent->labels();
-    if (const auto* r = dynamic_cast<const RelabelAgent*>(agent.get()); r && !rec.trace.empty()) {
-      driven_by_learner = r->driven();
+    d.rec = executor.Run(where, task, *agent, s, eo);
+    d.labels = agent->labels();
+    if (const auto* r = dynamic_cast<const RelabelAgent*>(agent.get()); r && !d.rec.trace.empty()) {
+      d.by_learner = r->driven();
     }
   }
-  const size_t T = rec.trace.size();
-  std::vector<Pose2> poses;
-  for (const StepRecord& s : rec.trace) poses.push_back(s.pose);
-  const std::vector<int> behaviors = AnnotateBehaviors(area, poses);
-  std::vector<int> nodes(T);
+  return d;
+}
+
+// The arrays of one trajectory file (scripts/README.md).
+struct Frames {
+  size_t T = 0;
+  int W = 0, H = 0;
+  std::vector<uint16_t> depth;
+  std::vector<double> pose;
+  std::vector<float> cmd, label;
+  std::vector<int32_t> node, edge, room;
+  std::vector<int8_t> plan_behavior, behavior, driver;
+  Frames(size_t t, int w, int h)
+      : T(t),
+        W(w),
+        H(h),
+        depth(t * w * h),
+        pose(t * 3),
+        cmd(t * 2),
+        label(t * 2),
+        node(t),
+        edge(t),
+        room(t),
+        plan_behavior(t),
+        behavior(t),
+        driver(t, 0) {}
+  void Write(const fs::path& path) const {
+    NpzWriter npz;
+    npz.Add("depth", depth, {T, static_cast<size_t>(H), static_cast<size_t>(W)});
+    npz.Add("pose", pose, {T, 3});
+    npz.Add("cmd", cmd, {T, 2});
+    npz.Add("label", label, {T, 2});
+    npz.Add("node", node, {T});
+    npz.Add("edge", edge, {T});
+    npz.Add("room", room, {T});
+    npz.Add("plan_behavior", plan_behavior, {T});
+    npz.Add("behavior", behavior, {T});
+    npz.Add("driver", driver, {T});
+    npz.Write(path.string());
+  }
+};
+
+// The node of each pose under the dataset annotator's neighbour rule.
+std::vector<int> AnnotateNodes(const NodeAnnotator& annotator, const std::vector<Pose2>& poses) {
+  std::vector<int> nodes(poses.size());
   int previous = NodeAnnotator::kNone;
-  for (size_t i = 0; i < T; ++i) {
+  for (size_t i = 0; i < poses.size(); ++i) {
     nodes[i] = annotator.AnnotateWithNeighbourRule(poses[i], previous);
     if (nodes[i] >= 0) previous = nodes[i];
   }
+  return nodes;
+}
+
+TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executor,
+                                RayCastRenderer& renderer, const NodeAnnotator& annotator,
+                                int index, const DatasetOptions& options, const fs::path& path) {
+  const Area& area = *where.area;
+  const Driven d = DriveEpisode(where, executor, index, options);
+  const size_t T = d.rec.trace.size();
+  std::vector<Pose2> poses;
+  for (const StepRecord& s : d.rec.trace) poses.push_back(s.pose);
+  const std::vector<int> behaviors = AnnotateBehaviors(area, poses);
+  const std::vector<int> nodes = AnnotateNodes(annotator, poses);
   const std::vector<int> edges = EdgesOfNodeSequence(area.topo, nodes);
   const int W = options.camera.width, H = options.camera.height;
-  std::vector<uint16_t> depth(T * W * H);
-  std::vector<double> pose(T * 3);
-  std::vector<float> cmd(T * 2), label(T * 2);
-  std::vector<int32_t> node(T), edge(T), room(T);
-  std::vector<int8_t> plan_behavior(T), behavior(T), driver(T, 0);
+  Frames f(T, W, H);
   DepthImage img;
   TrajectoryStats st;
   st.area = area.name;
   st.frames = static_cast<long>(T);
   for (size_t i = 0; i < T; ++i) {
-    const StepRecord& s = rec.trace[i];
+    const StepRecord& s = d.rec.trace[i];
     renderer.Render(s.pose, img);
     const Grid<uint16_t> mm = DepthToMillimetres(img);
-    std::copy(mm.data.begin(), mm.data.end(), depth.begin() + static_cast<long>(i * W * H));
-    pose[3 * i] = s.pose.x;
-    pose[3 * i + 1] = s.pose.y;
-    pose[3 * i + 2] = s.pose.yaw;
-    cmd[2 * i] = static_cast<float>(s.v);
-    cmd[2 * i + 1] = static_cast<float>(s.w);
-    label[2 * i] = static_cast<float>(labels[i].v);
-    label[2 * i + 1] = static_cast<float>(labels[i].w);
-    node[i] = nodes[i];
-    edge[i] = edges[i];
+    std::copy(mm.data.begin(), mm.data.end(), f.depth.begin() + static_cast<long>(i * W * H));
+    f.pose[3 * i] = s.pose.x;
+    f.pose[3 * i + 1] = s.pose.y;
+    f.pose[3 * i + 2] = s.pose.yaw;
+    f.cmd[2 * i] = static_cast<float>(s.v);
+    f.cmd[2 * i + 1] = static_cast<float>(s.w);
+    f.label[2 * i] = static_cast<float>(d.labels[i].v);
+    f.label[2 * i + 1] = static_cast<float>(d.labels[i].w);
+    f.node[i] = nodes[i];
+    f.edge[i] = edges[i];
     const Room* r = area.RoomAt({s.pose.x, s.pose.y});
-    room[i] = r ? r->id : 0;
-    plan_behavior[i] = static_cast<int8_t>(s.true_behavior);
-    behavior[i] = static_cast<int8_t>(behaviors[i]);
-    if (i < driven_by_learner.size() && driven_by_learner[i]) {
-      driver[i] = 1;
+    f.room[i] = r ? r->id : 0;
+    f.plan_behavior[i] = static_cast<int8_t>(s.true_behavior);
+    f.behavior[i] = static_cast<int8_t>(behaviors[i]);
+    if (i < d.by_learner.size() && d.by_learner[i]) {
+      f.driver[i] = 1;
       st.learner++;
     }
     if (behaviors[i] >= 0) {
@@ -118,18 +170,7 @@ TrajectoryStats WriteTrajectory(const AreaScene& where, EpisodeExecutor& executo
       st.agreeing += behaviors[i] == s.true_behavior;
     }
   }
-  NpzWriter npz;
-  npz.Add("depth", depth, {T, static_cast<size_t>(H), static_cast<size_t>(W)});
-  npz.Add("pose", pose, {T, 3});
-  npz.Add("cmd", cmd, {T, 2});
-  npz.Add("label", label, {T, 2});
-  npz.Add("node", node, {T});
-  npz.Add("edge", edge, {T});
-  npz.Add("room", room, {T});
-  npz.Add("plan_behavior", plan_behavior, {T});
-  npz.Add("behavior", behavior, {T});
-  npz.Add("driver", driver, {T});
-  npz.Write(path.string());
+  f.Write(path);
   return st;
 }
 
