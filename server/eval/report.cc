@@ -40,6 +40,66 @@ bool IsJunction(const TopoMap& t, int n) {
   return false;
 }
 
+// Each attempted edge's behaviour, turns into and out of rooms, and junctions.
+void CountEdges(const TopoMap& t, const EpisodeRecord& e, RunSummary& s,
+                std::map<std::string, Rate>& junctions) {
+  for (const EdgeOutcome& eo : e.edges) {
+    if (!eo.attempted) continue;
+    Rate& r = s.per_behavior[static_cast<int>(eo.behavior)];
+    r.attempts++;
+    r.successes += eo.succeeded;
+    const Edge& edge = t.edges[eo.edge];
+    if (eo.behavior == Behavior::kTurnLeft || eo.behavior == Behavior::kTurnRight) {
+      if (t.nodes[edge.target].kind == NodeKind::kRoom) {
+        s.turns_into_rooms.attempts++;
+        s.turns_into_rooms.successes += eo.succeeded;
+      }
+      if (t.nodes[edge.source].kind == NodeKind::kDoor) {
+        s.turns_out_of_rooms.attempts++;
+        s.turns_out_of_rooms.successes += eo.succeeded;
+      }
+    }
+    if (IsJunction(t, edge.source)) {
+      Rate& j = junctions[t.nodes[edge.source].name];
+      j.attempts++;
+      j.successes += eo.succeeded;
+    }
+  }
+}
+
+// An agent's own estimates of its node and edge against the annotator's.
+void CountLocalization(const TopoMap& t, const EpisodeRecord& e, RunSummary& s) {
+  if (std::any_of(e.trace.begin(), e.trace.end(),
+                  [](const StepRecord& st) { return st.agent_node >= 0 || st.agent_edge >= 0; })) {
+    s.has_localization = true;
+    std::vector<int> nodes;
+    for (const StepRecord& st : e.trace) nodes.push_back(st.node);
+    const std::vector<int> truth = EdgesOfNodeSequence(t, nodes);
+    for (size_t i = 0; i < e.trace.size(); ++i) {
+      const StepRecord& st = e.trace[i];
+      if (st.agent_edge >= 0 && truth[i] >= 0) {
+        s.localization_edge.attempts++;
+        s.localization_edge.successes += st.agent_edge == truth[i];
+      }
+      if (st.agent_node >= 0 && st.node >= 0) {
+        s.localization_node.attempts++;
+        s.localization_node.successes += st.agent_node == st.node;
+      }
+    }
+  }
+}
+
+// An agent's selected behaviour against the plan's.
+void CountPrediction(const EpisodeRecord& e, RunSummary& s) {
+  for (const StepRecord& st : e.trace) {
+    if (st.agent_behavior < 0 || st.true_behavior < 0) continue;
+    s.has_prediction = true;
+    Rate& r = s.prediction[st.true_behavior];
+    r.attempts++;
+    r.successes += st.agent_behavior == st.true_behavior;
+  }
+}
+
 }  // namespace
 
 std::string RateCell(const Rate& r) {
@@ -81,54 +141,9 @@ RunSummary Summarize(const Area& area, const std::vector<NavTask>& tasks,
     d.success.successes += ok;
     d.completion_sum += e.plan_completion;
     if (!ok) ++failures[OutcomeName(e.outcome)];
-    for (const EdgeOutcome& eo : e.edges) {
-      if (!eo.attempted) continue;
-      Rate& r = s.per_behavior[static_cast<int>(eo.behavior)];
-      r.attempts++;
-      r.successes += eo.succeeded;
-      const Edge& edge = t.edges[eo.edge];
-      if (eo.behavior == Behavior::kTurnLeft || eo.behavior == Behavior::kTurnRight) {
-        if (t.nodes[edge.target].kind == NodeKind::kRoom) {
-          s.turns_into_rooms.attempts++;
-          s.turns_into_rooms.successes += eo.succeeded;
-        }
-        if (t.nodes[edge.source].kind == NodeKind::kDoor) {
-          s.turns_out_of_rooms.attempts++;
-          s.turns_out_of_rooms.successes += eo.succeeded;
-        }
-      }
-      if (IsJunction(t, edge.source)) {
-        Rate& j = junctions[t.nodes[edge.source].name];
-        j.attempts++;
-        j.successes += eo.succeeded;
-      }
-    }
-    if (std::any_of(e.trace.begin(), e.trace.end(), [](const StepRecord& st) {
-          return st.agent_node >= 0 || st.agent_edge >= 0;
-        })) {
-      s.has_localization = true;
-      std::vector<int> nodes;
-      for (const StepRecord& st : e.trace) nodes.push_back(st.node);
-      const std::vector<int> truth = EdgesOfNodeSequence(t, nodes);
-      for (size_t i = 0; i < e.trace.size(); ++i) {
-        const StepRecord& st = e.trace[i];
-        if (st.agent_edge >= 0 && truth[i] >= 0) {
-          s.localization_edge.attempts++;
-          s.localization_edge.successes += st.agent_edge == truth[i];
-        }
-        if (st.agent_node >= 0 && st.node >= 0) {
-          s.localization_node.attempts++;
-          s.localization_node.successes += st.agent_node == st.node;
-        }
-      }
-    }
-    for (const StepRecord& st : e.trace) {
-      if (st.agent_behavior < 0 || st.true_behavior < 0) continue;
-      s.has_prediction = true;
-      Rate& r = s.prediction[st.true_behavior];
-      r.attempts++;
-      r.successes += st.agent_behavior == st.true_behavior;
-    }
+    CountEdges(t, e, s, junctions);
+    CountLocalization(t, e, s);
+    CountPrediction(e, s);
   }
   s.failures.assign(failures.begin(), failures.end());
   s.junctions.assign(junctions.begin(), junctions.end());
