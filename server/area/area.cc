@@ -133,10 +133,14 @@ Grid<float> DistanceTransform(const Grid<uint8_t>& obstacle) {
   return out;
 }
 
-std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value) {
-  // Label 4-connected components and keep the largest.
+namespace {
+
+using Corner = std::pair<int, int>;  // (row, col) of a cell's top-left corner
+
+// The 4-connected components of `value` in `mask`: each cell's label (-1 outside) and each
+// label's size.
+Grid<int> LabelComponents(const Grid<int>& mask, int value, std::vector<int>& sizes) {
   Grid<int> label(mask.rows, mask.cols, -1);
-  std::vector<int> sizes;
   std::vector<Pixel> stack;
   for (int r = 0; r < mask.rows; ++r) {
     for (int c = 0; c < mask.cols; ++c) {
@@ -160,14 +164,17 @@ std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value
       }
     }
   }
-  if (sizes.empty()) return {};
-  const int best = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  return label;
+}
+
+// Directed boundary edges between corners around the cells of label `best`, with the region on
+// the left (counter-clockwise in (col, row) with row down means clockwise on screen; the
+// orientation is fixed by the caller).
+std::map<Corner, std::vector<Corner>> BoundaryEdges(const Grid<int>& label, int best) {
   auto inside = [&](int r, int c) { return label.contains(r, c) && label.at(r, c) == best; };
-  // Directed boundary edges between corners, with the region on the left (counter-clockwise
-  // in (col, row) with row down means clockwise on screen; we fix orientation at the end).
-  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> next;
-  for (int r = 0; r < mask.rows; ++r) {
-    for (int c = 0; c < mask.cols; ++c) {
+  std::map<Corner, std::vector<Corner>> next;
+  for (int r = 0; r < label.rows; ++r) {
+    for (int c = 0; c < label.cols; ++c) {
       if (!inside(r, c)) continue;
       // corners are (row, col) of the top-left corner of a cell
       if (!inside(r - 1, c)) next[{r, c + 1}].push_back({r, c});          // top, right to left
@@ -176,16 +183,20 @@ std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value
       if (!inside(r, c + 1)) next[{r + 1, c + 1}].push_back({r, c + 1});  // right, bottom to top
     }
   }
-  // Chain loops; the outer loop is the one with the largest absolute area.
-  std::vector<std::vector<std::pair<int, int>>> loops;
+  return next;
+}
+
+// The edges chained into closed loops.
+std::vector<std::vector<Corner>> ChainLoops(std::map<Corner, std::vector<Corner>> next) {
+  std::vector<std::vector<Corner>> loops;
   while (!next.empty()) {
     auto it = next.begin();
-    const std::pair<int, int> start = it->first;
-    std::vector<std::pair<int, int>> loop{start};
-    std::pair<int, int> cur = start;
+    const Corner start = it->first;
+    std::vector<Corner> loop{start};
+    Corner cur = start;
     for (;;) {
       auto& outs = next[cur];
-      const std::pair<int, int> to = outs.back();
+      const Corner to = outs.back();
       outs.pop_back();
       if (outs.empty()) next.erase(cur);
       if (to == start) break;
@@ -195,17 +206,31 @@ std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value
     }
     loops.push_back(std::move(loop));
   }
-  auto area_of = [](const std::vector<std::pair<int, int>>& l) {
-    double a = 0;
-    for (size_t i = 0; i < l.size(); ++i) {
-      const auto& p = l[i];
-      const auto& q = l[(i + 1) % l.size()];
-      a += static_cast<double>(p.second) * q.first - static_cast<double>(q.second) * p.first;
-    }
-    return a / 2;
-  };
+  return loops;
+}
+
+double LoopArea(const std::vector<Corner>& l) {
+  double a = 0;
+  for (size_t i = 0; i < l.size(); ++i) {
+    const auto& p = l[i];
+    const auto& q = l[(i + 1) % l.size()];
+    a += static_cast<double>(p.second) * q.first - static_cast<double>(q.second) * p.first;
+  }
+  return a / 2;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> TraceOuterBoundary(const Grid<int>& mask, int value) {
+  // Label 4-connected components and keep the largest.
+  std::vector<int> sizes;
+  const Grid<int> label = LabelComponents(mask, value, sizes);
+  if (sizes.empty()) return {};
+  const int best = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  // Chain loops; the outer loop is the one with the largest absolute area.
+  const std::vector<std::vector<Corner>> loops = ChainLoops(BoundaryEdges(label, best));
   const auto& outer = *std::max_element(loops.begin(), loops.end(), [&](auto& a, auto& b) {
-    return std::abs(area_of(a)) < std::abs(area_of(b));
+    return std::abs(LoopArea(a)) < std::abs(LoopArea(b));
   });
   std::vector<Eigen::Vector2d> poly;
   const size_t n = outer.size();
