@@ -273,16 +273,11 @@ struct PlanConsistentSearch::Search {
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
 };
 
-PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Pose2& start,
-                                                      bool margin) {
-  PathSearchResult result;
-  const int start_lattice = StartLattice(start);
-  if (start_lattice < 0) return result;
-  Search sr(*this, plan, margin);
-  // The robot first turns in place where it stands (not at the lattice point): sweep both ways
-  // from its heading while the annotator keeps the plan there, and start from every heading the
-  // sweep reaches, remembering which way it turned.
-  int start_turn[kH] = {};
+// The robot first turns in place where it stands (not at the lattice point): sweep both ways from
+// its heading while the annotator keeps the plan there, and start from every heading the sweep
+// reaches, remembering which way it turned (start_turn, by heading).
+void PlanConsistentSearch::SeedStarts(Search& sr, const Pose2& start, int start_lattice,
+                                      int* start_turn) {
   const double step_angle = options_.start_sweep_step;
   for (int dir : {1, -1}) {
     for (int i = 0; i * step_angle <= 2 * kPi; ++i) {
@@ -307,7 +302,49 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
       sr.open.push({sr.Heuristic(start_lattice), id});
     }
   }
+}
+
+// The successors of state `id` (cost g): a turn in place, a move forward.
+void PlanConsistentSearch::Expand(Search& sr, long long id, float g, int start_lattice,
+                                  bool margin) {
+  const int state = static_cast<int>(id / sr.P), p = static_cast<int>(id % sr.P);
+  const int lattice = state / kH, k = state % kH;
+  // Turn in place by one heading step (not at the start point: the robot turns where it stands,
+  // which the start sweep covers).
+  if (lattice != start_lattice) {
+    for (int dk : {1, kH - 1}) {
+      const int k2 = (k + dk) % kH;
+      const int q = sr.Enter(p, lattice, k2);
+      if (q >= 0) sr.Relax(id, lattice * kH + k2, q, g + static_cast<float>(options_.turn_cost));
+    }
+  }
+  // Move forward: the nodes the robot meets on the way (samples along the move), then the new
+  // state.
+  const int a = lattice / cols_, b = lattice % cols_;
+  if (!MoveIsFree(a, b, k)) return;
+  const int next_lattice = (a + kMoves[k][0]) * cols_ + (b + kMoves[k][1]);
+  const MoveNodes& mv = Move(lattice, k);
+  if (!sr.SetOk(p, margin ? mv.robust : mv.plain)) return;
+  const int q = sr.Enter(p, next_lattice, k);
+  if (q < 0) return;
   const double step_m = options_.lattice_step * area_.resolution();
+  const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
+  const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
+  const double penalty =
+      clear < options_.near_wall
+          ? options_.wall_cost * (options_.near_wall - clear) / options_.near_wall_span
+          : 0.0;
+  sr.Relax(id, next_lattice * kH + k, q, g + static_cast<float>(len * (1.0 + penalty)));
+}
+
+PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Pose2& start,
+                                                      bool margin) {
+  PathSearchResult result;
+  const int start_lattice = StartLattice(start);
+  if (start_lattice < 0) return result;
+  Search sr(*this, plan, margin);
+  int start_turn[kH] = {};
+  SeedStarts(sr, start, start_lattice, start_turn);
   long long found = -1;
   while (!sr.open.empty()) {
     const auto [f, id] = sr.open.top();
@@ -322,31 +359,7 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
       found = id;
       break;
     }
-    // Turn in place by one heading step (not at the start point: the robot turns where it stands,
-    // which the start sweep above covers).
-    if (lattice != start_lattice) {
-      for (int dk : {1, kH - 1}) {
-        const int k2 = (k + dk) % kH;
-        const int q = sr.Enter(p, lattice, k2);
-        if (q >= 0) sr.Relax(id, lattice * kH + k2, q, g + static_cast<float>(options_.turn_cost));
-      }
-    }
-    // Move forward: the nodes the robot meets on the way (samples along the move), then the new
-    // state.
-    const int a = lattice / cols_, b = lattice % cols_;
-    if (!MoveIsFree(a, b, k)) continue;
-    const int next_lattice = (a + kMoves[k][0]) * cols_ + (b + kMoves[k][1]);
-    const MoveNodes& mv = Move(lattice, k);
-    if (!sr.SetOk(p, margin ? mv.robust : mv.plain)) continue;
-    const int q = sr.Enter(p, next_lattice, k);
-    if (q < 0) continue;
-    const double len = step_m * std::hypot(kMoves[k][0], kMoves[k][1]);
-    const double clear = std::min(clearance_[lattice], clearance_[next_lattice]);
-    const double penalty =
-        clear < options_.near_wall
-            ? options_.wall_cost * (options_.near_wall - clear) / options_.near_wall_span
-            : 0.0;
-    sr.Relax(id, next_lattice * kH + k, q, g + static_cast<float>(len * (1.0 + penalty)));
+    Expand(sr, id, g, start_lattice, margin);
   }
   if (found < 0) return result;
   std::vector<int> states;

@@ -81,6 +81,8 @@ class PlanConsistentSearch {
     bool computed = false;
   };
   struct Search;  // the state of one FindWithMargin call
+  void SeedStarts(Search& sr, const Pose2& start, int start_lattice, int* start_turn);
+  void Expand(Search& sr, long long id, float g, int start_lattice, bool margin);
 
   Eigen::Vector2d LatticeWorld(int lattice) const;
   bool Free(int a, int b) const { return free_[static_cast<size_t>(a) * cols_ + b] != 0; }
