@@ -236,6 +236,8 @@ class TurnAgent final : public Agent {
 
 // What the comparisons share: the area in process, and the server with its channel.
 struct Bench {
+  Bench(const Area& a, std::shared_ptr<const CompiledScene> s, std::string name)
+      : area(a), scene(std::move(s)), area_name(std::move(name)) {}
   const Area& area;
   std::shared_ptr<const CompiledScene> scene;
   std::string area_name, address;
