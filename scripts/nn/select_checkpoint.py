@@ -32,7 +32,7 @@ def fail(msg):
     sys.exit(2)
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--models", required=True, help="a folder of weights (every network gtl needs)")
     ap.add_argument("--checkpoints", required=True, help="train_behaviors.py --checkpoints DIR")
@@ -45,11 +45,14 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--eval", default=os.path.join(ROOT, "build", "gnbench-eval"))
     ap.add_argument("--out", default="", help="also write the table as JSON here")
-    args = ap.parse_args()
+    return ap.parse_args()
+
+
+def checkpoints(args):
+    """The network's checkpoints (epoch, file) and their validation losses, or a clear error."""
     if args.network not in G.BEHAVIORS:
         fail(f"--network: unknown network '{args.network}' (the networks: {','.join(G.BEHAVIORS)})")
-    areas = [a for a in args.area.split(",") if a]
-    if not areas:
+    if not [a for a in args.area.split(",") if a]:
         fail("--area: no area given")
     if not os.path.isfile(os.path.join(args.models, f"{args.network}.gnw")):
         fail(f"--models: {args.models} has no {args.network}.gnw")
@@ -65,6 +68,43 @@ def main():
     if os.path.exists(val_path):
         with open(val_path) as f:
             val_of = {int(k): v for k, v in json.load(f).items()}
+    return found, val_of
+
+
+def drive(args, models, tmp, epoch, f, val):
+    """gtl with checkpoint f on each area: the row of the table."""
+    row = {"epoch": epoch, "val": val, "successes": 0, "episodes": 0, "plan_steps": 0.0,
+           "behavior_successes": 0, "behavior_attempts": 0, "areas": {}}
+    for area in (a for a in args.area.split(",") if a):
+        out = os.path.join(tmp, f"e{epoch:02d}-{area}")
+        cmd = [args.eval, "--area", area, "--agent", "gtl", "--tasks", args.tasks, "--seed", str(args.seed),
+               "--out", out, "--workers", str(args.workers), "--no-pictures"]
+        if args.maps:
+            cmd += ["--maps", args.maps]
+        if args.tasks.startswith("random:"):
+            cmd += ["--random-starts", args.starts]
+        r = subprocess.run(cmd, env=dict(os.environ, GNBENCH_MODELS=models), capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"{f} on {area}: gnbench-eval failed ({r.returncode}): {r.stderr.strip()[-500:]}")
+        with open(os.path.join(out, "report.json")) as fp:
+            rep = json.load(fp)
+        s, b = rep["summary"], rep["per_behavior"].get(args.network, {})
+        row["areas"][area] = {"successes": s["successes"], "episodes": s["episodes"],
+                              "plan_completion": s["plan_completion"]}
+        row["successes"] += s["successes"]
+        row["episodes"] += s["episodes"]
+        row["plan_steps"] += s["plan_completion"] * s["episodes"]
+        row["behavior_successes"] += b.get("successes", 0)
+        row["behavior_attempts"] += b.get("attempts", 0)
+    row["success_rate"] = row["successes"] / row["episodes"]
+    row["plan_completion"] = row.pop("plan_steps") / row["episodes"]
+    row["behavior_rate"] = row["behavior_successes"] / row["behavior_attempts"] if row["behavior_attempts"] else None
+    return row
+
+
+def main():
+    args = parse_args()
+    found, val_of = checkpoints(args)
     rows = []
     print(f"{args.network}: {len(found)} checkpoints, gtl on {args.area} {args.tasks} ({args.starts} starts, seed {args.seed})",
           flush=True)
@@ -81,32 +121,7 @@ def main():
             if os.path.lexists(link):
                 os.remove(link)
             os.symlink(os.path.abspath(os.path.join(args.checkpoints, f)), link)
-            row = {"epoch": epoch, "val": val_of.get(epoch), "successes": 0, "episodes": 0, "plan_steps": 0.0,
-                   "behavior_successes": 0, "behavior_attempts": 0, "areas": {}}
-            for area in areas:
-                out = os.path.join(tmp, f"e{epoch:02d}-{area}")
-                cmd = [args.eval, "--area", area, "--agent", "gtl", "--tasks", args.tasks, "--seed", str(args.seed),
-                       "--out", out, "--workers", str(args.workers), "--no-pictures"]
-                if args.maps:
-                    cmd += ["--maps", args.maps]
-                if args.tasks.startswith("random:"):
-                    cmd += ["--random-starts", args.starts]
-                r = subprocess.run(cmd, env=dict(os.environ, GNBENCH_MODELS=models), capture_output=True, text=True)
-                if r.returncode != 0:
-                    fail(f"{f} on {area}: gnbench-eval failed ({r.returncode}): {r.stderr.strip()[-500:]}")
-                with open(os.path.join(out, "report.json")) as fp:
-                    rep = json.load(fp)
-                s, b = rep["summary"], rep["per_behavior"].get(args.network, {})
-                row["areas"][area] = {"successes": s["successes"], "episodes": s["episodes"],
-                                      "plan_completion": s["plan_completion"]}
-                row["successes"] += s["successes"]
-                row["episodes"] += s["episodes"]
-                row["plan_steps"] += s["plan_completion"] * s["episodes"]
-                row["behavior_successes"] += b.get("successes", 0)
-                row["behavior_attempts"] += b.get("attempts", 0)
-            row["success_rate"] = row["successes"] / row["episodes"]
-            row["plan_completion"] = row.pop("plan_steps") / row["episodes"]
-            row["behavior_rate"] = row["behavior_successes"] / row["behavior_attempts"] if row["behavior_attempts"] else None
+            row = drive(args, models, tmp, epoch, f, val_of.get(epoch))
             rows.append(row)
             val = "-" if row["val"] is None else f"{row['val']:.4f}"
             br = "-" if row["behavior_rate"] is None else f"{100 * row['behavior_rate']:.1f} ({row['behavior_attempts']})"

@@ -20,12 +20,14 @@ import json
 import os
 import sys
 import time
+from types import SimpleNamespace
 
 import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gnbench_nn as G  # noqa: E402
+import nn_training as T  # noqa: E402
 
 
 LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
@@ -189,9 +191,9 @@ def fixture(model, name, profile, cfg, path, seed):
     G.write_weights(path, name, "fixture", profile, [("input", x), ("output", y)])
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    G.add_training_args(ap)
+    T.add_training_args(ap)
     ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
     ap.add_argument("--minutes", type=float, default=0.0, help="a time limit per network (0: none)")
     ap.add_argument("--epochs", default="cf=52,fd=578,tl=11,tr=13,s=115",
@@ -228,7 +230,11 @@ def main():
                     help="DIR=F (repeatable, DIR one of the --train folders): each epoch draws a share F of its samples "
                          "from DIR's (0 < F < 1), the others' in proportion to their numbers, instead of every sample "
                          "alike")
-    args = ap.parse_args()
+    return ap, ap.parse_args()
+
+
+def check_networks(ap, args):
+    """The networks, their epochs, --keep, --average and --member, refused with a clear error."""
     def refuse_unknown(flag, given):
         unknown = [n for n in given if n not in G.BEHAVIORS]
         if unknown:
@@ -237,7 +243,7 @@ def main():
     names = args.behaviors.split(",")
     refuse_unknown("--behaviors", names)
     try:
-        epochs_of = G.parse_epochs(args.epochs, G.BEHAVIORS)
+        epochs_of = T.parse_epochs(args.epochs, G.BEHAVIORS)
     except ValueError:
         ap.error(f"--epochs: '{args.epochs}' is neither N nor NAME=N,...")
     refuse_unknown("--epochs", epochs_of)
@@ -251,11 +257,18 @@ def main():
         refuse_unknown("--average", [name])
         if name in keep_last:
             ap.error(f"--average and --keep each choose the weights of {name} kept; give one")
-        average[name] = G.parse_average(spec, epochs_of.get(name, 1), f"train_behaviors: --average {name}:",
+        average[name] = T.parse_average(spec, epochs_of.get(name, 1), f"train_behaviors: --average {name}:",
                                         f"the epochs of {name}")
     if args.member < 1:
         ap.error(f"--member: {args.member} is not a member number (1 for NAME.gnw, K >= 2 for NAME.K.gnw)")
     stem_of = {n: n if args.member == 1 else f"{n}.{args.member}" for n in G.BEHAVIORS}
+    return SimpleNamespace(names=names, epochs_of=epochs_of, keep_last=keep_last, average=average,
+                           stem_of=stem_of)
+
+
+def check_sampling(ap, args):
+    """--sequences, --burn-in, --labels and --lead-weight (set as the module's globals), and the
+    --share of each folder."""
     global LABELS, WHOLE_RUNS, BURN_IN, LEAD_WEIGHT
     WHOLE_RUNS = args.sequences == "runs"
     BURN_IN = args.burn_in
@@ -283,31 +296,32 @@ def main():
             ap.error(f"--share: {kv}: F must lie in (0, 1)")
     if share_of and sum(share_of.values()) >= 1:
         ap.error("--share: the shares add up to 1 or more, leaving none to the other folders")
-    torch.set_num_threads(args.threads)
-    cfg = G.PROFILES[args.profile]
-    os.makedirs(args.out, exist_ok=True)
-    train_manifests, train_trajs = G.load_datasets(args.train)
-    val_manifest, val_trajs = G.load_dataset(args.val)
-    train, val = Data(train_trajs, cfg), Data(val_trajs, cfg)
-    folder_of = [k for k, m in enumerate(train_manifests) for _ in m["trajectories"]]  # per trajectory
-    dataset = {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
-                         "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
-                         "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
-                         "frames": sum(m["frames"] for m in train_manifests),
-                         "areas": sorted(a for m in train_manifests for a in m["areas"])},
-               "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
-                       "starts": val_manifest.get("collection", {}).get("starts", "node"),
-                       "expert": val_manifest.get("collection", {}).get("expert", "segments"),
-                       "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}}
-    # Each network records the folders it learned from (a later call may train some networks on more data);
-    # the top-level "dataset" is the one the networks without their own entry learned from.
+    return share_of
+
+
+def describe_datasets(train_manifests, train_trajs, val_manifest, val_trajs):
+    """What the manifest records of the training and validation folders."""
+    return {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
+                      "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
+                      "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
+                      "frames": sum(m["frames"] for m in train_manifests),
+                      "areas": sorted(a for m in train_manifests for a in m["areas"])},
+            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
+                    "starts": val_manifest.get("collection", {}).get("starts", "node"),
+                    "expert": val_manifest.get("collection", {}).get("expert", "segments"),
+                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}}
+
+
+def start_summary(args, cfg, dataset, manifest_path, nets):
+    """The manifest to write: the run's, over the networks of a manifest already there. Each network
+    records the folders it learned from (a later call may train some networks on more data); the
+    top-level "dataset" is the one the networks without their own entry learned from."""
     summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(), "dataset": dataset,
                "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
                             "seed": args.seed, "threads": args.threads,
                             "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror,
                             "burn_in": args.burn_in},
                "networks": {}}
-    manifest_path = os.path.join(args.out, "manifest.json")
     previous = None
     if os.path.exists(manifest_path):
         with open(manifest_path) as f:
@@ -315,118 +329,165 @@ def main():
         summary["networks"] = previous.get("networks", {})
         summary["dataset"] = previous.get("dataset", dataset)
     summary["training"]["epochs"] = dict(previous.get("training", {}).get("epochs", {}) if previous else {},
-                                         **{stem_of[n]: epochs_of[n] for n in names if n in epochs_of})
-    for name in names:
-        b = G.BEHAVIORS.index(name)
-        rec = name in G.RECURRENT
-        # the header's configuration: a burn-in is the LSTM behaviours', which the agent must repeat
-        net_cfg = dict(cfg, burn_in=BURN_IN) if rec and BURN_IN else None
-        mb = G.BEHAVIORS.index(MIRROR_OF[name])
-        rng = np.random.default_rng(args.seed + b)
-        torch.manual_seed(args.seed + b)
-        if rec:
-            if WHOLE_RUNS:
-                tr_items = segments_of(train_trajs, b, 0, 0)
-                va_items = segments_of(val_trajs, b, 0, 0)
-                if args.mirror:
-                    tr_items += segments_of(train_trajs, mb, 0, 0, True)
-            else:
-                tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
-                va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
-                if args.mirror:
-                    tr_items += segments_of(train_trajs, mb, cfg["seq_len"], cfg["seq_len"] // 2, True)
+                                         **{nets.stem_of[n]: nets.epochs_of[n] for n in nets.names if n in nets.epochs_of})
+    return summary
+
+
+def items_of(name, cfg, train_trajs, val_trajs, mirror):
+    """The training and validation samples of a network: frames, or windows or runs of sequences."""
+    b, mb = G.BEHAVIORS.index(name), G.BEHAVIORS.index(MIRROR_OF[name])
+    if name in G.RECURRENT:
+        if WHOLE_RUNS:
+            tr_items = segments_of(train_trajs, b, 0, 0)
+            va_items = segments_of(val_trajs, b, 0, 0)
+            if mirror:
+                tr_items += segments_of(train_trajs, mb, 0, 0, True)
         else:
-            tr_items = frames_of(train_trajs, b)
-            va_items = frames_of(val_trajs, b)
-            if args.mirror:
-                tr_items += frames_of(train_trajs, mb, True)
-        if not tr_items:
-            print(f"{name}: no training frames, skipped", flush=True)
-            continue
-        va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
-        model = G.make_network(name, args.profile)
-        opt = torch.optim.Adam(model.parameters(), lr=args.lr)
-        rows, best, steps, averaged = [], G.BestCheckpoint(), 0, G.WeightAverage()
-        t0 = time.time()
-        print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
-        draw_p = None
-        if share_of:
-            draw_p = sampling_weights(tr_items, folder_of, args.train, share_of, name)
-        for epoch in range(1, epochs_of.get(name, 1) + 1):
-            if draw_p is None:
-                order = rng.permutation(len(tr_items))
-            else:  # with replacement, each sample's chance its folder's share over its folder's samples
-                order = rng.choice(len(tr_items), size=len(tr_items), replace=True, p=draw_p)
-            if rec and WHOLE_RUNS:  # as many runs as make epoch_samples frames on average
-                per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n, _ in tr_items))
-            else:
-                per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
-            order = order[:max(args.batch, per_epoch)]
-            tot, n = 0.0, 0
-            for k in range(0, len(order), args.batch):
-                batch = [tr_items[j] for j in order[k:k + args.batch]]
-                loss = loss_of(model, train, batch, rec, LEAD_WEIGHT)
-                opt.zero_grad()
-                loss.backward()
-                opt.step()
-                tot += float(loss) * len(batch)
-                n += len(batch)
-                steps += 1
-                if args.max_steps and steps >= args.max_steps:
-                    break
-            v = evaluate(model, val, va_items, rec) if va_items else float("nan")
-            rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
-            print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
-            if name in average and average[name][0] <= epoch <= average[name][1]:
-                averaged.add(model)
-            if name in keep_last:
-                best.keep(model, v, epoch)
-            else:
-                best.offer(model, v, epoch)
-            if args.checkpoints:
-                os.makedirs(args.checkpoints, exist_ok=True)
-                G.export(model, os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"), name, args.profile,
-                         {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)},
-                         net_cfg)
-                with open(os.path.join(args.checkpoints, f"{name}_val.json"), "w") as f:
-                    json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
-            if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
+            tr_items = segments_of(train_trajs, b, cfg["seq_len"], cfg["seq_len"] // 2)
+            va_items = segments_of(val_trajs, b, cfg["seq_len"], cfg["seq_len"])
+            if mirror:
+                tr_items += segments_of(train_trajs, mb, cfg["seq_len"], cfg["seq_len"] // 2, True)
+    else:
+        tr_items = frames_of(train_trajs, b)
+        va_items = frames_of(val_trajs, b)
+        if mirror:
+            tr_items += frames_of(train_trajs, mb, True)
+    return tr_items, va_items
+
+
+def train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg):
+    """The epochs of one network: each epoch's losses in rows, the kept weights offered to the
+    best checkpoint (or kept last) and to the average."""
+    args, cfg, rec = run.args, run.cfg, name in G.RECURRENT
+    opt = torch.optim.Adam(model.parameters(), lr=args.lr)
+    rows, best, steps, averaged = [], T.BestCheckpoint(), 0, T.WeightAverage()
+    t0 = time.time()
+    for epoch in range(1, run.nets.epochs_of.get(name, 1) + 1):
+        if draw_p is None:
+            order = rng.permutation(len(tr_items))
+        else:  # with replacement, each sample's chance its folder's share over its folder's samples
+            order = rng.choice(len(tr_items), size=len(tr_items), replace=True, p=draw_p)
+        if rec and WHOLE_RUNS:  # as many runs as make epoch_samples frames on average
+            per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n, _ in tr_items))
+        else:
+            per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
+        order = order[:max(args.batch, per_epoch)]
+        tot, n = 0.0, 0
+        for k in range(0, len(order), args.batch):
+            batch = [tr_items[j] for j in order[k:k + args.batch]]
+            loss = loss_of(model, run.train, batch, rec, LEAD_WEIGHT)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            tot += float(loss) * len(batch)
+            n += len(batch)
+            steps += 1
+            if args.max_steps and steps >= args.max_steps:
                 break
-        if name in average:
-            first, last = average[name]
-            if averaged.count != last - first + 1:
-                raise SystemExit(f"train_behaviors: --average {name}={first}-{last}: training stopped after epoch {len(rows)}")
-            averaged.restore(model)
-            v = evaluate(model, val, va_items, rec) if va_items else float("nan")
-            print(f"{name} average of epochs {first}-{last}: val {v:.5f}", flush=True)
-            meta = {"epochs": len(rows), "best_epoch": None, "val_loss": None if v != v else v,
-                    "averaged_epochs": [first, last]}
+        v = evaluate(model, run.val, va_items, rec) if va_items else float("nan")
+        rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
+        print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
+        if name in run.nets.average and run.nets.average[name][0] <= epoch <= run.nets.average[name][1]:
+            averaged.add(model)
+        if name in run.nets.keep_last:
+            best.keep(model, v, epoch)
         else:
-            best.restore(model)
-            meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
-        meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
-        stem = stem_of[name]
-        G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta, net_cfg)
-        fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b)
-        with open(os.path.join(args.out, f"{stem}_loss.csv"), "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
-            w.writeheader()
-            w.writerows(rows)
-        G.plot_curves(os.path.join(args.out, f"{stem}_loss.png"), rows, f"{stem} ({args.profile})", [("train", "val", "MSE on (v, w)")])
-        # the manifest's only: NAME.gnw stays as before
-        kept = {"kept": "last"} if name in keep_last else {}
-        if name in average:
-            kept = {"kept": f"average of epochs {average[name][0]}-{average[name][1]}"}
-        if rec:  # what the agent must repeat, and what the call's top-level "training" may not say of this network
-            kept["burn_in"] = BURN_IN
-            if name in ("tl", "tr") and LEAD_WEIGHT != 1:
-                kept["lead_weight"] = LEAD_WEIGHT
-        if share_of:
-            kept["share"] = {os.path.basename(os.path.normpath(k)): v for k, v in share_of.items()}
-        summary["networks"][stem] = dict(meta, dataset=dataset, seed=args.seed + b, threads=args.threads, **kept)
-        with open(manifest_path, "w") as f:
-            json.dump(summary, f, indent=1, sort_keys=True)
-            f.write("\n")
+            best.offer(model, v, epoch)
+        if args.checkpoints:
+            os.makedirs(args.checkpoints, exist_ok=True)
+            G.export(model, os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"), name, args.profile,
+                     {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)},
+                     net_cfg)
+            with open(os.path.join(args.checkpoints, f"{name}_val.json"), "w") as f:
+                json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
+        if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
+            break
+    return rows, best, averaged
+
+
+def kept_weights(run, name, model, rows, best, averaged, va_items):
+    """Restores the weights kept (the average, or the best or last epoch); their manifest entry."""
+    rec = name in G.RECURRENT
+    if name in run.nets.average:
+        first, last = run.nets.average[name]
+        if averaged.count != last - first + 1:
+            raise SystemExit(f"train_behaviors: --average {name}={first}-{last}: training stopped after epoch {len(rows)}")
+        averaged.restore(model)
+        v = evaluate(model, run.val, va_items, rec) if va_items else float("nan")
+        print(f"{name} average of epochs {first}-{last}: val {v:.5f}", flush=True)
+        return {"epochs": len(rows), "best_epoch": None, "val_loss": None if v != v else v,
+                "averaged_epochs": [first, last]}
+    best.restore(model)
+    return {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
+
+
+def write_network(run, name, model, meta, rows, net_cfg):
+    """NAME.gnw, its fixture, its loss curve and its entry in the manifest."""
+    args, b, stem = run.args, G.BEHAVIORS.index(name), run.nets.stem_of[name]
+    G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta, net_cfg)
+    fixture(model, name, args.profile, run.cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b)
+    with open(os.path.join(args.out, f"{stem}_loss.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
+        w.writeheader()
+        w.writerows(rows)
+    T.plot_curves(os.path.join(args.out, f"{stem}_loss.png"), rows, f"{stem} ({args.profile})", [("train", "val", "MSE on (v, w)")])
+    # the manifest's only: NAME.gnw stays as before
+    kept = {"kept": "last"} if name in run.nets.keep_last else {}
+    if name in run.nets.average:
+        kept = {"kept": f"average of epochs {run.nets.average[name][0]}-{run.nets.average[name][1]}"}
+    if name in G.RECURRENT:  # what the agent must repeat, and what the call's top-level "training" may not say of this network
+        kept["burn_in"] = BURN_IN
+        if name in ("tl", "tr") and LEAD_WEIGHT != 1:
+            kept["lead_weight"] = LEAD_WEIGHT
+    if run.share_of:
+        kept["share"] = {os.path.basename(os.path.normpath(k)): v for k, v in run.share_of.items()}
+    run.summary["networks"][stem] = dict(meta, dataset=run.dataset, seed=args.seed + b, threads=args.threads, **kept)
+    with open(run.manifest_path, "w") as f:
+        json.dump(run.summary, f, indent=1, sort_keys=True)
+        f.write("\n")
+
+
+def train_network(run, name):
+    args, cfg = run.args, run.cfg
+    b = G.BEHAVIORS.index(name)
+    rec = name in G.RECURRENT
+    # the header's configuration: a burn-in is the LSTM behaviours', which the agent must repeat
+    net_cfg = dict(cfg, burn_in=BURN_IN) if rec and BURN_IN else None
+    rng = np.random.default_rng(args.seed + b)
+    torch.manual_seed(args.seed + b)
+    tr_items, va_items = items_of(name, cfg, run.train_trajs, run.val_trajs, args.mirror)
+    if not tr_items:
+        print(f"{name}: no training frames, skipped", flush=True)
+        return
+    va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
+    model = G.make_network(name, args.profile)
+    print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
+    draw_p = None
+    if run.share_of:
+        draw_p = sampling_weights(tr_items, run.folder_of, args.train, run.share_of, name)
+    rows, best, averaged = train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg)
+    meta = kept_weights(run, name, model, rows, best, averaged, va_items)
+    meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
+    write_network(run, name, model, meta, rows, net_cfg)
+
+
+def main():
+    ap, args = parse_args()
+    nets = check_networks(ap, args)
+    share_of = check_sampling(ap, args)
+    torch.set_num_threads(args.threads)
+    cfg = G.PROFILES[args.profile]
+    os.makedirs(args.out, exist_ok=True)
+    train_manifests, train_trajs = T.load_datasets(args.train)
+    val_manifest, val_trajs = G.load_dataset(args.val)
+    run = SimpleNamespace(args=args, cfg=cfg, nets=nets, share_of=share_of, train_trajs=train_trajs,
+                          val_trajs=val_trajs, train=Data(train_trajs, cfg), val=Data(val_trajs, cfg))
+    run.folder_of = [k for k, m in enumerate(train_manifests) for _ in m["trajectories"]]  # per trajectory
+    run.dataset = describe_datasets(train_manifests, train_trajs, val_manifest, val_trajs)
+    run.manifest_path = os.path.join(args.out, "manifest.json")
+    run.summary = start_summary(args, cfg, run.dataset, run.manifest_path, nets)
+    for name in nets.names:
+        train_network(run, name)
     return 0
 
 
