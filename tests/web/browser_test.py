@@ -63,127 +63,147 @@ def raw_get(host, port, path):
     return int(data.split(b" ", 2)[1]), data
 
 
-def main():
-    tmp = tempfile.mkdtemp()
+def start_server(tmp):
+    """gnbench-server on free ports with its own database: the process and its two addresses."""
     out = open(os.path.join(tmp, "server.out"), "w+")
     server = subprocess.Popen([os.path.join(BIN, "gnbench-server"), "--port", "0", "--http-port", "0",
                                "--workers", "2", "--db", os.path.join(tmp, "jobs.sqlite")],
                               stdout=out, stderr=subprocess.DEVNULL)
+    grpc_addr = http_addr = None
+    for _ in range(600):
+        out.seek(0)
+        for line in out.read().splitlines():
+            if line.startswith("http on "):
+                http_addr = line.split()[2]
+            if line.startswith("listening on "):
+                grpc_addr = line.split()[2]
+        if grpc_addr and http_addr:
+            break
+        time.sleep(0.1)
+    return server, grpc_addr, http_addr
+
+
+def submit(board, agent, name):
+    q = pb.SubmitEntryRequest(suite="demo-v1", split="val", agent=agent,
+                              entry=pb.Entry(name=name, url="https://example.org/" + agent))
+    return board.Submit(q).submission.job.id
+
+
+def wait_done(board, sid):
+    for _ in range(3000):
+        g = board.GetSubmission(pb.GetSubmissionRequest(id=sid))
+        if g.submission.job.state not in (pb.JOB_QUEUED, pb.JOB_RUNNING):
+            return g
+        time.sleep(0.1)
+    fail(f"{sid} did not finish")
+
+
+def check_api(base, http_addr, board, ids, subs, standings):
+    """The JSON API is the gRPC messages in protobuf's JSON mapping; bad paths get JSON errors and
+    no file outside the assets is served."""
+    status, ctype, body = get(base + "/api/standings/demo-v1/val")
+    check(status == 200 and ctype.startswith("application/json"), f"standings: {status} {ctype}")
+    check(json_format.Parse(body, pb.StandingsResponse()) == standings, "/api/standings differs")
+    status, _, body = get(base + "/api/suites")
+    check(json_format.Parse(body, pb.ListSuitesResponse()) == board.ListSuites(pb.ListSuitesRequest()),
+          "/api/suites differs")
+    status, _, body = get(base + f"/api/submissions/{ids[0]}")
+    check(json_format.Parse(body, pb.GetSubmissionResponse()) == subs[ids[0]], "/api/submissions/ID differs")
+    status, ctype, body = get(base + f"/api/submissions/{ids[0]}/episodes/0.png")
+    check(status == 200 and ctype == "image/png" and body[:8] == b"\x89PNG\r\n\x1a\n", "episode picture")
+    for path, code in [("/api/nope", 404), ("/api/standings/demo-v1/dev", 404),
+                       ("/api/submissions/job-999999-000000", 404),
+                       (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
+                       ("/api/submissions?owner=mallory", 400)]:
+        status, ctype, body = get(base + path)
+        check(status == code, f"{path}: {status}, expected {code}")
+        err = json.loads(body)
+        check(err["message"] and err["code"] in ("NOT_FOUND", "INVALID_ARGUMENT"), f"{path}: {err}")
+    host, port = http_addr.rsplit(":", 1)
+    for path in ["/../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/app.js/../../etc/passwd",
+                 "/server/web/assets/app.js", "/CMakeLists.txt"]:
+        status, data = raw_get(host, int(port), path)
+        check(status in (400, 404), f"{path}: {status}")
+        check(b"root:" not in data and b"cmake_minimum_required" not in data, f"{path} served a file")
+
+
+def chromium():
+    o = Options()
+    o.binary_location = "/usr/bin/chromium"
+    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--window-size=1280,900"]:
+        o.add_argument(a)
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+
+
+def check_standings_page(driver, load, standings):
+    """The rows in the gRPC standings' order, their cells, and sorting by success."""
+    load("#/")
+    check("demo-v1 (version 1)" in driver.find_element(By.ID, "view").text, "the suites page")
+    load("#/standings/demo-v1/val")
+    rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
+    check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows],
+          "the rendered rows are not the gRPC standings in order")
+    for r, want in zip(rows, standings.rows):
+        check(r.find_element(By.CSS_SELECTOR, ".method").text == want.job.entry.name, "method name")
+        check(r.find_element(By.CSS_SELECTOR, ".rank").text == str(want.rank), "rank")
+        check(r.find_element(By.CSS_SELECTOR, ".success").text == f"{100 * want.score.success.rate:.1f}",
+              "success %")
+        check(len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn")
+    driver.save_screenshot(os.path.join(BIN, "leaderboard.png"))
+    header = [h for h in driver.find_elements(By.CSS_SELECTOR, "#standings th") if h.text.startswith("success")][0]
+    header.click()  # ascending
+    rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
+    check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows][::-1],
+          "sorting by success did not reorder the rows")
+
+
+def check_submission_page(driver, load, wait, sid, g):
+    """Table I, the bars and the episode pictures of a finished submission."""
+    load(f"#/submission/{sid}")
+    view = driver.find_element(By.ID, "view")
+    check(driver.find_element(By.ID, "status").text == g.submission.summary, "the status line")
+    all_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='all'] .success").text
+    check(all_row == f"{100 * g.score.success.rate:.1f}", f"Table I success {all_row}")
+    area_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='demo'] .success").text
+    check(area_row == f"{100 * g.report.areas[0].success.rate:.1f}", "Table I per area")
+    bars = driver.find_elements(By.CSS_SELECTOR, "svg.chart rect[data-key]")
+    keys = {b.get_attribute("data-key"): float(b.get_attribute("data-rate")) for b in bars}
+    for b, cell in g.score.per_behavior.items():
+        check(abs(keys[b] - cell.successes / cell.attempts) < 1e-3, f"the {b} bar")
+    check("demo" in keys, "the per-area bar")
+    imgs = view.find_elements(By.CSS_SELECTOR, ".pictures img")
+    check(len(imgs) == 24, f"{len(imgs)} episode pictures")
+    driver.execute_script("arguments[0].scrollIntoView()", imgs[0])
+    wait.until(lambda d: d.execute_script("return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]))
+    driver.save_screenshot(os.path.join(BIN, "leaderboard_submission.png"))
+
+
+def main():
+    tmp = tempfile.mkdtemp()
+    server, grpc_addr, http_addr = start_server(tmp)
     driver = None
     try:
-        grpc_addr = http_addr = None
-        for _ in range(600):
-            out.seek(0)
-            for line in out.read().splitlines():
-                if line.startswith("http on "):
-                    http_addr = line.split()[2]
-                if line.startswith("listening on "):
-                    grpc_addr = line.split()[2]
-            if grpc_addr and http_addr:
-                break
-            time.sleep(0.1)
         check(grpc_addr and http_addr, "the server did not print its addresses")
         base = f"http://{http_addr}"
         board = rpc.LeaderboardStub(grpc.insecure_channel(grpc_addr))
-
-        def submit(agent, name):
-            q = pb.SubmitEntryRequest(suite="demo-v1", split="val", agent=agent,
-                                      entry=pb.Entry(name=name, url="https://example.org/" + agent))
-            return board.Submit(q).submission.job.id
-
-        def wait_done(sid):
-            for _ in range(3000):
-                g = board.GetSubmission(pb.GetSubmissionRequest(id=sid))
-                if g.submission.job.state not in (pb.JOB_QUEUED, pb.JOB_RUNNING):
-                    return g
-                time.sleep(0.1)
-            fail(f"{sid} did not finish")
-
-        ids = [submit("gtl", "GTL"), submit("expert", "Expert")]
-        subs = {i: wait_done(i) for i in ids}
+        ids = [submit(board, "gtl", "GTL"), submit(board, "expert", "Expert")]
+        subs = {i: wait_done(board, i) for i in ids}
         check(all(g.submission.job.state == pb.JOB_DONE for g in subs.values()), "not finished")
         standings = board.Standings(pb.StandingsRequest(suite="demo-v1", split="val"))
         check([r.job.id for r in standings.rows] == ids[::-1], "the expert ranks first")
-
-        # The JSON API is the gRPC messages in protobuf's JSON mapping.
-        status, ctype, body = get(base + "/api/standings/demo-v1/val")
-        check(status == 200 and ctype.startswith("application/json"), f"standings: {status} {ctype}")
-        check(json_format.Parse(body, pb.StandingsResponse()) == standings, "/api/standings differs")
-        status, _, body = get(base + "/api/suites")
-        check(json_format.Parse(body, pb.ListSuitesResponse()) == board.ListSuites(pb.ListSuitesRequest()),
-              "/api/suites differs")
-        status, _, body = get(base + f"/api/submissions/{ids[0]}")
-        check(json_format.Parse(body, pb.GetSubmissionResponse()) == subs[ids[0]], "/api/submissions/ID differs")
-        status, ctype, body = get(base + f"/api/submissions/{ids[0]}/episodes/0.png")
-        check(status == 200 and ctype == "image/png" and body[:8] == b"\x89PNG\r\n\x1a\n", "episode picture")
-        for path, code in [("/api/nope", 404), ("/api/standings/demo-v1/dev", 404),
-                           ("/api/submissions/job-999999-000000", 404),
-                           (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
-                           ("/api/submissions?owner=mallory", 400)]:
-            status, ctype, body = get(base + path)
-            check(status == code, f"{path}: {status}, expected {code}")
-            err = json.loads(body)
-            check(err["message"] and err["code"] in ("NOT_FOUND", "INVALID_ARGUMENT"), f"{path}: {err}")
-        host, port = http_addr.rsplit(":", 1)
-        for path in ["/../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/app.js/../../etc/passwd",
-                     "/server/web/assets/app.js", "/CMakeLists.txt"]:
-            status, data = raw_get(host, int(port), path)
-            check(status in (400, 404), f"{path}: {status}")
-            check(b"root:" not in data and b"cmake_minimum_required" not in data, f"{path} served a file")
-
+        check_api(base, http_addr, board, ids, subs, standings)
         # A third submission, still running when its page opens.
-        live = submit("phasenet", "PhaseNet")
-
-        o = Options()
-        o.binary_location = "/usr/bin/chromium"
-        for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-                  "--window-size=1280,900"]:
-            o.add_argument(a)
-        driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+        live = submit(board, "phasenet", "PhaseNet")
+        driver = chromium()
         wait = WebDriverWait(driver, 60)
 
         def load(route):
             driver.get(base + "/" + route)
             wait.until(lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-loaded") == route)
 
-        load("#/")
-        check("demo-v1 (version 1)" in driver.find_element(By.ID, "view").text, "the suites page")
-        load("#/standings/demo-v1/val")
-        rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
-        check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows],
-              "the rendered rows are not the gRPC standings in order")
-        for r, want in zip(rows, standings.rows):
-            check(r.find_element(By.CSS_SELECTOR, ".method").text == want.job.entry.name, "method name")
-            check(r.find_element(By.CSS_SELECTOR, ".rank").text == str(want.rank), "rank")
-            check(r.find_element(By.CSS_SELECTOR, ".success").text == f"{100 * want.score.success.rate:.1f}",
-                  "success %")
-            check(len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn")
-        driver.save_screenshot(os.path.join(BIN, "leaderboard.png"))
-        header = [h for h in driver.find_elements(By.CSS_SELECTOR, "#standings th") if h.text.startswith("success")][0]
-        header.click()  # ascending
-        rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
-        check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows][::-1],
-              "sorting by success did not reorder the rows")
-
-        g = subs[ids[0]]
-        load(f"#/submission/{ids[0]}")
-        view = driver.find_element(By.ID, "view")
-        check(driver.find_element(By.ID, "status").text == g.submission.summary, "the status line")
-        all_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='all'] .success").text
-        check(all_row == f"{100 * g.score.success.rate:.1f}", f"Table I success {all_row}")
-        area_row = driver.find_element(By.CSS_SELECTOR, "#table1 tr[data-area='demo'] .success").text
-        check(area_row == f"{100 * g.report.areas[0].success.rate:.1f}", "Table I per area")
-        bars = driver.find_elements(By.CSS_SELECTOR, "svg.chart rect[data-key]")
-        keys = {b.get_attribute("data-key"): float(b.get_attribute("data-rate")) for b in bars}
-        for b, cell in g.score.per_behavior.items():
-            check(abs(keys[b] - cell.successes / cell.attempts) < 1e-3, f"the {b} bar")
-        check("demo" in keys, "the per-area bar")
-        imgs = view.find_elements(By.CSS_SELECTOR, ".pictures img")
-        check(len(imgs) == 24, f"{len(imgs)} episode pictures")
-        driver.execute_script("arguments[0].scrollIntoView()", imgs[0])
-        wait.until(lambda d: d.execute_script("return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]))
-        driver.save_screenshot(os.path.join(BIN, "leaderboard_submission.png"))
-
+        check_standings_page(driver, load, standings)
+        check_submission_page(driver, load, wait, ids[0], subs[ids[0]])
         load(f"#/submission/{live}")
         first = driver.find_element(By.ID, "status").text
         WebDriverWait(driver, 300).until(
