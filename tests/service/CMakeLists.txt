@@ -4,7 +4,7 @@ gnbench_test(remote_run_handler_test SOURCES remote_run_handler_test.cc LIBS gnb
 gnbench_test(leaderboard_handlers_test SOURCES leaderboard_handlers_test.cc LIBS gnbench_service)
 gnbench_test(service_test SOURCES service_test.cc LIBS gnbench_sim gnbench_proto gRPC::grpc++)
 add_dependencies(service_test gnbench-server gnbench)
-gnbench_test(benchmark_test SOURCES benchmark_test.cc
+gnbench_test(benchmark_test SOURCES benchmark_test.cc benchmark_bad_requests_test.cc
   LIBS gnbench_jobs gnbench_proto gRPC::grpc++ SQLite::SQLite3)
 add_dependencies(benchmark_test gnbench-server gnbench gnbench-eval)
 gnbench_test(remote_agent_test SOURCES remote_agent_test.cc LIBS gnbench_eval gnbench_proto gRPC::grpc++)

@@ -1,7 +1,7 @@
 // The Benchmark service end to end over loopback: every client command against a real
 // gnbench-server, reports equal to gnbench-eval's for the same spec, several clients at once,
-// fair sharing of the workers, recovery after kill -9, and bad requests. Over 400 lines for a
-// reason: these share one server harness (start, wait for the port, stop by pid) and its helpers.
+// fair sharing of the workers and recovery after kill -9 (bad requests:
+// benchmark_bad_requests_test.cc).
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -12,6 +12,7 @@
 
 #include "proto/gnbench.grpc.pb.h"
 #include "server/jobs/episode_codec.h"
+#include "tests/service/benchmark_support.h"
 #include "tests/support/jobs_client.h"
 #include "tests/support/test_support.h"
 
@@ -20,33 +21,157 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::RunCommand;
-
-std::string Gnbench(const std::string& address, const std::string& args, int* rc = nullptr,
-                    bool merge = true) {
-  const auto r = RunCommand(
-      (testing::BinaryDir() / "gnbench").string() + " --server " + address + " " + args, merge);
-  if (rc) *rc = r.exit_code;
-  return r.output;
-}
-
-// gnbench-eval's report folder for the same spec.
-fs::path EvalReport(const fs::path& dir, const std::string& args) {
-  std::string maps =
-      testing::HaveSharedMaps() ? " --maps " + testing::SharedMapsDir().string() : "";
-  const auto r = RunCommand((testing::BinaryDir() / "gnbench-eval").string() + maps + " " + args +
-                            " --no-pictures --out " + dir.string());
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return dir;
-}
-
-std::string Trim(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
+using namespace benchmark_testing;
 using testing::RandomSpec;
 using testing::Stub;
 using testing::Submit;
+
+// The job's reports in every format, its watch on a terminal, and the job listing: gnbench-eval's
+// bytes for the same spec.
+void CheckReports(const std::string& address, const std::string& id, const fs::path& tmp) {
+  int rc = -1;
+  const fs::path eval = EvalReport(tmp / "eval", "--area demo --tasks authors --seed 0");
+  for (const auto& [format, file] : {std::pair<std::string, std::string>{"json", "report.json"},
+                                     {"md", "report.md"},
+                                     {"csv", "episodes.csv"}}) {
+    const fs::path out = tmp / ("server." + format);
+    Gnbench(address, "report " + id + " --format " + format + " -o " + out.string(), &rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_EQ(testing::ReadFile(out), testing::ReadFile(eval / file))
+        << format << " differs from gnbench-eval's";
+  }
+  // On a terminal (script(1) gives it one): a progress bar with the ETA.
+  const std::string tty = RunCommand("script -qec '" + (testing::BinaryDir() / "gnbench").string() +
+                                     " --server " + address + " watch " + id + "' /dev/null")
+                              .output;
+  EXPECT_NE(tty.find("[##############################] 24/24  success 100.0%  ETA 0s"),
+            std::string::npos)
+      << tty;
+  // To standard output too, Markdown by default.
+  EXPECT_EQ(Gnbench(address, "report " + id, &rc, false), testing::ReadFile(eval / "report.md"));
+  const std::string jobs = Gnbench(address, "jobs", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(jobs.find(id + " anonymous  done       expert         demo                     "
+                           "24/24   100.0%"),
+            std::string::npos)
+      << jobs;
+}
+
+// run: gate on the success rate, JUnit for CI; room starts and other protocols as gnbench-eval's.
+void CheckRun(const std::string& address, const fs::path& tmp) {
+  int rc = -1;
+  const fs::path junit = tmp / "junit.xml";
+  const std::string ok =
+      Gnbench(address,
+              "run --area demo --tasks random:6 --seed 4 --format json -o " +
+                  (tmp / "run.json").string() + " --min-success 0.9 --junit " + junit.string(),
+              &rc);
+  EXPECT_EQ(rc, 0) << ok;
+  EXPECT_EQ(
+      testing::ReadFile(tmp / "run.json"),
+      testing::ReadFile(EvalReport(tmp / "eval_random", "--area demo --tasks random:6 --seed 4") /
+                        "report.json"));
+  // Room starts: the same tasks and report as gnbench-eval's.
+  Gnbench(address,
+          "run --area demo --tasks random:4 --random-starts room --seed 4 --format json -o " +
+              (tmp / "room.json").string(),
+          &rc);
+  EXPECT_EQ(rc, 0);
+  const std::string room_json = testing::ReadFile(tmp / "room.json");
+  EXPECT_EQ(
+      room_json,
+      testing::ReadFile(EvalReport(tmp / "eval_room",
+                                   "--area demo --tasks random:4 --random-starts room --seed 4") /
+                        "report.json"));
+  EXPECT_NE(room_json.find("\"task_spec\": \"random:4,starts=room\""), std::string::npos)
+      << room_json.substr(0, 400);
+  // Another protocol travels in the job spec: gnbench's rules, the same report as gnbench-eval's.
+  for (const std::string protocol : {"gnbench", "neighbour"}) {
+    const fs::path got = tmp / (protocol + ".json");
+    Gnbench(address,
+            "run --area demo --agent gtl --tasks random:4 --seed 4 --protocol " + protocol +
+                " --format json -o " + got.string(),
+            &rc);
+    EXPECT_EQ(rc, 0);
+    const std::string report = testing::ReadFile(got);
+    EXPECT_EQ(report, testing::ReadFile(EvalReport(tmp / ("eval_" + protocol),
+                                                   "--area demo --agent gtl --tasks random:4 "
+                                                   "--seed 4 --protocol " +
+                                                       protocol) /
+                                        "report.json"));
+    EXPECT_NE(report.find("\"protocol\": \"" + protocol + "\""), std::string::npos)
+        << report.substr(0, 400);
+  }
+  const std::string xml = testing::ReadFile(junit);
+  EXPECT_NE(xml.find("<testsuite name=\"demo\" tests=\"6\" failures=\"0\">"), std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("name=\"task_5\""), std::string::npos) << xml;
+  // Three steps are too few to reach any goal: every episode fails and run exits 1.
+  const std::string low =
+      Gnbench(address,
+              "run --area demo --tasks random:3 --seed 4 --max-steps 3 --min-success 0.5 --junit " +
+                  junit.string() + " -o " + (tmp / "low.md").string(),
+              &rc);
+  EXPECT_EQ(rc, 1) << low;
+  EXPECT_NE(low.find("below --min-success"), std::string::npos) << low;
+  EXPECT_NE(testing::ReadFile(junit).find("<failure message=\"step limit\">"), std::string::npos);
+}
+
+// An explicit task list: gnbench-eval's tasks.json, sent as structured tasks.
+void CheckTaskList(const std::string& address, const fs::path& tmp) {
+  int rc = -1;
+  const fs::path list = tmp / "eval_random" / "tasks.json";
+  const std::string from_list =
+      Trim(Gnbench(address, "submit --area demo --tasks " + list.string(), &rc, false));
+  ASSERT_EQ(rc, 0) << from_list;
+  EXPECT_EQ(Gnbench(address, "watch " + from_list, &rc).find("episode 6/6") != std::string::npos,
+            true);
+  const std::string csv = Gnbench(address, "report " + from_list + " --format csv", &rc, false);
+  EXPECT_EQ(csv, testing::ReadFile(tmp / "eval_random" / "episodes.csv"));
+}
+
+// A real area, and a job over two areas whose per-area reports are the single-area ones.
+void CheckTwoAreas(const std::string& address, const fs::path& tmp) {
+  int rc = -1;
+  const std::string two = Trim(
+      Gnbench(address, "submit --area demo --area area_3 --tasks random:5 --seed 2", &rc, false));
+  ASSERT_EQ(rc, 0) << two;
+  Gnbench(address, "watch " + two, &rc);
+  EXPECT_EQ(rc, 0);
+  grpc::ClientContext ctx;
+  proto::ReportRequest q;
+  q.set_job(two);
+  proto::JobReport r;
+  ASSERT_TRUE(Stub(address)->GetReport(&ctx, q, &r).ok());
+  ASSERT_EQ(r.areas_size(), 2);
+  const fs::path e3 = EvalReport(tmp / "eval_area_3", "--area area_3 --tasks random:5 --seed 2");
+  EXPECT_EQ(r.areas(1).json(), testing::ReadFile(e3 / "report.json"));
+  EXPECT_EQ(r.areas(1).markdown(), testing::ReadFile(e3 / "report.md"));
+  const fs::path ed = EvalReport(tmp / "eval_demo", "--area demo --tasks random:5 --seed 2");
+  EXPECT_EQ(r.areas(0).json(), testing::ReadFile(ed / "report.json"));
+  EXPECT_EQ(r.job().total(), 10);
+  EXPECT_EQ(r.success().attempts(), 10);
+}
+
+// cancel: a long job, cancelled while it runs, ends cancelled and has no report.
+void CheckCancel(const std::string& address) {
+  int rc = -1;
+  const std::string longjob =
+      Trim(Gnbench(address, "submit --area demo --tasks random:400 --seed 9", &rc, false));
+  ASSERT_EQ(rc, 0);
+  const std::string cancelled = Gnbench(address, "cancel " + longjob, &rc);
+  EXPECT_EQ(rc, 0) << cancelled;
+  EXPECT_NE(cancelled.find(longjob + " cancelled"), std::string::npos) << cancelled;
+  const std::string watch_cancelled = Gnbench(address, "watch " + longjob, &rc);
+  EXPECT_EQ(rc, 4) << watch_cancelled;
+  EXPECT_NE(watch_cancelled.find("ended cancelled: cancelled by anonymous"), std::string::npos)
+      << watch_cancelled;
+  const std::string no_report = Gnbench(address, "report " + longjob, &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(no_report.find("FAILED_PRECONDITION: job: " + longjob + " is JOB_CANCELLED"),
+            std::string::npos)
+      << no_report;
+}
 
 TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
   std::vector<std::string> args = {"--workers", "2"};
@@ -66,142 +191,11 @@ TEST(Benchmark, EveryClientCommandAgainstARealServerMatchesGnbenchEval) {
   EXPECT_EQ(rc, 0) << watched;
   EXPECT_NE(watched.find("episode 24/24"), std::string::npos)
       << watched;  // plain lines: not a terminal
-  const fs::path eval = EvalReport(tmp.path() / "eval", "--area demo --tasks authors --seed 0");
-  for (const auto& [format, file] : {std::pair<std::string, std::string>{"json", "report.json"},
-                                     {"md", "report.md"},
-                                     {"csv", "episodes.csv"}}) {
-    const fs::path out = tmp.path() / ("server." + format);
-    Gnbench(server.address, "report " + id + " --format " + format + " -o " + out.string(), &rc);
-    EXPECT_EQ(rc, 0);
-    EXPECT_EQ(testing::ReadFile(out), testing::ReadFile(eval / file))
-        << format << " differs from gnbench-eval's";
-  }
-  // On a terminal (script(1) gives it one): a progress bar with the ETA.
-  const std::string tty = RunCommand("script -qec '" + (testing::BinaryDir() / "gnbench").string() +
-                                     " --server " + server.address + " watch " + id + "' /dev/null")
-                              .output;
-  EXPECT_NE(tty.find("[##############################] 24/24  success 100.0%  ETA 0s"),
-            std::string::npos)
-      << tty;
-  // To standard output too, Markdown by default.
-  EXPECT_EQ(Gnbench(server.address, "report " + id, &rc, false),
-            testing::ReadFile(eval / "report.md"));
-  const std::string jobs = Gnbench(server.address, "jobs", &rc);
-  EXPECT_EQ(rc, 0);
-  EXPECT_NE(jobs.find(id + " anonymous  done       expert         demo                     "
-                           "24/24   100.0%"),
-            std::string::npos)
-      << jobs;
-
-  // run: gate on the success rate, JUnit for CI.
-  const fs::path junit = tmp.path() / "junit.xml";
-  const std::string ok = Gnbench(server.address,
-                                 "run --area demo --tasks random:6 --seed 4 --format json -o " +
-                                     (tmp.path() / "run.json").string() +
-                                     " --min-success 0.9 --junit " + junit.string(),
-                                 &rc);
-  EXPECT_EQ(rc, 0) << ok;
-  EXPECT_EQ(testing::ReadFile(tmp.path() / "run.json"),
-            testing::ReadFile(
-                EvalReport(tmp.path() / "eval_random", "--area demo --tasks random:6 --seed 4") /
-                "report.json"));
-  // Room starts: the same tasks and report as gnbench-eval's.
-  Gnbench(server.address,
-          "run --area demo --tasks random:4 --random-starts room --seed 4 --format json -o " +
-              (tmp.path() / "room.json").string(),
-          &rc);
-  EXPECT_EQ(rc, 0);
-  const std::string room_json = testing::ReadFile(tmp.path() / "room.json");
-  EXPECT_EQ(
-      room_json,
-      testing::ReadFile(EvalReport(tmp.path() / "eval_room",
-                                   "--area demo --tasks random:4 --random-starts room --seed 4") /
-                        "report.json"));
-  EXPECT_NE(room_json.find("\"task_spec\": \"random:4,starts=room\""), std::string::npos)
-      << room_json.substr(0, 400);
-  // Another protocol travels in the job spec: gnbench's rules, the same report as gnbench-eval's.
-  for (const std::string protocol : {"gnbench", "neighbour"}) {
-    const fs::path got = tmp.path() / (protocol + ".json");
-    Gnbench(server.address,
-            "run --area demo --agent gtl --tasks random:4 --seed 4 --protocol " + protocol +
-                " --format json -o " + got.string(),
-            &rc);
-    EXPECT_EQ(rc, 0);
-    const std::string report = testing::ReadFile(got);
-    EXPECT_EQ(report, testing::ReadFile(EvalReport(tmp.path() / ("eval_" + protocol),
-                                                   "--area demo --agent gtl --tasks random:4 "
-                                                   "--seed 4 --protocol " +
-                                                       protocol) /
-                                        "report.json"));
-    EXPECT_NE(report.find("\"protocol\": \"" + protocol + "\""), std::string::npos)
-        << report.substr(0, 400);
-  }
-  const std::string xml = testing::ReadFile(junit);
-  EXPECT_NE(xml.find("<testsuite name=\"demo\" tests=\"6\" failures=\"0\">"), std::string::npos)
-      << xml;
-  EXPECT_NE(xml.find("name=\"task_5\""), std::string::npos) << xml;
-  // Three steps are too few to reach any goal: every episode fails and run exits 1.
-  const std::string low =
-      Gnbench(server.address,
-              "run --area demo --tasks random:3 --seed 4 --max-steps 3 --min-success 0.5 --junit " +
-                  junit.string() + " -o " + (tmp.path() / "low.md").string(),
-              &rc);
-  EXPECT_EQ(rc, 1) << low;
-  EXPECT_NE(low.find("below --min-success"), std::string::npos) << low;
-  EXPECT_NE(testing::ReadFile(junit).find("<failure message=\"step limit\">"), std::string::npos);
-
-  // An explicit task list: gnbench-eval's tasks.json, sent as structured tasks.
-  const fs::path list = tmp.path() / "eval_random" / "tasks.json";
-  const std::string from_list =
-      Trim(Gnbench(server.address, "submit --area demo --tasks " + list.string(), &rc, false));
-  ASSERT_EQ(rc, 0) << from_list;
-  EXPECT_EQ(
-      Gnbench(server.address, "watch " + from_list, &rc).find("episode 6/6") != std::string::npos,
-      true);
-  const std::string csv =
-      Gnbench(server.address, "report " + from_list + " --format csv", &rc, false);
-  EXPECT_EQ(csv, testing::ReadFile(tmp.path() / "eval_random" / "episodes.csv"));
-
-  if (testing::HaveSharedMaps()) {
-    // A real area, and a job over two areas whose per-area reports are the single-area ones.
-    const std::string two = Trim(Gnbench(
-        server.address, "submit --area demo --area area_3 --tasks random:5 --seed 2", &rc, false));
-    ASSERT_EQ(rc, 0) << two;
-    Gnbench(server.address, "watch " + two, &rc);
-    EXPECT_EQ(rc, 0);
-    grpc::ClientContext ctx;
-    proto::ReportRequest q;
-    q.set_job(two);
-    proto::JobReport r;
-    ASSERT_TRUE(Stub(server.address)->GetReport(&ctx, q, &r).ok());
-    ASSERT_EQ(r.areas_size(), 2);
-    const fs::path e3 =
-        EvalReport(tmp.path() / "eval_area_3", "--area area_3 --tasks random:5 --seed 2");
-    EXPECT_EQ(r.areas(1).json(), testing::ReadFile(e3 / "report.json"));
-    EXPECT_EQ(r.areas(1).markdown(), testing::ReadFile(e3 / "report.md"));
-    const fs::path ed =
-        EvalReport(tmp.path() / "eval_demo", "--area demo --tasks random:5 --seed 2");
-    EXPECT_EQ(r.areas(0).json(), testing::ReadFile(ed / "report.json"));
-    EXPECT_EQ(r.job().total(), 10);
-    EXPECT_EQ(r.success().attempts(), 10);
-  }
-
-  // cancel: a long job, cancelled while it runs, ends cancelled and has no report.
-  const std::string longjob =
-      Trim(Gnbench(server.address, "submit --area demo --tasks random:400 --seed 9", &rc, false));
-  ASSERT_EQ(rc, 0);
-  const std::string cancelled = Gnbench(server.address, "cancel " + longjob, &rc);
-  EXPECT_EQ(rc, 0) << cancelled;
-  EXPECT_NE(cancelled.find(longjob + " cancelled"), std::string::npos) << cancelled;
-  const std::string watch_cancelled = Gnbench(server.address, "watch " + longjob, &rc);
-  EXPECT_EQ(rc, 4) << watch_cancelled;
-  EXPECT_NE(watch_cancelled.find("ended cancelled: cancelled by anonymous"), std::string::npos)
-      << watch_cancelled;
-  const std::string no_report = Gnbench(server.address, "report " + longjob, &rc);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(no_report.find("FAILED_PRECONDITION: job: " + longjob + " is JOB_CANCELLED"),
-            std::string::npos)
-      << no_report;
+  ASSERT_NO_FATAL_FAILURE(CheckReports(server.address, id, tmp.path()));
+  ASSERT_NO_FATAL_FAILURE(CheckRun(server.address, tmp.path()));
+  ASSERT_NO_FATAL_FAILURE(CheckTaskList(server.address, tmp.path()));
+  if (testing::HaveSharedMaps()) ASSERT_NO_FATAL_FAILURE(CheckTwoAreas(server.address, tmp.path()));
+  ASSERT_NO_FATAL_FAILURE(CheckCancel(server.address));
   server.process->Kill(SIGTERM);
   EXPECT_EQ(server.process->Wait(), 0) << "the server did not stop cleanly";
 }
@@ -331,153 +325,6 @@ TEST(Benchmark, AStoredEpisodeRoundTripsExactly) {
   EXPECT_EQ(d.trace[0].true_behavior, 2);
   parsed.set_outcome("teleported");
   EXPECT_THROW(DecodeEpisode(parsed), std::invalid_argument);
-}
-
-struct BadCase {
-  std::string what;
-  std::function<void(proto::JobSpec&)> edit;
-  grpc::StatusCode code;
-  std::string message;
-};
-
-TEST(Benchmark, BadRequestsGetTheirStatusAndAMessageNamingTheField) {
-  testing::RunningServer server =
-      testing::StartServer({"--workers", "1", "--max-tasks-per-job", "50", "--max-jobs-per-owner",
-                            "2", "--max-image-side", "640", "--max-message-bytes", "65536"});
-  ASSERT_FALSE(server.address.empty());
-  const double nan = std::nan("");
-  const std::vector<BadCase> cases = {
-      {"no areas", [](proto::JobSpec& s) { s.clear_areas(); }, grpc::StatusCode::INVALID_ARGUMENT,
-       "areas: empty"},
-      {"unknown area", [](proto::JobSpec& s) { s.set_areas(0, "area_99"); },
-       grpc::StatusCode::INVALID_ARGUMENT, "areas[0]: unknown area 'area_99'"},
-      {"area twice", [](proto::JobSpec& s) { s.add_areas("demo"); },
-       grpc::StatusCode::INVALID_ARGUMENT, "areas[1]: area 'demo' named twice"},
-      {"unknown agent", [](proto::JobSpec& s) { s.set_agent("oracle"); },
-       grpc::StatusCode::INVALID_ARGUMENT, "agent: unknown agent 'oracle'"},
-      {"no tasks", [](proto::JobSpec& s) { s.clear_tasks(); }, grpc::StatusCode::INVALID_ARGUMENT,
-       "tasks: empty"},
-      {"negative count",
-       [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_count(-3); },
-       grpc::StatusCode::INVALID_ARGUMENT, "tasks.random.count: must be at least 1, got -3"},
-      {"over the task limit",
-       [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_count(51); },
-       grpc::StatusCode::RESOURCE_EXHAUSTED,
-       "tasks.random.count: 51 tasks, the limit per job is 50"},
-      {"bad difficulty",
-       [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_difficulty("IV"); },
-       grpc::StatusCode::INVALID_ARGUMENT, "tasks.random.difficulty: 'IV' is not I, II or III"},
-      {"bad starts",
-       [](proto::JobSpec& s) { s.mutable_tasks()->mutable_random()->set_starts("door"); },
-       grpc::StatusCode::INVALID_ARGUMENT, "tasks.random.starts: 'door' is not node or room"},
-      {"negative max_steps", [](proto::JobSpec& s) { s.set_max_steps(-1); },
-       grpc::StatusCode::INVALID_ARGUMENT, "max_steps: negative"},
-      {"unknown protocol",
-       [](proto::JobSpec& s) { s.set_protocol(static_cast<proto::Protocol>(9)); },
-       grpc::StatusCode::INVALID_ARGUMENT, "protocol: unknown value"},
-      {"empty list", [](proto::JobSpec& s) { s.mutable_tasks()->mutable_list(); },
-       grpc::StatusCode::INVALID_ARGUMENT, "tasks.list.tasks: empty"},
-      {"unknown node",
-       [](proto::JobSpec& s) {
-         auto* t = s.mutable_tasks()->mutable_list()->add_tasks();
-         t->mutable_start()->set_x(2.5);
-         t->set_start_node("office_1");
-         t->set_goal_node("office_77");
-       },
-       grpc::StatusCode::INVALID_ARGUMENT,
-       "tasks.list.tasks[0].goal_node: unknown node 'office_77' in demo"},
-      {"NaN start",
-       [nan](proto::JobSpec& s) {
-         auto* t = s.mutable_tasks()->mutable_list()->add_tasks();
-         t->mutable_start()->set_y(nan);
-         t->set_start_node("office_1");
-         t->set_goal_node("WC_1");
-       },
-       grpc::StatusCode::INVALID_ARGUMENT, "tasks.list.tasks[0].start.y: not a finite number"},
-      {"plan off the map's edges",
-       [](proto::JobSpec& s) {
-         auto* t = s.mutable_tasks()->mutable_list()->add_tasks();
-         t->mutable_start()->set_x(2.5);
-         t->set_start_node("office_1");
-         t->set_goal_node("WC_1");
-         t->add_plan("office_1");
-         t->add_plan("WC_1");
-       },
-       grpc::StatusCode::INVALID_ARGUMENT,
-       "tasks.list.tasks[0]: task 0: plan has no edge office_1 -> WC_1"},
-  };
-  for (const BadCase& c : cases) {
-    proto::JobSpec spec = RandomSpec("demo", 5, 1);
-    c.edit(spec);
-    proto::JobInfo job;
-    const grpc::Status s = Submit(server.address, spec, &job);
-    EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
-    EXPECT_NE(s.error_message().find(c.message), std::string::npos)
-        << c.what << ": " << s.error_message();
-  }
-  // A request over --max-message-bytes is refused by gRPC itself.
-  {
-    proto::JobSpec spec = RandomSpec("demo", 5, 1);
-    spec.set_agent(std::string(70000, 'x'));
-    proto::JobInfo job;
-    EXPECT_EQ(Submit(server.address, spec, &job).error_code(),
-              grpc::StatusCode::RESOURCE_EXHAUSTED);
-  }
-  // Unknown jobs, and a report before the job is done.
-  for (const char* cmd : {"watch job-000777", "report job-000777", "cancel job-000777"}) {
-    int rc = -1;
-    const std::string out = Gnbench(server.address, cmd, &rc);
-    EXPECT_EQ(rc, 2) << cmd;
-    EXPECT_NE(out.find("NOT_FOUND: job: unknown job 'job-000777'"), std::string::npos)
-        << cmd << ": " << out;
-  }
-  proto::JobInfo first, second, third;
-  ASSERT_TRUE(Submit(server.address, RandomSpec("demo", 50, 1), &first).ok());
-  {
-    grpc::ClientContext ctx;
-    proto::ReportRequest q;
-    q.set_job(first.id());
-    proto::JobReport r;
-    const grpc::Status s = Stub(server.address)->GetReport(&ctx, q, &r);
-    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << s.error_message();
-  }
-  // Concurrent jobs per owner: without tokens, per peer address.
-  ASSERT_TRUE(Submit(server.address, RandomSpec("demo", 50, 2), &second).ok());
-  const grpc::Status over = Submit(server.address, RandomSpec("demo", 5, 3), &third);
-  EXPECT_EQ(over.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_NE(over.error_message().find(
-                "jobs: peer ipv4:127.0.0.1 already has 2 queued or running jobs, the limit is 2"),
-            std::string::npos)
-      << over.error_message();
-  // Image resolution over the limit, and a client flag the client itself refuses.
-  int rc = -1;
-  std::string out = Gnbench(
-      server.address, "render demo --pose 2.5,7,0 --width 800 --height 600 -o /dev/null", &rc);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("INVALID_ARGUMENT: width: 800 is over the server's limit of 640"),
-            std::string::npos)
-      << out;
-  out = Gnbench(server.address, "submit --area demo --tasks random:x", &rc);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("--tasks: random:N needs a count, got 'random:x'"), std::string::npos) << out;
-  out = Gnbench(server.address, "submit --area demo --tasks authors --random-starts room", &rc);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("--random-starts: applies to --tasks random:N only"), std::string::npos)
-      << out;
-  // Nothing a client sends is used as a path: an area named like a file is just unknown.
-  out = Gnbench(server.address, "submit --area ../../etc/passwd", &rc);
-  EXPECT_EQ(rc, 2);
-  EXPECT_NE(out.find("areas[0]: unknown area '../../etc/passwd'"), std::string::npos) << out;
-  // The server is still healthy after all of it.
-  out = Gnbench(server.address, "jobs", &rc);
-  EXPECT_EQ(rc, 0) << out;
-}
-
-TEST(Benchmark, UnreachableServerExitsThree) {
-  int rc = -1;
-  const std::string out = Gnbench("127.0.0.1:1", "jobs", &rc);
-  EXPECT_EQ(rc, 3) << out;
-  EXPECT_NE(out.find("UNAVAILABLE"), std::string::npos) << out;
 }
 
 }  // namespace

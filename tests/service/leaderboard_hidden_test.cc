@@ -9,10 +9,9 @@ using namespace leaderboard_testing;
 namespace fs = std::filesystem;
 using grpc::StatusCode;
 
-TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
-  testing::RunningServer server = Start();
-  ASSERT_FALSE(server.address.empty());
-  Board b(server.address);
+// The hidden areas through the Areas service: listed not, their topological map without a
+// coordinate, no picture, no depth.
+void CheckHiddenAreaReads(Board& b) {
   auto areas = proto::Areas::NewStub(b.channel);
   {
     grpc::ClientContext ctx;
@@ -78,7 +77,11 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
     EXPECT_EQ(s.error_code(), StatusCode::PERMISSION_DENIED);
     EXPECT_EQ(s.error_message(), "area: 'annex' is a hidden area: no depth is rendered of it");
   }
-  {  // A job on it outside a suite: refused, by Submit and by a remote run.
+}
+
+// A job on a hidden area outside a suite: refused, by Submit and by a remote run.
+void CheckOutsideASuiteRefused(Board& b) {
+  {
     grpc::ClientContext ctx;
     b.Prepare(ctx, "alice-token-1");
     proto::SubmitRequest q;
@@ -105,8 +108,11 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
     }
     EXPECT_EQ(stream->Finish().error_code(), StatusCode::PERMISSION_DENIED);
   }
-  // A submission to the hidden split: aggregate figures only.
-  proto::SubmissionStatus sub, second, third;
+}
+
+// A submission to the hidden split: aggregate figures only, in its watch, report, listing and row.
+void CheckHiddenSubmission(Board& b) {
+  proto::SubmissionStatus sub;
   ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub).ok());
   EXPECT_EQ(sub.quota(), "1 of 2 left today");
   EXPECT_EQ(sub.job().spec().seed(), 0u) << "the secret's seed is not shown";
@@ -159,9 +165,13 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
   ASSERT_EQ(st.rows_size(), 1);
   EXPECT_EQ(st.rows(0).score().outcomes(), "");
   EXPECT_EQ(st.rows(0).job().spec().seed(), 0u);
+}
 
-  // The daily limit: a second, then RESOURCE_EXHAUSTED saying when the next is allowed; bob has
-  // his own. A cancelled submission counts, is shown as cancelled and is not ranked.
+// The daily limit: a second, then RESOURCE_EXHAUSTED saying when the next is allowed; bob has his
+// own. A cancelled submission counts, is shown as cancelled and is not ranked.
+void CheckDailyLimit(Board& b) {
+  proto::SubmissionStatus second, third;
+  proto::StandingsResponse st;
   ASSERT_TRUE(b.Submit("alice-token-1", "test", "gtl", "GTL", &second).ok());
   EXPECT_EQ(second.quota(), "0 of 2 left today");
   {
@@ -207,22 +217,35 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
   b.WaitEnd(bobs.job().id());
   ASSERT_TRUE(b.Standings("test", &st).ok());
   EXPECT_EQ(st.rows_size(), 2) << "the cancelled one is not ranked";
+}
 
-  // The secret seeds the hidden random tasks: another secret, other tasks, another digest; the
-  // same secret, the same digest.
-  const fs::path secret = tmp_.path() / "secret";
+// The secret seeds the hidden random tasks: another secret, other tasks, another digest; the same
+// secret, the same digest.
+void CheckSecretSeedsTheDigest(Board& b, const fs::path& tmp, const fs::path& hidden) {
+  const fs::path secret = tmp / "secret";
   std::ofstream(secret) << "operator's secret";
   const std::string base = FindSplit(b.Suites(), "demo-v1", "test")->digest();
   std::string with_secret[2];
   for (int k = 0; k < 2; ++k) {
     testing::RunningServer other =
-        testing::StartServer({"--workers", "1", "--hidden-maps", hidden_.string(),
+        testing::StartServer({"--workers", "1", "--hidden-maps", hidden.string(),
                               "--leaderboard-secret", secret.string()});
     ASSERT_FALSE(other.address.empty());
     with_secret[k] = FindSplit(Board(other.address).Suites(), "demo-v1", "test")->digest();
   }
   EXPECT_EQ(with_secret[0], with_secret[1]);
   EXPECT_NE(with_secret[0], base);
+}
+
+TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  ASSERT_NO_FATAL_FAILURE(CheckHiddenAreaReads(b));
+  ASSERT_NO_FATAL_FAILURE(CheckOutsideASuiteRefused(b));
+  ASSERT_NO_FATAL_FAILURE(CheckHiddenSubmission(b));
+  ASSERT_NO_FATAL_FAILURE(CheckDailyLimit(b));
+  CheckSecretSeedsTheDigest(b, tmp_.path(), hidden_);
 }
 
 // A suite of procgen splits (public floors 5 and 6, two tasks each; three hidden floors, four

@@ -30,27 +30,113 @@ int CountTasks(const fs::path& tasks_json) {
   return n;
 }
 
+// Without --procgen the splits say how to have them.
+void CheckUnavailableWithoutProcgen(const std::string& address, const fs::path& db) {
+  const proto::ListSuitesResponse r = Board(address).Suites();
+  for (const char* split : {"val", "test"}) {
+    const proto::SuiteSplit* p = FindSplit(r, "pg", split);
+    ASSERT_TRUE(p);
+    EXPECT_FALSE(p->available());
+    EXPECT_EQ(p->unavailable(), "its floors are generated only by a server started with --procgen");
+  }
+  const testing::CommandResult listed = testing::RunCommand(
+      (testing::BinaryDir() / "gnbench").string() + " --server " + address + " suites");
+  EXPECT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_NE(listed.output.find("(none); authors; unavailable: its floors are generated only by "
+                               "a server started with --procgen\n"),
+            std::string::npos)
+      << listed.output;
+  EXPECT_FALSE(fs::exists(db.string() + ".procgen"));
+}
+
+// The splits of a server with --procgen: the hidden split's floors and tasks, the public one's,
+// and the 17-floor split past the areas a request may name.
+void CheckProcgenSplits(Board& b, const proto::ListSuitesResponse& r, const fs::path& db) {
+  const proto::SuiteSplit* test = FindSplit(r, "pg", "test");
+  const proto::SuiteSplit& val = *FindSplit(r, "pg", "val");
+  EXPECT_EQ(std::vector<std::string>(test->areas().begin(), test->areas().end()),
+            (std::vector<std::string>{"pg_test_001", "pg_test_002", "pg_test_003"}));
+  EXPECT_EQ(test->episodes(), 12) << "four tasks on each of three floors";
+  int public_tasks = 0;
+  for (const char* a : {"floor_5", "floor_6"})
+    public_tasks += CountTasks(db.string() + ".procgen/pg/val/" + a + "_tasks.json");
+  EXPECT_EQ(val.episodes(), public_tasks);
+  EXPECT_EQ(public_tasks, 4);
+  // The operator's suite fixes a split's areas: the limit of areas a request names (16) is not
+  // its; it still binds a request.
+  const proto::SuiteSplit* wide = FindSplit(r, "pg", "wide");
+  ASSERT_TRUE(wide);
+  EXPECT_TRUE(wide->available()) << wide->unavailable();
+  EXPECT_EQ(wide->areas_size(), 17);
+  EXPECT_EQ(wide->episodes(), 17);
+  const testing::CommandResult listed = testing::RunCommand(
+      (testing::BinaryDir() / "gnbench").string() + " --server " + b.address + " suites");
+  EXPECT_NE(listed.output.find(" pg_wide_001,...,pg_wide_017 (17 areas); authors\n"),
+            std::string::npos)
+      << listed.output;
+  {
+    grpc::ClientContext ctx;
+    proto::SubmitRequest q;
+    b.Prepare(ctx, "alice-token-1");
+    for (int i = 0; i < 17; ++i) q.mutable_spec()->add_areas("demo");
+    q.mutable_spec()->set_agent("expert");
+    q.mutable_spec()->mutable_tasks()->set_authors(true);
+    proto::SubmitResponse sr;
+    const grpc::Status st = proto::Benchmark::NewStub(b.channel)->Submit(&ctx, q, &sr);
+    EXPECT_EQ(st.error_code(), StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_EQ(st.error_message(), "areas: 17 areas, the limit is 16");
+  }
+}
+
+// The public floors are listed, the hidden ones not; a hidden floor's map has no coordinate; no
+// picture, no depth.
+void CheckHiddenFloorReads(Board& b) {
+  auto areas = proto::Areas::NewStub(b.channel);
+  {  // The public floors are listed; the hidden ones are not.
+    grpc::ClientContext ctx;
+    proto::ListAreasResponse l;
+    ASSERT_TRUE(areas->ListAreas(&ctx, {}, &l).ok());
+    std::vector<std::string> names;
+    for (const auto& a : l.areas()) names.push_back(a.name());
+    EXPECT_EQ(names, (std::vector<std::string>{"demo", "floor_5", "floor_6"}));
+  }
+  {  // A hidden floor's map has no coordinate; no picture, no depth.
+    grpc::ClientContext ctx;
+    proto::GetAreaRequest q;
+    q.set_name("pg_test_001");
+    proto::GetAreaResponse g;
+    ASSERT_TRUE(areas->GetArea(&ctx, q, &g).ok());
+    EXPECT_GT(g.area().topo_map().nodes_size(), 0);
+    EXPECT_EQ(g.area().resolution(), 0);
+    for (const proto::Node& n : g.area().topo_map().nodes()) EXPECT_EQ(n.x(), 0);
+    grpc::ClientContext ctx2;
+    proto::RenderDepthRequest d;
+    d.set_area("pg_test_001");
+    proto::DepthImage img;
+    EXPECT_EQ(areas->RenderDepth(&ctx2, d, &img).error_code(), StatusCode::PERMISSION_DENIED);
+  }
+}
+
+// The expert on the hidden floors the fixed secret draws: it succeeds on all 12 tasks (on a floor
+// drawn at random, on 75 % to 100 %: docs/floors.md).
+void CheckExpertOnHiddenFloors(Board& b) {
+  proto::SubmissionStatus sub;
+  ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub, "pg").ok());
+  const proto::GetSubmissionResponse g = b.WaitEnd(sub.job().id());
+  ASSERT_EQ(g.submission().job().state(), proto::JOB_DONE);
+  EXPECT_EQ(g.score().success().attempts(), 12);
+  EXPECT_EQ(g.score().success().successes(), 12);
+  EXPECT_EQ(g.score().per_area().at("pg_test_003").attempts(), 4);
+  EXPECT_EQ(g.score().outcomes(), "") << "no per-episode outcome of a hidden split";
+  EXPECT_EQ(g.submission().job().spec().seed(), 0u) << "a hidden split's seed is cleared";
+}
+
 TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
   const fs::path suites = ProcgenSuites(tmp_.path());
-  {  // Without --procgen the splits say how to have them.
+  {
     testing::RunningServer server = Start({"--suites", suites.string()});
     ASSERT_FALSE(server.address.empty());
-    const proto::ListSuitesResponse r = Board(server.address).Suites();
-    for (const char* split : {"val", "test"}) {
-      const proto::SuiteSplit* p = FindSplit(r, "pg", split);
-      ASSERT_TRUE(p);
-      EXPECT_FALSE(p->available());
-      EXPECT_EQ(p->unavailable(),
-                "its floors are generated only by a server started with --procgen");
-    }
-    const testing::CommandResult listed = testing::RunCommand(
-        (testing::BinaryDir() / "gnbench").string() + " --server " + server.address + " suites");
-    EXPECT_EQ(listed.exit_code, 0) << listed.output;
-    EXPECT_NE(listed.output.find("(none); authors; unavailable: its floors are generated only by "
-                                 "a server started with --procgen\n"),
-              std::string::npos)
-        << listed.output;
-    EXPECT_FALSE(fs::exists(db_.string() + ".procgen"));
+    ASSERT_NO_FATAL_FAILURE(CheckUnavailableWithoutProcgen(server.address, db_));
   }
   // procgen-v1 would write 150 floors: this server reads pg and the demo suite alone.
   fs::remove(suites / "procgen-v1.yaml");
@@ -58,8 +144,10 @@ TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
   // secret, a random one, is tried last).
   const fs::path secret = tmp_.path() / "secret";
   std::ofstream(secret) << "procgen-test-secret\n";
+  const fs::path folder = db_.string() + ".procgen/pg/test";
   std::string digest[2];
   proto::SuiteSplit val;
+  fs::file_time_type written;
   for (int run = 0; run < 2; ++run) {
     testing::RunningServer server =
         Start({"--suites", suites.string(), "--procgen", "--leaderboard-secret", secret.string()});
@@ -71,83 +159,18 @@ TEST_F(LeaderboardTest, ProcgenSplitsRunOnFloorsDrawnFromTheSecret) {
     ASSERT_TRUE(test->available()) << test->unavailable();
     val = *FindSplit(r, "pg", "val");
     ASSERT_TRUE(val.available()) << val.unavailable();
-    const fs::path folder = db_.string() + ".procgen/pg/test";
-    EXPECT_EQ(std::vector<std::string>(test->areas().begin(), test->areas().end()),
-              (std::vector<std::string>{"pg_test_001", "pg_test_002", "pg_test_003"}));
-    EXPECT_EQ(test->episodes(), 12) << "four tasks on each of three floors";
-    int public_tasks = 0;
-    for (const char* a : {"floor_5", "floor_6"})
-      public_tasks += CountTasks(db_.string() + ".procgen/pg/val/" + a + "_tasks.json");
-    EXPECT_EQ(val.episodes(), public_tasks);
-    EXPECT_EQ(public_tasks, 4);
-    // The operator's suite fixes a split's areas: the limit of areas a request names (16) is not
-    // its; it still binds a request.
-    const proto::SuiteSplit* wide = FindSplit(r, "pg", "wide");
-    ASSERT_TRUE(wide);
-    EXPECT_TRUE(wide->available()) << wide->unavailable();
-    EXPECT_EQ(wide->areas_size(), 17);
-    EXPECT_EQ(wide->episodes(), 17);
-    const testing::CommandResult listed = testing::RunCommand(
-        (testing::BinaryDir() / "gnbench").string() + " --server " + server.address + " suites");
-    EXPECT_NE(listed.output.find(" pg_wide_001,...,pg_wide_017 (17 areas); authors\n"),
-              std::string::npos)
-        << listed.output;
-    {
-      grpc::ClientContext ctx;
-      proto::SubmitRequest q;
-      b.Prepare(ctx, "alice-token-1");
-      for (int i = 0; i < 17; ++i) q.mutable_spec()->add_areas("demo");
-      q.mutable_spec()->set_agent("expert");
-      q.mutable_spec()->mutable_tasks()->set_authors(true);
-      proto::SubmitResponse sr;
-      const grpc::Status st = proto::Benchmark::NewStub(b.channel)->Submit(&ctx, q, &sr);
-      EXPECT_EQ(st.error_code(), StatusCode::RESOURCE_EXHAUSTED);
-      EXPECT_EQ(st.error_message(), "areas: 17 areas, the limit is 16");
-    }
+    ASSERT_NO_FATAL_FAILURE(CheckProcgenSplits(b, r, db_));
     digest[run] = test->digest();
-    const auto mtime = fs::last_write_time(folder / "pg_test_002.mat");
     // demo-v1's hidden split stays on the --hidden-maps areas.
     const proto::SuiteSplit* demo_test = FindSplit(r, "demo-v1", "test");
     EXPECT_EQ(std::vector<std::string>(demo_test->areas().begin(), demo_test->areas().end()),
               (std::vector<std::string>{"annex", "vault"}));
-    auto areas = proto::Areas::NewStub(b.channel);
-    {  // The public floors are listed; the hidden ones are not.
-      grpc::ClientContext ctx;
-      proto::ListAreasResponse l;
-      ASSERT_TRUE(areas->ListAreas(&ctx, {}, &l).ok());
-      std::vector<std::string> names;
-      for (const auto& a : l.areas()) names.push_back(a.name());
-      EXPECT_EQ(names, (std::vector<std::string>{"demo", "floor_5", "floor_6"}));
-    }
-    {  // A hidden floor's map has no coordinate; no picture, no depth.
-      grpc::ClientContext ctx;
-      proto::GetAreaRequest q;
-      q.set_name("pg_test_001");
-      proto::GetAreaResponse g;
-      ASSERT_TRUE(areas->GetArea(&ctx, q, &g).ok());
-      EXPECT_GT(g.area().topo_map().nodes_size(), 0);
-      EXPECT_EQ(g.area().resolution(), 0);
-      for (const proto::Node& n : g.area().topo_map().nodes()) EXPECT_EQ(n.x(), 0);
-      grpc::ClientContext ctx2;
-      proto::RenderDepthRequest d;
-      d.set_area("pg_test_001");
-      proto::DepthImage img;
-      EXPECT_EQ(areas->RenderDepth(&ctx2, d, &img).error_code(), StatusCode::PERMISSION_DENIED);
-    }
+    ASSERT_NO_FATAL_FAILURE(CheckHiddenFloorReads(b));
     if (run == 0) {
-      // The expert on the hidden floors the fixed secret draws: it succeeds on all 12 tasks (on
-      // a floor drawn at random, on 75 % to 100 %: docs/floors.md).
-      proto::SubmissionStatus sub;
-      ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub, "pg").ok());
-      const proto::GetSubmissionResponse g = b.WaitEnd(sub.job().id());
-      ASSERT_EQ(g.submission().job().state(), proto::JOB_DONE);
-      EXPECT_EQ(g.score().success().attempts(), 12);
-      EXPECT_EQ(g.score().success().successes(), 12);
-      EXPECT_EQ(g.score().per_area().at("pg_test_003").attempts(), 4);
-      EXPECT_EQ(g.score().outcomes(), "") << "no per-episode outcome of a hidden split";
-      EXPECT_EQ(g.submission().job().spec().seed(), 0u) << "a hidden split's seed is cleared";
+      written = fs::last_write_time(folder / "pg_test_002.mat");
+      ASSERT_NO_FATAL_FAILURE(CheckExpertOnHiddenFloors(b));
     } else {
-      EXPECT_EQ(fs::last_write_time(folder / "pg_test_002.mat"), mtime)
+      EXPECT_EQ(fs::last_write_time(folder / "pg_test_002.mat"), written)
           << "a restart keeps the floors written";
     }
   }

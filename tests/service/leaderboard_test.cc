@@ -10,11 +10,8 @@ using namespace leaderboard_testing;
 namespace fs = std::filesystem;
 using grpc::StatusCode;
 
-TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
-  testing::RunningServer server = Start();
-  ASSERT_FALSE(server.address.empty());
-  Board b(server.address);
-  const proto::ListSuitesResponse suites = b.Suites();
+// The demo suite's splits as the server lists them, and graphnav-v1's, unavailable here.
+void CheckDemoSplits(const proto::ListSuitesResponse& suites) {
   const proto::SuiteSplit* val = FindSplit(suites, "demo-v1", "val");
   const proto::SuiteSplit* test = FindSplit(suites, "demo-v1", "test");
   ASSERT_TRUE(val && test);
@@ -31,17 +28,22 @@ TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
   ASSERT_TRUE(gn);
   EXPECT_FALSE(gn->available());
   EXPECT_EQ(gn->unavailable(), "area area_1 is not hosted here (--maps)");
+}
 
-  proto::SubmissionStatus expert, gtl, phasenet;
-  ASSERT_TRUE(b.Submit("alice-token-1", "val", "expert", "Expert", &expert).ok());
+// Three submissions to the public split, one watched while it runs; each one's end.
+void SubmitThree(Board& b, const proto::SuiteSplit* val, proto::SubmissionStatus* expert,
+                 proto::SubmissionStatus* gtl,
+                 std::map<std::string, proto::GetSubmissionResponse>* done) {
+  proto::SubmissionStatus phasenet;
+  ASSERT_TRUE(b.Submit("alice-token-1", "val", "expert", "Expert", expert).ok());
   ASSERT_TRUE(
-      b.Submit("bob-token-22", "val", "gtl", "GTL", &gtl, "demo-v1", "https://example.org/gtl")
+      b.Submit("bob-token-22", "val", "gtl", "GTL", gtl, "demo-v1", "https://example.org/gtl")
           .ok());
   ASSERT_TRUE(b.Submit("alice-token-1", "val", "phasenet", "PhaseNet", &phasenet).ok());
-  EXPECT_EQ(expert.job().owner(), "alice");
-  EXPECT_EQ(expert.job().digest(), val->digest());
-  EXPECT_EQ(expert.job().method(), "builtin");
-  EXPECT_EQ(expert.quota(), "unlimited submissions to demo-v1/val");
+  EXPECT_EQ(expert->job().owner(), "alice");
+  EXPECT_EQ(expert->job().digest(), val->digest());
+  EXPECT_EQ(expert->job().method(), "builtin");
+  EXPECT_EQ(expert->quota(), "unlimited submissions to demo-v1/val");
   EXPECT_NE(phasenet.summary().find("queued"), std::string::npos) << phasenet.summary();
   EXPECT_NE(phasenet.summary().find("in line"), std::string::npos) << phasenet.summary();
   // Where each stands while it runs: a running one says how far it is.
@@ -61,13 +63,20 @@ TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(saw_running);
-  std::map<std::string, proto::GetSubmissionResponse> done;
-  for (const auto* s : {&expert, &gtl, &phasenet}) {
-    done[s->job().id()] = b.WaitEnd(s->job().id());
-    ASSERT_EQ(done[s->job().id()].submission().job().state(), proto::JOB_DONE);
+  for (const proto::SubmissionStatus* s :
+       {static_cast<const proto::SubmissionStatus*>(expert),
+        static_cast<const proto::SubmissionStatus*>(gtl),
+        static_cast<const proto::SubmissionStatus*>(&phasenet)}) {
+    (*done)[s->job().id()] = b.WaitEnd(s->job().id());
+    ASSERT_EQ((*done)[s->job().id()].submission().job().state(), proto::JOB_DONE);
   }
-  EXPECT_EQ(done[expert.job().id()].submission().summary(), "finished: 100.0% success (24/24)");
+  EXPECT_EQ((*done)[expert->job().id()].submission().summary(), "finished: 100.0% success (24/24)");
+}
 
+// The standings: the reports' figures, Wilson's interval, the paired sign test between rows.
+void CheckStandings(Board& b, const proto::SuiteSplit* val, const proto::SubmissionStatus& expert,
+                    const proto::SubmissionStatus& gtl,
+                    std::map<std::string, proto::GetSubmissionResponse>& done) {
   proto::StandingsResponse st;
   ASSERT_TRUE(b.Standings("val", &st).ok());
   EXPECT_EQ(st.digest(), val->digest());
@@ -112,8 +121,11 @@ TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
   EXPECT_GT(g.score().per_behavior().at("cf").attempts(), 0);
   EXPECT_FALSE(g.report().csv().empty());
   EXPECT_EQ(g.submission().job().entry().url(), "https://example.org/gtl");
+}
 
-  // The CLI: suites, standings as CSV, one submission, and `run --suite` gating CI.
+// The CLI: suites, standings as CSV, one submission, and `run --suite` gating CI.
+void CheckCli(Board& b, const proto::SuiteSplit* val, const proto::SubmissionStatus& expert,
+              const proto::SubmissionStatus& gtl, const fs::path& tmp) {
   const std::string cli = (testing::BinaryDir() / "gnbench").string() + " --server " + b.address;
   auto r = testing::RunCommand(cli + " suites");
   EXPECT_EQ(r.exit_code, 0);
@@ -132,7 +144,7 @@ TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
   EXPECT_NE(r.output.find("GTL by bob on demo-v1/val (builtin gtl)"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("| demo | "), std::string::npos) << r.output;
-  const fs::path junit = tmp_.path() / "junit.xml";
+  const fs::path junit = tmp / "junit.xml";
   r = testing::RunCommand("GNBENCH_TOKEN=bob-token-22 " + cli +
                           " run --suite demo-v1 --split val --agent expert --name CI --min-success "
                           "0.95 --junit " +
@@ -151,7 +163,21 @@ TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
   r = testing::RunCommand(cli + " submit --suite demo-v1 --split val --area demo --agent expert");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--area: the suite's split fixes it"), std::string::npos) << r.output;
+}
 
+TEST_F(LeaderboardTest, RanksTheDemoSuiteAndKeepsItsStandingsOverARestart) {
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  const proto::ListSuitesResponse suites = b.Suites();
+  ASSERT_NO_FATAL_FAILURE(CheckDemoSplits(suites));
+  const proto::SuiteSplit* val = FindSplit(suites, "demo-v1", "val");
+  proto::SubmissionStatus expert, gtl;
+  std::map<std::string, proto::GetSubmissionResponse> done;
+  ASSERT_NO_FATAL_FAILURE(SubmitThree(b, val, &expert, &gtl, &done));
+  ASSERT_NO_FATAL_FAILURE(CheckStandings(b, val, expert, gtl, done));
+  ASSERT_NO_FATAL_FAILURE(CheckCli(b, val, expert, gtl, tmp_.path()));
+  proto::StandingsResponse st;
   // A restart resumes nothing here, and serves the same standings and digests.
   ASSERT_TRUE(b.Standings("val", &st).ok());
   const std::string before = Bytes(st);
@@ -178,15 +204,12 @@ proto::AgentMessage SuiteStart() {
   return m;
 }
 
-TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
-  testing::RunningServer server = Start();
-  ASSERT_FALSE(server.address.empty());
-  Board b(server.address);
-  auto stub = proto::RemoteAgent::NewStub(b.channel);
-  {  // The split fixes the spec: one that names areas is refused.
+// The split fixes the spec: a start that names areas is refused.
+void CheckSpecRefused(Board& b, proto::RemoteAgent::Stub& stub) {
+  {
     grpc::ClientContext ctx;
     b.Prepare(ctx, "bob-token-22");
-    auto stream = stub->Run(&ctx);
+    auto stream = stub.Run(&ctx);
     proto::AgentMessage m = SuiteStart();
     m.mutable_start()->mutable_spec()->add_areas("demo");
     ASSERT_TRUE(stream->Write(m));
@@ -199,16 +222,19 @@ TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
     EXPECT_EQ(s.error_message().rfind("start.spec: a suite's split fixes", 0), 0u)
         << s.error_message();
   }
+}
+
+// A whole remote submission driving at 0.3 m/s: its job id.
+void RunRemoteSubmission(Board& b, proto::RemoteAgent::Stub& stub, std::string* id) {
   grpc::ClientContext ctx;
   b.Prepare(ctx, "bob-token-22");
-  auto stream = stub->Run(&ctx);
+  auto stream = stub.Run(&ctx);
   ASSERT_TRUE(stream->Write(SuiteStart()));
   proto::ServerMessage sm;
-  std::string id;
   int episodes = 0, observations = 0;
   while (stream->Read(&sm)) {
     if (sm.has_started()) {
-      id = sm.started().id();
+      *id = sm.started().id();
       EXPECT_EQ(sm.started().suite(), "demo-v1");
       EXPECT_EQ(sm.started().method(), "remote");
       EXPECT_EQ(sm.started().spec().seed(), 0u);
@@ -230,6 +256,16 @@ TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
   ASSERT_TRUE(stream->Finish().ok());
   EXPECT_EQ(episodes, 32);
   EXPECT_GT(observations, 32);
+}
+
+TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  auto stub = proto::RemoteAgent::NewStub(b.channel);
+  ASSERT_NO_FATAL_FAILURE(CheckSpecRefused(b, *stub));
+  std::string id;
+  ASSERT_NO_FATAL_FAILURE(RunRemoteSubmission(b, *stub, &id));
   proto::GetSubmissionResponse g;
   ASSERT_TRUE(b.Get(id, &g).ok());
   EXPECT_EQ(g.submission().job().state(), proto::JOB_DONE);

@@ -8,14 +8,10 @@ using namespace leaderboard_testing;
 namespace fs = std::filesystem;
 using grpc::StatusCode;
 
-TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLoaderDoes) {
-  testing::RunningServer server = Start();
-  ASSERT_FALSE(server.address.empty());
-  Board b(server.address);
-  const std::string cli = "GNBENCH_TOKEN=alice-token-1 " +
-                          (testing::BinaryDir() / "gnbench").string() + " --server " + b.address;
-  const fs::path models = testing::SourceDir() / "models" / "compact";
-  // The committed networks uploaded as a submitter's own run exactly as the built-in gtl.
+// The committed networks uploaded as a submitter's own run exactly as the built-in gtl; another
+// set (the first member of each ensemble only) runs as itself.
+void CheckUploadedSetsRun(Board& b, const std::string& cli, const fs::path& models,
+                          const fs::path& tmp, const fs::path& db) {
   auto r = testing::RunCommand(cli +
                                    " submit --suite demo-v1 --split val --agent gtl --name Mine "
                                    "--weights " +
@@ -30,10 +26,10 @@ TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLo
   EXPECT_EQ(a.submission().job().method(), "weights");
   EXPECT_EQ(a.submission().job().weights().size(), 64u);
   EXPECT_TRUE(
-      fs::is_directory(fs::path(db_.string() + ".weights") / a.submission().job().weights()));
+      fs::is_directory(fs::path(db.string() + ".weights") / a.submission().job().weights()));
   EXPECT_EQ(Bytes(a.score()), Bytes(c.score()));
   // Another set (the first member of each ensemble only) runs as itself.
-  const fs::path firsts = tmp_.path() / "firsts";
+  const fs::path firsts = tmp / "firsts";
   fs::create_directories(firsts);
   for (const char* n : {"cf.gnw", "fd.gnw", "tl.gnw", "tr.gnw", "s.gnw"})
     fs::copy_file(models / n, firsts / n);
@@ -46,9 +42,11 @@ TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLo
   const proto::GetSubmissionResponse f = b.WaitEnd(r.output.substr(0, r.output.find('\n')));
   EXPECT_NE(f.submission().job().weights(), a.submission().job().weights());
   EXPECT_NE(f.score().outcomes(), a.score().outcomes()) << "other networks, other episodes";
+}
 
-  // Bad sets, each refused naming the file and what is wrong.
-  const fs::path bad = tmp_.path() / "bad";
+// Bad sets, each refused naming the file and what is wrong.
+void CheckBadSetsRefused(const std::string& cli, const fs::path& models, const fs::path& tmp) {
+  const fs::path bad = tmp / "bad";
   fs::create_directories(bad);
   for (const char* n : {"cf.gnw", "fd.gnw", "tl.gnw", "tr.gnw", "s.gnw"})
     fs::copy_file(models / n, bad / n);
@@ -78,7 +76,11 @@ TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLo
                 "INVALID_ARGUMENT: chunk 0.agent: weights are only for the agents gtl, graphnav "
                 "and graphnav_pf"),
             std::string::npos);
-  {  // No path, no other file than a network's; no upload without a token.
+}
+
+// No path, no other file than a network's; no upload without a token; no unknown set.
+void CheckUploadRefusals(Board& b) {
+  {
     for (const char* token : {"alice-token-1", ""}) {
       grpc::ClientContext ctx;
       b.Prepare(ctx, token);
@@ -113,13 +115,25 @@ TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLo
     EXPECT_EQ(s.error_message(), "weights: no weight set '" + std::string(64, 'a') +
                                      "' on this server (send it with UploadWeights)");
   }
+}
+
+TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLoaderDoes) {
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  const std::string cli = "GNBENCH_TOKEN=alice-token-1 " +
+                          (testing::BinaryDir() / "gnbench").string() + " --server " + b.address;
+  const fs::path models = testing::SourceDir() / "models" / "compact";
+  ASSERT_NO_FATAL_FAILURE(CheckUploadedSetsRun(b, cli, models, tmp_.path(), db_));
+  ASSERT_NO_FATAL_FAILURE(CheckBadSetsRefused(cli, models, tmp_.path()));
+  ASSERT_NO_FATAL_FAILURE(CheckUploadRefusals(b));
   EXPECT_FALSE(fs::exists(tmp_.path() / "cf.gnw"));
   // Too large for the server's limit.
   server.process->Kill(SIGTERM);
   server.process->Wait();
   testing::RunningServer small = Start({"--max-weights-bytes", "1000000"});
   ASSERT_FALSE(small.address.empty());
-  r = testing::RunCommand(
+  const testing::CommandResult r = testing::RunCommand(
       "GNBENCH_TOKEN=alice-token-1 " + (testing::BinaryDir() / "gnbench").string() + " --server " +
       small.address + " submit --suite demo-v1 --split val --agent gtl --name Big --weights " +
       models.string());

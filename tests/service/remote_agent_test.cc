@@ -51,6 +51,38 @@ class RemoteAgentTest : public ::testing::Test {
 };
 testing::RunningServer* RemoteAgentTest::server_ = nullptr;
 
+// One observation: the depth the server renders (at step 0 the local render of the start pose),
+// answered first stale (a wrong step: ignored), then with a turn in place.
+void AnswerObservation(
+    const proto::RemoteObservation& o, const std::vector<NavTask>& tasks, RayCastRenderer& renderer,
+    grpc::ClientReaderWriter<proto::AgentMessage, proto::ServerMessage>& stream) {
+  ASSERT_EQ(o.depth().width(), 64);
+  ASSERT_EQ(o.depth().height(), 48);
+  ASSERT_EQ(o.depth().depth_mm().size(), 64u * 48u * 2u);
+  if (o.step() == 0) {  // the robot has not moved: the image is the one rendered at the start pose
+    DepthImage local;
+    renderer.Render(tasks.at(o.episode()).start, local);
+    const Grid<uint16_t> mm = DepthToMillimetres(local);
+    const std::string& b = o.depth().depth_mm();
+    int same = 0;
+    for (size_t i = 0; i < mm.data.size(); ++i) {
+      same += (static_cast<uint8_t>(b[2 * i]) | (static_cast<uint8_t>(b[2 * i + 1]) << 8)) ==
+              mm.data[i];
+    }
+    EXPECT_EQ(same, static_cast<int>(mm.data.size()));
+  }
+  // A stale answer first (wrong step): ignored. Then the real one: turn in place.
+  proto::AgentMessage a;
+  a.mutable_action()->set_episode(o.episode());
+  a.mutable_action()->set_step(o.step() + 100);
+  a.mutable_action()->set_v(0.5);
+  ASSERT_TRUE(stream.Write(a));
+  a.mutable_action()->set_step(o.step());
+  a.mutable_action()->set_v(0.0);
+  a.mutable_action()->set_w(0.3);
+  ASSERT_TRUE(stream.Write(a));
+}
+
 TEST_F(RemoteAgentTest, DrivesEpisodesWithTheDepthTheServerRenders) {
   const Area area = LoadArea(testing::DemoYaml());
   const std::vector<NavTask> tasks = RandomTasks(area, 2, 3);
@@ -83,34 +115,8 @@ TEST_F(RemoteAgentTest, DrivesEpisodesWithTheDepthTheServerRenders) {
                 static_cast<int>(rt.plan.behaviors[0]));
       ++episodes;
     } else if (m.has_observation()) {
-      const auto& o = m.observation();
-      ASSERT_EQ(o.depth().width(), 64);
-      ASSERT_EQ(o.depth().height(), 48);
-      ASSERT_EQ(o.depth().depth_mm().size(), 64u * 48u * 2u);
-      if (o.step() ==
-          0) {  // the robot has not moved: the image is the one rendered at the start pose
-        DepthImage local;
-        renderer.Render(tasks.at(o.episode()).start, local);
-        const Grid<uint16_t> mm = DepthToMillimetres(local);
-        const std::string& b = o.depth().depth_mm();
-        int same = 0;
-        for (size_t i = 0; i < mm.data.size(); ++i) {
-          same += (static_cast<uint8_t>(b[2 * i]) | (static_cast<uint8_t>(b[2 * i + 1]) << 8)) ==
-                  mm.data[i];
-        }
-        EXPECT_EQ(same, static_cast<int>(mm.data.size()));
-      }
+      ASSERT_NO_FATAL_FAILURE(AnswerObservation(m.observation(), tasks, renderer, *stream));
       ++observations;
-      // A stale answer first (wrong step): ignored. Then the real one: turn in place.
-      proto::AgentMessage a;
-      a.mutable_action()->set_episode(o.episode());
-      a.mutable_action()->set_step(o.step() + 100);
-      a.mutable_action()->set_v(0.5);
-      ASSERT_TRUE(stream->Write(a));
-      a.mutable_action()->set_step(o.step());
-      a.mutable_action()->set_v(0.0);
-      a.mutable_action()->set_w(0.3);
-      ASSERT_TRUE(stream->Write(a));
     } else if (m.has_result()) {
       EXPECT_EQ(m.result().outcome(), "step limit") << m.result().reason();
       EXPECT_EQ(m.result().steps(), 12);

@@ -216,6 +216,35 @@ class SmallDisk {
   bool mounted_ = false;
 };
 
+// A remote run cannot be stored either: refused at its start, naming the database.
+void CheckRemoteRunRefused(const std::string& address, const fs::path& db) {
+  auto stub =
+      proto::RemoteAgent::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext ctx;
+  auto stream = stub->Run(&ctx);
+  proto::AgentMessage start;
+  *start.mutable_start()->mutable_spec() = DemoSpec(2, 9);
+  start.mutable_start()->mutable_spec()->set_agent("remote");
+  ASSERT_TRUE(stream->Write(start));
+  proto::ServerMessage m;
+  EXPECT_FALSE(stream->Read(&m)) << m.ShortDebugString();
+  const grpc::Status rs = stream->Finish();
+  EXPECT_EQ(rs.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << rs.error_message();
+  EXPECT_NE(rs.error_message().find("--db " + db.string()), std::string::npos)
+      << rs.error_message();
+}
+
+// The report of the same job on a clean server without a database.
+void FreshReport(const proto::JobSpec& spec, proto::JobReport* fresh) {
+  testing::RunningServer clean = testing::StartServer({"--workers", "2"});
+  proto::JobInfo j;
+  ASSERT_TRUE(Submit(clean.address, spec, &j).ok());
+  ASSERT_TRUE(WaitFor(
+      clean.address, j.id(), 300,
+      [](const proto::JobInfo& x) { return x.state() == proto::JOB_DONE; }, &j));
+  ASSERT_TRUE(Report(clean.address, j.id(), fresh).ok());
+}
+
 TEST(Storage, AFullDiskPausesTheJobKeepsServingReadsAndResumesWhenSpaceReturns) {
   if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root (CI runs as root)";
   testing::TempDir tmp;
@@ -250,22 +279,7 @@ TEST(Storage, AFullDiskPausesTheJobKeepsServingReadsAndResumesWhenSpaceReturns) 
   EXPECT_NE(s.error_message().find("--db " + db.string()), std::string::npos) << s.error_message();
   proto::JobReport old;
   EXPECT_TRUE(Report(server.address, first.id(), &old).ok());  // reads go on
-  {  // A remote run cannot be stored either: refused at its start, naming the database.
-    auto stub = proto::RemoteAgent::NewStub(
-        grpc::CreateChannel(server.address, grpc::InsecureChannelCredentials()));
-    grpc::ClientContext ctx;
-    auto stream = stub->Run(&ctx);
-    proto::AgentMessage start;
-    *start.mutable_start()->mutable_spec() = DemoSpec(2, 9);
-    start.mutable_start()->mutable_spec()->set_agent("remote");
-    ASSERT_TRUE(stream->Write(start));
-    proto::ServerMessage m;
-    EXPECT_FALSE(stream->Read(&m)) << m.ShortDebugString();
-    const grpc::Status rs = stream->Finish();
-    EXPECT_EQ(rs.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << rs.error_message();
-    EXPECT_NE(rs.error_message().find("--db " + db.string()), std::string::npos)
-        << rs.error_message();
-  }
+  ASSERT_NO_FATAL_FAILURE(CheckRemoteRunRefused(server.address, db));
   std::this_thread::sleep_for(std::chrono::seconds(2));
   EXPECT_EQ(Listed(server.address, id).done(), paused_at);  // paused, not running on unstored
   // Space returns: the job resumes and finishes with the report of an uninterrupted run.
@@ -277,15 +291,7 @@ TEST(Storage, AFullDiskPausesTheJobKeepsServingReadsAndResumesWhenSpaceReturns) 
   EXPECT_EQ(job.error(), "");
   proto::JobReport resumed, fresh;
   ASSERT_TRUE(Report(server.address, id, &resumed).ok());
-  {
-    testing::RunningServer clean = testing::StartServer({"--workers", "2"});
-    proto::JobInfo j;
-    ASSERT_TRUE(Submit(clean.address, spec, &j).ok());
-    ASSERT_TRUE(WaitFor(
-        clean.address, j.id(), 300,
-        [](const proto::JobInfo& x) { return x.state() == proto::JOB_DONE; }, &j));
-    ASSERT_TRUE(Report(clean.address, j.id(), &fresh).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(FreshReport(spec, &fresh));
   EXPECT_EQ(resumed.json(), fresh.json());
   EXPECT_EQ(resumed.csv(), fresh.csv());
   // And all of it was stored: a restarted server reports the same from the file.
