@@ -28,7 +28,11 @@ def main():
     cfg = G.PROFILES[args.profile]
     for k, name in enumerate(args.behaviors.split(",")):
         baseline = name in ("phasenet", "behavrnn")
-        model = (G.PhaseNet(cfg) if name == "phasenet" else G.BehavRNN(cfg)) if baseline else G.make_network(name, args.profile)
+        model = (
+            (G.PhaseNet(cfg) if name == "phasenet" else G.BehavRNN(cfg))
+            if baseline
+            else G.make_network(name, args.profile)
+        )
         with torch.no_grad():
             for m in model.modules():
                 if isinstance(m, torch.nn.BatchNorm2d):

@@ -38,11 +38,29 @@ def main():
     edge_kind = torch.tensor([1, 0, 0, 2, 3, 4, 0])
     with torch.no_grad():
         logits = model(stack, node_kind, edge_kind, senders, receivers)
-    G.write_weights(os.path.join(args.out, "gln.gnw"), "gln", "gln", args.profile, G.state_tensors(model),
-                    {"random": True}, dict(cfg, **G.GLN_SIZES[args.profile]))
-    G.write_weights(os.path.join(args.out, "gln.fixture.gnw"), "gln", "fixture", args.profile,
-                    [("stack", stack), ("node_kind", node_kind.float()), ("edge_kind", edge_kind.float()),
-                     ("senders", senders.float()), ("receivers", receivers.float()), ("logits", logits)])
+    G.write_weights(
+        os.path.join(args.out, "gln.gnw"),
+        "gln",
+        "gln",
+        args.profile,
+        G.state_tensors(model),
+        {"random": True},
+        dict(cfg, **G.GLN_SIZES[args.profile]),
+    )
+    G.write_weights(
+        os.path.join(args.out, "gln.fixture.gnw"),
+        "gln",
+        "fixture",
+        args.profile,
+        [
+            ("stack", stack),
+            ("node_kind", node_kind.float()),
+            ("edge_kind", edge_kind.float()),
+            ("senders", senders.float()),
+            ("receivers", receivers.float()),
+            ("logits", logits),
+        ],
+    )
     print(os.path.join(args.out, "gln.gnw"))
     return 0
 

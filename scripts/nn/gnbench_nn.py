@@ -30,10 +30,28 @@ RECURRENT = {"tl", "tr", "s"}
 CLIP_M = 3.5
 
 PROFILES = {
-    "paper": {"width": 320, "height": 240, "stack": 20, "channels": [32, 64, 128, 256, 512, 512],
-              "kernels": [5, 5, 3, 3, 3, 3], "head": [2, 3], "feature": 512, "hidden": 512, "seq_len": 20},
-    "compact": {"width": 80, "height": 60, "stack": 8, "channels": [16, 32, 64, 64],
-                "kernels": [5, 5, 3, 3], "head": [2, 3], "feature": 128, "hidden": 128, "seq_len": 20},
+    "paper": {
+        "width": 320,
+        "height": 240,
+        "stack": 20,
+        "channels": [32, 64, 128, 256, 512, 512],
+        "kernels": [5, 5, 3, 3, 3, 3],
+        "head": [2, 3],
+        "feature": 512,
+        "hidden": 512,
+        "seq_len": 20,
+    },
+    "compact": {
+        "width": 80,
+        "height": 60,
+        "stack": 8,
+        "channels": [16, 32, 64, 64],
+        "kernels": [5, 5, 3, 3],
+        "head": [2, 3],
+        "feature": 128,
+        "hidden": 128,
+        "seq_len": 20,
+    },
 }
 
 
@@ -53,7 +71,12 @@ class CNN(nn.Module):
     def __init__(self, cin, out, cfg, relu_out=False):
         super().__init__()
         chans = [cin] + cfg["channels"]
-        self.blocks = nn.ModuleList([ConvBlock(chans[i], chans[i + 1], cfg["kernels"][i]) for i in range(len(cfg["kernels"]))])
+        self.blocks = nn.ModuleList(
+            [
+                ConvBlock(chans[i], chans[i + 1], cfg["kernels"][i])
+                for i in range(len(cfg["kernels"]))
+            ]
+        )
         self.head = nn.Conv2d(chans[-1], out, tuple(cfg["head"]))
         self.relu_out = relu_out
 
@@ -61,13 +84,17 @@ class CNN(nn.Module):
         for b in self.blocks:
             x = b(x)
         x = self.head(x)
-        assert x.shape[-2:] == (1, 1), f"the CNN's input does not reduce to 1x1 (got {tuple(x.shape)})"
+        assert x.shape[-2:] == (
+            1,
+            1,
+        ), f"the CNN's input does not reduce to 1x1 (got {tuple(x.shape)})"
         x = x.flatten(1)
         return torch.relu(x) if self.relu_out else x
 
 
 class BehaviorCNN(nn.Module):
     """cf, fd: the depth stack [N, C, H, W] -> (v, w)."""
+
     kind = "cnn"
 
     def __init__(self, cfg):
@@ -80,6 +107,7 @@ class BehaviorCNN(nn.Module):
 
 class BehaviorLSTM(nn.Module):
     """tl, tr, s: each frame [N, T, 1, H, W] through a CNN encoder, a 2-layer LSTM, then fc -> (v, w)."""
+
     kind = "lstm"
 
     def __init__(self, cfg):
@@ -112,18 +140,28 @@ def make_network(name, profile):
 
 # ------------------------------------------------------------------ weight files
 
+
 def write_weights(path, network, kind, profile, tensors, meta=None, config=None):
     """tensors: list of (name, numpy or torch array)."""
     entries, blobs, offset = [], [], 0
     for name, t in tensors:
-        a = (t.detach().cpu().numpy() if torch.is_tensor(t) else np.asarray(t)).astype("<f4", copy=False)
+        a = (t.detach().cpu().numpy() if torch.is_tensor(t) else np.asarray(t)).astype(
+            "<f4", copy=False
+        )
         b = np.ascontiguousarray(a).tobytes()
-        entries.append({"name": name, "shape": list(a.shape), "offset": offset, "crc32": zlib.crc32(b)})
+        entries.append(
+            {"name": name, "shape": list(a.shape), "offset": offset, "crc32": zlib.crc32(b)}
+        )
         blobs.append(b)
         offset += len(b)
-    header = {"network": network, "kind": kind, "profile": profile,
-              "config": config if config is not None else PROFILES.get(profile, {}),
-              "meta": meta or {}, "tensors": entries}
+    header = {
+        "network": network,
+        "kind": kind,
+        "profile": profile,
+        "config": config if config is not None else PROFILES.get(profile, {}),
+        "meta": meta or {},
+        "tensors": entries,
+    }
     h = json.dumps(header, sort_keys=True).encode()
     tmp = path + ".tmp"
     with open(tmp, "wb") as f:
@@ -140,7 +178,7 @@ def read_weights(path):
         data = f.read()
     assert data[:8] == b"GNBNNW1\n", f"{path}: not a gnbench weight file"
     (n,) = struct.unpack("<I", data[8:12])
-    header = json.loads(data[12:12 + n])
+    header = json.loads(data[12 : 12 + n])
     base = 12 + n
     out = {}
     for e in header["tensors"]:
@@ -160,6 +198,7 @@ def export(model, path, network, profile, meta=None, config=None):
 
 
 # ------------------------------------------------------------------ the dataset
+
 
 def load_dataset(folder):
     """Every trajectory of a gnbench-dataset folder: a list of dicts of numpy arrays."""
@@ -191,8 +230,10 @@ def resize_nearest(depth, width, height):
 
 # ------------------------------------------------------------------ the graph localisation network
 
-GLN_SIZES = {"paper": {"global": 512, "embed": 64, "hidden": 256},
-             "compact": {"global": 128, "embed": 32, "hidden": 64}}
+GLN_SIZES = {
+    "paper": {"global": 512, "embed": 64, "hidden": 256},
+    "compact": {"global": 128, "embed": 32, "hidden": 64},
+}
 
 
 class Mlp(nn.Module):
@@ -200,7 +241,9 @@ class Mlp(nn.Module):
 
     def __init__(self, sizes):
         super().__init__()
-        self.layers = nn.ModuleList([nn.Linear(sizes[i], sizes[i + 1]) for i in range(len(sizes) - 1)])
+        self.layers = nn.ModuleList(
+            [nn.Linear(sizes[i], sizes[i + 1]) for i in range(len(sizes) - 1)]
+        )
         self.norms = nn.ModuleList([nn.BatchNorm1d(sizes[i + 1]) for i in range(len(sizes) - 2)])
 
     def forward(self, x):
@@ -216,6 +259,7 @@ class GraphLocalizer(nn.Module):
     categories (room, hallway, open space) and edge behaviours (cf, fd, tl, tr, s); two GN blocks
     (edge, node, global MLPs with three hidden layers, sum aggregation); the second block's edge
     MLP gives one logit per edge."""
+
     kind = "gln"
 
     def __init__(self, profile):
@@ -232,15 +276,25 @@ class GraphLocalizer(nn.Module):
 
     def forward(self, stack, node_kind, edge_kind, senders, receivers):
         """One graph: stack [1, C, H, W]; node_kind [N]; edge_kind, senders, receivers [M]."""
-        return self.forward_batch(stack, node_kind, edge_kind, senders, receivers,
-                                  torch.zeros(len(node_kind), dtype=torch.long),
-                                  torch.zeros(len(edge_kind), dtype=torch.long))
+        return self.forward_batch(
+            stack,
+            node_kind,
+            edge_kind,
+            senders,
+            receivers,
+            torch.zeros(len(node_kind), dtype=torch.long),
+            torch.zeros(len(edge_kind), dtype=torch.long),
+        )
 
-    def forward_batch(self, stack, node_kind, edge_kind, senders, receivers, node_graph, edge_graph):
+    def forward_batch(
+        self, stack, node_kind, edge_kind, senders, receivers, node_graph, edge_graph
+    ):
         """B graphs at once: stack [B, C, H, W]; nodes and edges of all graphs concatenated
         (senders / receivers index the concatenated nodes), node_graph [N] and edge_graph [M] say
         which graph each belongs to. Each graph's sums are its own, as in a one-graph pass."""
-        return self.graph_logits(self.cnn(stack), node_kind, edge_kind, senders, receivers, node_graph, edge_graph)
+        return self.graph_logits(
+            self.cnn(stack), node_kind, edge_kind, senders, receivers, node_graph, edge_graph
+        )
 
     def graph_logits(self, u, node_kind, edge_kind, senders, receivers, node_graph, edge_graph):
         """forward_batch from the global features u [B, D] = cnn(stack) on."""
@@ -273,7 +327,9 @@ class Topo:
         self.node_kind = np.array([CATEGORY[n["category"]] for n in t["nodes"]], np.int64)
         self.src = np.array([index[e["source"]] for e in t["edges"]], np.int64)
         self.dst = np.array([index[e["target"]] for e in t["edges"]], np.int64)
-        self.edge_kind = np.array([BEHAVIOR_ENUM.index(e["behavior"]) for e in t["edges"]], np.int64)
+        self.edge_kind = np.array(
+            [BEHAVIOR_ENUM.index(e["behavior"]) for e in t["edges"]], np.int64
+        )
         n = len(self.names)
         self.out = [[] for _ in range(n)]
         self.inn = [[] for _ in range(n)]
@@ -285,7 +341,10 @@ class Topo:
     @staticmethod
     def load(gnbench_maps, yaml):
         import subprocess
-        out = subprocess.run([gnbench_maps, "info", "--json", yaml], check=True, capture_output=True, text=True).stdout
+
+        out = subprocess.run(
+            [gnbench_maps, "info", "--json", yaml], check=True, capture_output=True, text=True
+        ).stdout
         return Topo(json.loads(out))
 
     def _reach(self, start, nbrs, depth):
@@ -306,14 +365,21 @@ class Topo:
         centre (sorted), the edges between kept nodes (sorted), as local arrays."""
         key = (centre, ahead, behind)
         if key not in self._crops:
-            nodes = sorted(self._reach(centre, self.out, ahead) | self._reach(centre, self.inn, behind))
+            nodes = sorted(
+                self._reach(centre, self.out, ahead) | self._reach(centre, self.inn, behind)
+            )
             local = {n: i for i, n in enumerate(nodes)}
-            edges = [k for k in range(len(self.src)) if self.src[k] in local and self.dst[k] in local]
-            self._crops[key] = {"nodes": np.array(nodes, np.int64), "edges": np.array(edges, np.int64),
-                                "node_kind": self.node_kind[nodes],
-                                "edge_kind": self.edge_kind[edges],
-                                "senders": np.array([local[self.src[k]] for k in edges], np.int64),
-                                "receivers": np.array([local[self.dst[k]] for k in edges], np.int64)}
+            edges = [
+                k for k in range(len(self.src)) if self.src[k] in local and self.dst[k] in local
+            ]
+            self._crops[key] = {
+                "nodes": np.array(nodes, np.int64),
+                "edges": np.array(edges, np.int64),
+                "node_kind": self.node_kind[nodes],
+                "edge_kind": self.edge_kind[edges],
+                "senders": np.array([local[self.src[k]] for k in edges], np.int64),
+                "receivers": np.array([local[self.dst[k]] for k in edges], np.int64),
+            }
         return self._crops[key]
 
     def nearby(self, node, hops=2):
@@ -324,10 +390,12 @@ class Topo:
 
 # ------------------------------------------------------------------ the baselines (Sec. VI-B)
 
+
 class PhaseNet(nn.Module):
     """PhaseNet: each frame [N, T, 1, H, W] through a CNN encoder, concatenated with the one-hot
     behaviour being run [N, 5], a 2-layer LSTM, fc -> one logit whose sigmoid is the phase
     (progress, 0 .. 1) of that behaviour; the LSTM starts afresh with each behaviour."""
+
     kind = "phasenet"
 
     def __init__(self, cfg):
@@ -348,6 +416,7 @@ class BehavRNN(nn.Module):
     """BehavRNN, a sequence-to-sequence model: a 2-layer LSTM encodes the plan's behaviours
     (one-hot, in order); its final state starts a 2-layer LSTM over the frames (CNN encoder per
     frame), whose fc gives the logits of the behaviour to run at each step."""
+
     kind = "behavrnn"
 
     def __init__(self, cfg):
@@ -361,7 +430,9 @@ class BehavRNN(nn.Module):
         """x [N, T, 1, H, W]; plan [N, L] behaviours (padded), plan_len [N]."""
         n, t = x.shape[:2]
         p = torch.nn.functional.one_hot(plan.clamp(min=0), 5).float()
-        packed = nn.utils.rnn.pack_padded_sequence(p, plan_len.cpu(), batch_first=True, enforce_sorted=False)
+        packed = nn.utils.rnn.pack_padded_sequence(
+            p, plan_len.cpu(), batch_first=True, enforce_sorted=False
+        )
         _, state = self.plan_lstm(packed)
         f = self.encoder(x.reshape(n * t, *x.shape[2:])).reshape(n, t, -1)
         y, _ = self.lstm(f, state)

@@ -18,7 +18,9 @@ def add_training_args(ap):
     ap.add_argument("--lr", type=float, default=1e-4)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)")
+    ap.add_argument(
+        "--max-steps", type=int, default=0, help="stop after this many batches (smoke tests)"
+    )
 
 
 def parse_epochs(spec, names):
@@ -71,15 +73,23 @@ class WeightAverage:
     def add(self, model):
         state = model.state_dict()
         if self.sums is None:
-            self.sums = {k: torch.zeros_like(t, dtype=torch.float64) for k, t in state.items() if t.is_floating_point()}
+            self.sums = {
+                k: torch.zeros_like(t, dtype=torch.float64)
+                for k, t in state.items()
+                if t.is_floating_point()
+            }
         for k, acc in self.sums.items():
             acc += state[k].double()
         self.count += 1
 
     def restore(self, model):
         state = model.state_dict()
-        model.load_state_dict({k: (self.sums[k] / self.count).to(t.dtype) if k in self.sums else t
-                               for k, t in state.items()})
+        model.load_state_dict(
+            {
+                k: (self.sums[k] / self.count).to(t.dtype) if k in self.sums else t
+                for k, t in state.items()
+            }
+        )
 
 
 def load_datasets(folders):
@@ -95,8 +105,10 @@ def load_datasets(folders):
 def plot_curves(path, rows, title, panels):
     """Loss curves: one panel per (train key, validation key, y label), against rows' epoch."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.2), dpi=100, squeeze=False)
     ep = [r["epoch"] for r in rows]
     for ax, (tk, vk, ylabel) in zip(axes[0], panels):

@@ -38,8 +38,14 @@ def frames(trajs, cfg):
 
 # ------------------------------------------------------------------ phasenet
 
+
 def phase_items(trajs):
-    return [(i, s, e, b) for i, tr in enumerate(trajs) for s, e, b in G.plan_runs(tr["node"], tr["plan_behavior"]) if b >= 0]
+    return [
+        (i, s, e, b)
+        for i, tr in enumerate(trajs)
+        for s, e, b in G.plan_runs(tr["node"], tr["plan_behavior"])
+        if b >= 0
+    ]
 
 
 def phase_batch(x, items, cfg):
@@ -52,7 +58,12 @@ def phase_batch(x, items, cfg):
         xb[k, :n, 0] = x[i][s:e]
         y[k, :n] = np.arange(1, n + 1) / n
         m[k, :n] = 1
-    return (torch.from_numpy(xb), torch.tensor([b for *_, b in items]), torch.from_numpy(y), torch.from_numpy(m))
+    return (
+        torch.from_numpy(xb),
+        torch.tensor([b for *_, b in items]),
+        torch.from_numpy(y),
+        torch.from_numpy(m),
+    )
 
 
 def phase_loss(model, x, items, cfg):
@@ -66,22 +77,30 @@ def choose_threshold(model, x, items, cfg):
     preds = []
     with torch.no_grad():
         for k in range(0, len(items), 32):
-            _, p, m = phase_loss(model, x, items[k:k + 32], cfg)
+            _, p, m = phase_loss(model, x, items[k : k + 32], cfg)
             for j in range(p.shape[0]):
-                preds.append(p[j, :int(m[j].sum())].numpy())
+                preds.append(p[j, : int(m[j].sum())].numpy())
     model.train()
     best = None
     for thr in np.round(np.arange(0.5, 0.951, 0.05), 2):
         # A phase that never reaches the threshold would keep the agent in the behaviour past the
         # segment's end: counted as switching a whole segment late (frame 2n - 1).
-        err = np.mean([abs((np.nonzero(p >= thr)[0][0] if (p >= thr).any() else 2 * len(p) - 1) - (len(p) - 1))
-                       for p in preds])
+        err = np.mean(
+            [
+                abs(
+                    (np.nonzero(p >= thr)[0][0] if (p >= thr).any() else 2 * len(p) - 1)
+                    - (len(p) - 1)
+                )
+                for p in preds
+            ]
+        )
         if best is None or err < best[1]:
             best = (float(thr), float(err))
     return best
 
 
 # ------------------------------------------------------------------ behavrnn
+
 
 def rnn_items(trajs):
     out = []
@@ -103,19 +122,27 @@ def rnn_batch(x, trajs, items, cfg):
         xb[k, :n, 0] = x[i]
         lab = trajs[i]["plan_behavior"].astype(np.int64)
         y[k, :n] = np.where(lab >= 0, lab, -100)
-        plan[k, :len(p)] = p
-    return torch.from_numpy(xb), torch.from_numpy(plan), torch.tensor([len(p) for _, p in items]), torch.from_numpy(y)
+        plan[k, : len(p)] = p
+    return (
+        torch.from_numpy(xb),
+        torch.from_numpy(plan),
+        torch.tensor([len(p) for _, p in items]),
+        torch.from_numpy(y),
+    )
 
 
 def rnn_loss(model, x, trajs, items, cfg):
     xb, plan, plan_len, y = rnn_batch(x, trajs, items, cfg)
     logits = model(xb, plan, plan_len)
-    loss = torch.nn.functional.cross_entropy(logits.reshape(-1, 5), y.reshape(-1), ignore_index=-100)
-    ok = (y >= 0)
+    loss = torch.nn.functional.cross_entropy(
+        logits.reshape(-1, 5), y.reshape(-1), ignore_index=-100
+    )
+    ok = y >= 0
     return loss, int(((logits.argmax(-1) == y) & ok).sum()), int(ok.sum())
 
 
 # ------------------------------------------------------------------ common
+
 
 def fixture(model, name, profile, cfg, path, seed):
     """A fixed 5-frame input (and behaviour or plan) and PyTorch's output, for the C++ parity test."""
@@ -143,8 +170,14 @@ def setup(run, name):
         length = lambda it: it[2] - it[1]  # noqa: E731
         va_items = sorted(va_items, key=length)
         step = lambda items: phase_loss(model, xt, items, cfg)[0]  # noqa: E731
-        val_of = lambda: float(np.mean([float(phase_loss(model, xv, va_items[k:k + 32], cfg)[0])  # noqa: E731
-                                        for k in range(0, len(va_items), 32)]))
+        val_of = lambda: float(
+            np.mean(
+                [
+                    float(phase_loss(model, xv, va_items[k : k + 32], cfg)[0])  # noqa: E731
+                    for k in range(0, len(va_items), 32)
+                ]
+            )
+        )
     elif name == "behavrnn":
         train_trajs, val_trajs = run.train_trajs, run.val_trajs
         model, bs = G.BehavRNN(cfg), args.batch or 8
@@ -156,14 +189,22 @@ def setup(run, name):
         def val_of():
             tot = hit = n = 0
             for k in range(0, len(va_items), bs):
-                loss, h, c = rnn_loss(model, xv, val_trajs, va_items[k:k + bs], cfg)
+                loss, h, c = rnn_loss(model, xv, val_trajs, va_items[k : k + bs], cfg)
                 tot, hit, n = tot + float(loss) * c, hit + h, n + c
             val_of.accuracy = hit / max(n, 1)
             return tot / max(n, 1)
+
     else:
         raise SystemExit(f"train_baselines: unknown network '{name}' (phasenet, behavrnn)")
-    return SimpleNamespace(model=model, bs=bs, tr_items=tr_items, va_items=va_items, length=length, step=step,
-                           val_of=val_of)
+    return SimpleNamespace(
+        model=model,
+        bs=bs,
+        tr_items=tr_items,
+        va_items=va_items,
+        length=length,
+        step=step,
+        val_of=val_of,
+    )
 
 
 def train_epochs(run, name, net, rng):
@@ -177,9 +218,13 @@ def train_epochs(run, name, net, rng):
         # Batches of similar lengths (sorted within shuffled chunks of 8 batches): padding to
         # the longest sequence of a random batch cost ~8x the frames.
         chunk = 8 * bs
-        order = np.concatenate([sorted(order[c:c + chunk], key=lambda j: net.length(tr_items[j]))
-                                for c in range(0, len(order), chunk)])
-        batches = [order[k:k + bs] for k in range(0, len(order), bs)]
+        order = np.concatenate(
+            [
+                sorted(order[c : c + chunk], key=lambda j: net.length(tr_items[j]))
+                for c in range(0, len(order), chunk)
+            ]
+        )
+        batches = [order[k : k + bs] for k in range(0, len(order), bs)]
         batches = [batches[j] for j in rng.permutation(len(batches))]
         tot, n = 0.0, 0
         for idx in batches:
@@ -199,7 +244,13 @@ def train_epochs(run, name, net, rng):
         if name == "behavrnn":
             row["val_acc"] = net.val_of.accuracy
         rows.append(row)
-        print(f"{name} epoch {epoch}: " + " ".join(f"{k} {v:.4f}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()), flush=True)
+        print(
+            f"{name} epoch {epoch}: "
+            + " ".join(
+                f"{k} {v:.4f}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()
+            ),
+            flush=True,
+        )
         best.offer(model, v, epoch)
         if args.max_steps and steps >= args.max_steps:
             break
@@ -210,26 +261,62 @@ def write_network(run, name, net, rows, best, seed):
     """NAME.gnw (the best epoch), its fixture, its loss curve and its manifest entry."""
     args, cfg, model = run.args, run.cfg, net.model
     best.restore(model)
-    meta = {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": best.loss, "train_items": len(net.tr_items),
-            "val_items": len(net.va_items), "seconds": rows[-1]["seconds"]}
+    meta = {
+        "epochs": len(rows),
+        "best_epoch": best.epoch,
+        "val_loss": best.loss,
+        "train_items": len(net.tr_items),
+        "val_items": len(net.va_items),
+        "seconds": rows[-1]["seconds"],
+    }
     if name == "phasenet":
-        meta["switch_at"], meta["switch_error_frames"] = choose_threshold(model, run.xv, net.va_items, cfg)
+        meta["switch_at"], meta["switch_error_frames"] = choose_threshold(
+            model, run.xv, net.va_items, cfg
+        )
     else:
         meta["val_accuracy"] = rows[best.epoch - 1]["val_acc"]
     model.eval()
-    G.write_weights(os.path.join(args.out, f"{name}.gnw"), name, model.kind, args.profile, G.state_tensors(model), meta)
+    G.write_weights(
+        os.path.join(args.out, f"{name}.gnw"),
+        name,
+        model.kind,
+        args.profile,
+        G.state_tensors(model),
+        meta,
+    )
     fixture(model, name, args.profile, cfg, os.path.join(args.out, f"{name}.fixture.gnw"), 777)
     with open(os.path.join(args.out, f"{name}_loss.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    T.plot_curves(os.path.join(args.out, f"{name}_loss.png"), rows, f"{name} ({args.profile})",
-                  [("train", "val", "MSE on the phase" if name == "phasenet" else "cross-entropy")])
-    T.update_manifest(os.path.join(args.out, "manifest.json"), name, dict(meta, date=datetime.date.today().isoformat(), training={
-        "optimizer": "Adam", "lr": args.lr, "batch": net.bs, "seed": seed, "threads": args.threads,
-        "epochs": run.epochs_of.get(name, 1), "train_seeds": [m["seed"] for m in run.manifests],
-        "train_trajectories": len(run.train_trajs), "val_seed": run.val_manifest["seed"],
-        "loss": "MSE on the phase" if name == "phasenet" else "softmax cross-entropy per frame"}))
+    T.plot_curves(
+        os.path.join(args.out, f"{name}_loss.png"),
+        rows,
+        f"{name} ({args.profile})",
+        [("train", "val", "MSE on the phase" if name == "phasenet" else "cross-entropy")],
+    )
+    T.update_manifest(
+        os.path.join(args.out, "manifest.json"),
+        name,
+        dict(
+            meta,
+            date=datetime.date.today().isoformat(),
+            training={
+                "optimizer": "Adam",
+                "lr": args.lr,
+                "batch": net.bs,
+                "seed": seed,
+                "threads": args.threads,
+                "epochs": run.epochs_of.get(name, 1),
+                "train_seeds": [m["seed"] for m in run.manifests],
+                "train_trajectories": len(run.train_trajs),
+                "val_seed": run.val_manifest["seed"],
+                "loss": "MSE on the phase"
+                if name == "phasenet"
+                else "softmax cross-entropy per frame",
+            },
+        ),
+    )
 
 
 def main():
@@ -237,7 +324,9 @@ def main():
     T.add_training_args(ap)
     ap.add_argument("--networks", default="phasenet,behavrnn")
     ap.add_argument("--epochs", default="phasenet=12,behavrnn=12", help="N for both, or NAME=N,...")
-    ap.add_argument("--batch", type=int, default=0, help="0: 32 segments (phasenet), 8 trajectories (behavrnn)")
+    ap.add_argument(
+        "--batch", type=int, default=0, help="0: 32 segments (phasenet), 8 trajectories (behavrnn)"
+    )
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     run = SimpleNamespace(args=args, cfg=G.PROFILES[args.profile])
@@ -251,7 +340,10 @@ def main():
         rng = np.random.default_rng(seed)
         torch.manual_seed(seed)
         net = setup(run, name)
-        print(f"{name}: {len(net.tr_items)} training sequences, {len(net.va_items)} validation", flush=True)
+        print(
+            f"{name}: {len(net.tr_items)} training sequences, {len(net.va_items)} validation",
+            flush=True,
+        )
         rows, best = train_epochs(run, name, net, rng)
         write_network(run, name, net, rows, best, seed)
     return 0

@@ -13,9 +13,7 @@ NAME.K_loss.csv and NAME.K_loss.png instead, the manifest's entry NAME.K: a furt
 behaviour's ensemble (the agents command the mean of a behaviour's members), trained like the
 first from another --seed.
 """
-import argparse
 import csv
-import datetime
 import json
 import os
 import sys
@@ -28,13 +26,19 @@ import torch
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gnbench_nn as G  # noqa: E402
 import nn_training as T  # noqa: E402
+from behaviors_setup import (  # noqa: E402
+    TURNING,
+    check_networks,
+    describe_datasets,
+    parse_args,
+    start_summary,
+)
 
 
 LABELS = "plan_behavior"  # or "behavior" (the annotation heuristics), set by --labels
 WHOLE_RUNS = False  # --sequences runs
 BURN_IN = 0  # --burn-in K
 LEAD_WEIGHT = 1.0  # --lead-weight W
-TURNING = 0.2  # rad/s: where a turn's label first turns harder than this, the expert has begun to turn
 
 
 # --mirror: a frame seen left-right mirrored, with w negated, is a frame of the mirrored behaviour
@@ -97,7 +101,9 @@ class Data:
     def __init__(self, trajs, cfg):
         self.trajs = trajs
         self.cfg = cfg
-        self.x = [G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs]
+        self.x = [
+            G.to_input(G.resize_nearest(tr["depth"], cfg["width"], cfg["height"])) for tr in trajs
+        ]
         self.lead = [lead_frames(tr) for tr in trajs]
 
     def stack_batch(self, items):
@@ -125,11 +131,11 @@ class Data:
         m = np.zeros((len(items), L), np.float32)
         for k, (i, s, n, mirrored) in enumerate(items):
             idx = np.clip(np.arange(s - K, s + n), 0, None)
-            x[k, :K + n, 0] = self.x[i][idx][:, :, ::-1] if mirrored else self.x[i][idx]
-            y[k, K:K + n] = self.trajs[i]["label"][s:s + n]
+            x[k, : K + n, 0] = self.x[i][idx][:, :, ::-1] if mirrored else self.x[i][idx]
+            y[k, K : K + n] = self.trajs[i]["label"][s : s + n]
             if mirrored:
-                y[k, K:K + n, 1] *= -1
-            m[k, K:K + n] = np.where(self.lead[i][s:s + n], lead_weight, 1.0)
+                y[k, K : K + n, 1] *= -1
+            m[k, K : K + n] = np.where(self.lead[i][s : s + n], lead_weight, 1.0)
         return torch.from_numpy(x), torch.from_numpy(y), torch.from_numpy(m)
 
 
@@ -150,7 +156,7 @@ def evaluate(model, data, items, recurrent, bs=64):
     total, n = 0.0, 0
     with torch.no_grad():
         for k in range(0, len(items), bs):
-            b = items[k:k + bs]
+            b = items[k : k + bs]
             total += float(loss_of(model, data, b, recurrent)) * len(b)
             n += len(b)
     model.train()
@@ -173,8 +179,11 @@ def sampling_weights(items, folder_of, folders, share_of, name):
     if p.sum() <= 0:
         raise SystemExit(f"train_behaviors: --share: {name} has no samples to draw")
     for k, folder in enumerate(folders):
-        print(f"{name}: {folder}: {counts[k]} samples ({counts[k] / max(len(items), 1):.3f} of them), "
-              f"drawn as {counts[k] * weight[k] / p.sum():.3f} of each epoch", flush=True)
+        print(
+            f"{name}: {folder}: {counts[k]} samples ({counts[k] / max(len(items), 1):.3f} of them), "
+            f"drawn as {counts[k] * weight[k] / p.sum():.3f} of each epoch",
+            flush=True,
+        )
     return p / p.sum()
 
 
@@ -189,81 +198,6 @@ def fixture(model, name, profile, cfg, path, seed):
             x = torch.rand((1, cfg["stack"], cfg["height"], cfg["width"]), generator=g)
             y = model(x)
     G.write_weights(path, name, "fixture", profile, [("input", x), ("output", y)])
-
-
-def parse_args():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    T.add_training_args(ap)
-    ap.add_argument("--behaviors", default="cf,fd,tl,tr,s")
-    ap.add_argument("--minutes", type=float, default=0.0, help="a time limit per network (0: none)")
-    ap.add_argument("--epochs", default="cf=52,fd=578,tl=11,tr=13,s=115",
-                    help="epochs per network: N for all, or NAME=N,... (what makes a run reproducible)")
-    ap.add_argument("--epoch-samples", type=int, default=12000)
-    ap.add_argument("--val-samples", type=int, default=3000)
-    ap.add_argument("--batch", type=int, default=32)
-    ap.add_argument("--labels", default="plan", choices=["plan", "heuristic"],
-                    help="which behaviour label picks a network's frames: the plan edge's (what GTL runs it on) "
-                         "or the annotation heuristics'")
-    ap.add_argument("--sequences", default="windows", choices=["windows", "runs"],
-                    help="what the LSTM behaviours train on: 20-frame windows every 10 frames of a run, each from a "
-                         "zero state (the authors' samples), or each run whole from its start (as the agent runs them)")
-    ap.add_argument("--burn-in", type=int, default=0,
-                    help="K: the LSTM behaviours run the K frames before each window without a loss first, as the "
-                         "agent primes a restarted LSTM with its last K frames (0 to the windows' seq_len, 20)")
-    ap.add_argument("--lead-weight", type=float, default=1.0,
-                    help="W: in tl's and tr's training loss, the frames of a turn before the expert begins to turn "
-                         f"(|w| of its label <= {TURNING} rad/s so far) weigh W, the others 1 (validation: all 1)")
-    ap.add_argument("--checkpoints", default="",
-                    help="also export every epoch's weights to DIR/NAME.eNN.gnw (for scripts/nn/select_checkpoint.py)")
-    ap.add_argument("--keep", default="",
-                    help="NAME,... : keep these networks' last epoch instead of the one with the lowest validation loss "
-                         "(an epoch chosen by driving, scripts/nn/select_checkpoint.py)")
-    ap.add_argument("--average", default="",
-                    help="NAME=FIRST-LAST,... : keep the mean of the weights (and batch-norm statistics) of these "
-                         "networks' epochs FIRST to LAST instead of one epoch (stochastic weight averaging)")
-    ap.add_argument("--member", type=int, default=1,
-                    help="K >= 2: write each network as member K of its behaviour's ensemble (NAME.K.gnw, ...) "
-                         "instead of NAME.gnw; train it from another --seed")
-    ap.add_argument("--mirror", action="store_true",
-                    help="also train on every frame mirrored left-right with w negated (tl and tr on each other's)")
-    ap.add_argument("--share", action="append", default=[],
-                    help="DIR=F (repeatable, DIR one of the --train folders): each epoch draws a share F of its samples "
-                         "from DIR's (0 < F < 1), the others' in proportion to their numbers, instead of every sample "
-                         "alike")
-    return ap, ap.parse_args()
-
-
-def check_networks(ap, args):
-    """The networks, their epochs, --keep, --average and --member, refused with a clear error."""
-    def refuse_unknown(flag, given):
-        unknown = [n for n in given if n not in G.BEHAVIORS]
-        if unknown:
-            ap.error(f"{flag}: unknown network {', '.join(unknown)} (the networks: {','.join(G.BEHAVIORS)})")
-
-    names = args.behaviors.split(",")
-    refuse_unknown("--behaviors", names)
-    try:
-        epochs_of = T.parse_epochs(args.epochs, G.BEHAVIORS)
-    except ValueError:
-        ap.error(f"--epochs: '{args.epochs}' is neither N nor NAME=N,...")
-    refuse_unknown("--epochs", epochs_of)
-    keep_last = [n for n in args.keep.split(",") if n]
-    refuse_unknown("--keep", keep_last)
-    average = {}
-    for kv in (x for x in args.average.split(",") if x):
-        if "=" not in kv:
-            ap.error(f"--average: '{kv}' is not NAME=FIRST-LAST")
-        name, spec = kv.split("=", 1)
-        refuse_unknown("--average", [name])
-        if name in keep_last:
-            ap.error(f"--average and --keep each choose the weights of {name} kept; give one")
-        average[name] = T.parse_average(spec, epochs_of.get(name, 1), f"train_behaviors: --average {name}:",
-                                        f"the epochs of {name}")
-    if args.member < 1:
-        ap.error(f"--member: {args.member} is not a member number (1 for NAME.gnw, K >= 2 for NAME.K.gnw)")
-    stem_of = {n: n if args.member == 1 else f"{n}.{args.member}" for n in G.BEHAVIORS}
-    return SimpleNamespace(names=names, epochs_of=epochs_of, keep_last=keep_last, average=average,
-                           stem_of=stem_of)
 
 
 def check_sampling(ap, args):
@@ -297,40 +231,6 @@ def check_sampling(ap, args):
     if share_of and sum(share_of.values()) >= 1:
         ap.error("--share: the shares add up to 1 or more, leaving none to the other folders")
     return share_of
-
-
-def describe_datasets(train_manifests, train_trajs, val_manifest, val_trajs):
-    """What the manifest records of the training and validation folders."""
-    return {"train": {"seeds": [m["seed"] for m in train_manifests], "trajectories": len(train_trajs),
-                      "starts": [m.get("collection", {}).get("starts", "node") for m in train_manifests],
-                      "expert": [m.get("collection", {}).get("expert", "segments") for m in train_manifests],
-                      "frames": sum(m["frames"] for m in train_manifests),
-                      "areas": sorted(a for m in train_manifests for a in m["areas"])},
-            "val": {"seed": val_manifest["seed"], "trajectories": len(val_trajs),
-                    "starts": val_manifest.get("collection", {}).get("starts", "node"),
-                    "expert": val_manifest.get("collection", {}).get("expert", "segments"),
-                    "frames": val_manifest["frames"], "areas": sorted(val_manifest["areas"])}}
-
-
-def start_summary(args, cfg, dataset, manifest_path, nets):
-    """The manifest to write: the run's, over the networks of a manifest already there. Each network
-    records the folders it learned from (a later call may train some networks on more data); the
-    top-level "dataset" is the one the networks without their own entry learned from."""
-    summary = {"profile": args.profile, "config": cfg, "date": datetime.date.today().isoformat(), "dataset": dataset,
-               "training": {"labels": args.labels, "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "MSE on (v, w)",
-                            "seed": args.seed, "threads": args.threads,
-                            "epoch_samples": args.epoch_samples, "sequences": args.sequences, "mirror": args.mirror,
-                            "burn_in": args.burn_in},
-               "networks": {}}
-    previous = None
-    if os.path.exists(manifest_path):
-        with open(manifest_path) as f:
-            previous = json.load(f)
-        summary["networks"] = previous.get("networks", {})
-        summary["dataset"] = previous.get("dataset", dataset)
-    summary["training"]["epochs"] = dict(previous.get("training", {}).get("epochs", {}) if previous else {},
-                                         **{nets.stem_of[n]: nets.epochs_of[n] for n in nets.names if n in nets.epochs_of})
-    return summary
 
 
 def items_of(name, cfg, train_trajs, val_trajs, mirror):
@@ -371,10 +271,10 @@ def train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg):
             per_epoch = int(args.epoch_samples * len(tr_items) / sum(n for _, _, n, _ in tr_items))
         else:
             per_epoch = args.epoch_samples // (cfg["seq_len"] // 2 if rec else 1)
-        order = order[:max(args.batch, per_epoch)]
+        order = order[: max(args.batch, per_epoch)]
         tot, n = 0.0, 0
         for k in range(0, len(order), args.batch):
-            batch = [tr_items[j] for j in order[k:k + args.batch]]
+            batch = [tr_items[j] for j in order[k : k + args.batch]]
             loss = loss_of(model, run.train, batch, rec, LEAD_WEIGHT)
             opt.zero_grad()
             loss.backward()
@@ -385,9 +285,22 @@ def train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg):
             if args.max_steps and steps >= args.max_steps:
                 break
         v = evaluate(model, run.val, va_items, rec) if va_items else float("nan")
-        rows.append({"epoch": epoch, "train": tot / max(n, 1), "val": v, "seconds": round(time.time() - t0, 1)})
-        print(f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)", flush=True)
-        if name in run.nets.average and run.nets.average[name][0] <= epoch <= run.nets.average[name][1]:
+        rows.append(
+            {
+                "epoch": epoch,
+                "train": tot / max(n, 1),
+                "val": v,
+                "seconds": round(time.time() - t0, 1),
+            }
+        )
+        print(
+            f"{name} epoch {epoch}: train {rows[-1]['train']:.5f} val {v:.5f} ({rows[-1]['seconds']} s)",
+            flush=True,
+        )
+        if (
+            name in run.nets.average
+            and run.nets.average[name][0] <= epoch <= run.nets.average[name][1]
+        ):
             averaged.add(model)
         if name in run.nets.keep_last:
             best.keep(model, v, epoch)
@@ -395,12 +308,24 @@ def train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg):
             best.offer(model, v, epoch)
         if args.checkpoints:
             os.makedirs(args.checkpoints, exist_ok=True)
-            G.export(model, os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"), name, args.profile,
-                     {"epoch": epoch, "val_loss": v, "train_items": len(tr_items), "val_items": len(va_items)},
-                     net_cfg)
+            G.export(
+                model,
+                os.path.join(args.checkpoints, f"{name}.e{epoch:02d}.gnw"),
+                name,
+                args.profile,
+                {
+                    "epoch": epoch,
+                    "val_loss": v,
+                    "train_items": len(tr_items),
+                    "val_items": len(va_items),
+                },
+                net_cfg,
+            )
             with open(os.path.join(args.checkpoints, f"{name}_val.json"), "w") as f:
                 json.dump({r["epoch"]: r["val"] for r in rows}, f, indent=1)
-        if (args.max_steps and steps >= args.max_steps) or (args.minutes and time.time() - t0 > 60 * args.minutes):
+        if (args.max_steps and steps >= args.max_steps) or (
+            args.minutes and time.time() - t0 > 60 * args.minutes
+        ):
             break
     return rows, best, averaged
 
@@ -411,37 +336,60 @@ def kept_weights(run, name, model, rows, best, averaged, va_items):
     if name in run.nets.average:
         first, last = run.nets.average[name]
         if averaged.count != last - first + 1:
-            raise SystemExit(f"train_behaviors: --average {name}={first}-{last}: training stopped after epoch {len(rows)}")
+            raise SystemExit(
+                f"train_behaviors: --average {name}={first}-{last}: training stopped after epoch {len(rows)}"
+            )
         averaged.restore(model)
         v = evaluate(model, run.val, va_items, rec) if va_items else float("nan")
         print(f"{name} average of epochs {first}-{last}: val {v:.5f}", flush=True)
-        return {"epochs": len(rows), "best_epoch": None, "val_loss": None if v != v else v,
-                "averaged_epochs": [first, last]}
+        return {
+            "epochs": len(rows),
+            "best_epoch": None,
+            "val_loss": None if v != v else v,
+            "averaged_epochs": [first, last],
+        }
     best.restore(model)
-    return {"epochs": len(rows), "best_epoch": best.epoch, "val_loss": None if best.loss != best.loss else best.loss}
+    return {
+        "epochs": len(rows),
+        "best_epoch": best.epoch,
+        "val_loss": None if best.loss != best.loss else best.loss,
+    }
 
 
 def write_network(run, name, model, meta, rows, net_cfg):
     """NAME.gnw, its fixture, its loss curve and its entry in the manifest."""
     args, b, stem = run.args, G.BEHAVIORS.index(name), run.nets.stem_of[name]
     G.export(model, os.path.join(args.out, f"{stem}.gnw"), name, args.profile, meta, net_cfg)
-    fixture(model, name, args.profile, run.cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b)
+    fixture(
+        model, name, args.profile, run.cfg, os.path.join(args.out, f"{stem}.fixture.gnw"), 1234 + b
+    )
     with open(os.path.join(args.out, f"{stem}_loss.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["epoch", "train", "val", "seconds"])
         w.writeheader()
         w.writerows(rows)
-    T.plot_curves(os.path.join(args.out, f"{stem}_loss.png"), rows, f"{stem} ({args.profile})", [("train", "val", "MSE on (v, w)")])
+    T.plot_curves(
+        os.path.join(args.out, f"{stem}_loss.png"),
+        rows,
+        f"{stem} ({args.profile})",
+        [("train", "val", "MSE on (v, w)")],
+    )
     # the manifest's only: NAME.gnw stays as before
     kept = {"kept": "last"} if name in run.nets.keep_last else {}
     if name in run.nets.average:
-        kept = {"kept": f"average of epochs {run.nets.average[name][0]}-{run.nets.average[name][1]}"}
-    if name in G.RECURRENT:  # what the agent must repeat, and what the call's top-level "training" may not say of this network
+        kept = {
+            "kept": f"average of epochs {run.nets.average[name][0]}-{run.nets.average[name][1]}"
+        }
+    if (
+        name in G.RECURRENT
+    ):  # what the agent must repeat, and what the call's top-level "training" may not say of this network
         kept["burn_in"] = BURN_IN
         if name in ("tl", "tr") and LEAD_WEIGHT != 1:
             kept["lead_weight"] = LEAD_WEIGHT
     if run.share_of:
         kept["share"] = {os.path.basename(os.path.normpath(k)): v for k, v in run.share_of.items()}
-    run.summary["networks"][stem] = dict(meta, dataset=run.dataset, seed=args.seed + b, threads=args.threads, **kept)
+    run.summary["networks"][stem] = dict(
+        meta, dataset=run.dataset, seed=args.seed + b, threads=args.threads, **kept
+    )
     with open(run.manifest_path, "w") as f:
         json.dump(run.summary, f, indent=1, sort_keys=True)
         f.write("\n")
@@ -459,20 +407,25 @@ def train_network(run, name):
     if not tr_items:
         print(f"{name}: no training frames, skipped", flush=True)
         return
-    va_items = [va_items[k] for k in rng.permutation(len(va_items))[:args.val_samples]]
+    va_items = [va_items[k] for k in rng.permutation(len(va_items))[: args.val_samples]]
     model = G.make_network(name, args.profile)
-    print(f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation", flush=True)
+    print(
+        f"{name}: {len(tr_items)} training {'sequences' if rec else 'frames'}, {len(va_items)} validation",
+        flush=True,
+    )
     draw_p = None
     if run.share_of:
         draw_p = sampling_weights(tr_items, run.folder_of, args.train, run.share_of, name)
     rows, best, averaged = train_epochs(run, name, model, rng, tr_items, va_items, draw_p, net_cfg)
     meta = kept_weights(run, name, model, rows, best, averaged, va_items)
-    meta.update({"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]})
+    meta.update(
+        {"train_items": len(tr_items), "val_items": len(va_items), "seconds": rows[-1]["seconds"]}
+    )
     write_network(run, name, model, meta, rows, net_cfg)
 
 
 def main():
-    ap, args = parse_args()
+    ap, args = parse_args(__doc__.splitlines()[0])
     nets = check_networks(ap, args)
     share_of = check_sampling(ap, args)
     torch.set_num_threads(args.threads)
@@ -480,9 +433,19 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     train_manifests, train_trajs = T.load_datasets(args.train)
     val_manifest, val_trajs = G.load_dataset(args.val)
-    run = SimpleNamespace(args=args, cfg=cfg, nets=nets, share_of=share_of, train_trajs=train_trajs,
-                          val_trajs=val_trajs, train=Data(train_trajs, cfg), val=Data(val_trajs, cfg))
-    run.folder_of = [k for k, m in enumerate(train_manifests) for _ in m["trajectories"]]  # per trajectory
+    run = SimpleNamespace(
+        args=args,
+        cfg=cfg,
+        nets=nets,
+        share_of=share_of,
+        train_trajs=train_trajs,
+        val_trajs=val_trajs,
+        train=Data(train_trajs, cfg),
+        val=Data(val_trajs, cfg),
+    )
+    run.folder_of = [
+        k for k, m in enumerate(train_manifests) for _ in m["trajectories"]
+    ]  # per trajectory
     run.dataset = describe_datasets(train_manifests, train_trajs, val_manifest, val_trajs)
     run.manifest_path = os.path.join(args.out, "manifest.json")
     run.summary = start_summary(args, cfg, run.dataset, run.manifest_path, nets)

@@ -30,192 +30,66 @@ import torch
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gnbench_nn as G  # noqa: E402
 import nn_training as T  # noqa: E402
-
-
-def find_yaml(folders, area):
-    for d in folders:
-        p = os.path.join(d, area + ".yaml")
-        if os.path.exists(p):
-            return p
-    raise SystemExit(f"train_gln: no {area}.yaml in any --maps folder ({', '.join(folders)})")
-
-
-# The behaviour of each edge kind (G.BEHAVIOR_ENUM) in the left-right mirrored area: tl and tr swap,
-# cf, fd and s are their own mirror (the camera is symmetric about its axis, as for the behaviours'
-# --mirror); the crop's nodes, edges and the true edge stay the same.
-MIRROR_OF = {"BEHAVIOR_TL": "BEHAVIOR_TR", "BEHAVIOR_TR": "BEHAVIOR_TL"}
-MIRROR_KIND = np.array([G.BEHAVIOR_ENUM.index(MIRROR_OF.get(b, b)) for b in G.BEHAVIOR_ENUM], np.int64)
-
-
-class Data:
-    def __init__(self, trajs, cfg, topos):
-        self.trajs, self.cfg, self.topos = trajs, cfg, topos
-        self.x = [G.to_input(G.resize_nearest(tr.pop("depth"), cfg["width"], cfg["height"])) for tr in trajs]  # raw depth freed
-        self.items = [(i, int(t)) for i, tr in enumerate(trajs) for t in np.nonzero(tr["edge"] >= 0)[0]]
-        self._centres = {}
-
-    def stack(self, i, t):
-        c = self.cfg["stack"]
-        return self.x[i][np.clip(np.arange(t - c + 1, t + 1), 0, None)]
-
-    def centres(self, area, e):
-        """The crop centres near edge e's source whose crop holds e."""
-        key = (area, e)
-        if key not in self._centres:
-            topo = self.topos[area]
-            self._centres[key] = [c for c in topo.nearby(int(topo.src[e])) if e in set(topo.crop(c)["edges"].tolist())]
-        return self._centres[key]
-
-    def batch(self, items, centres, mirrored=None):
-        """Concatenated subgraphs of (traj, frame) items cropped at `centres`; the true edge's index
-        within each graph. mirrored[g]: item g's stack left-right mirrored and its crop's tl and tr
-        edges swapped, a frame of the mirrored area (--mirror)."""
-        stacks, kinds, ekinds, snd, rcv, ng, eg, target, sizes = [], [], [], [], [], [], [], [], []
-        off = 0
-        for g, ((i, t), c) in enumerate(zip(items, centres)):
-            tr = self.trajs[i]
-            crop = self.topos[tr["area"]].crop(c)
-            m = mirrored is not None and mirrored[g]
-            stacks.append(self.stack(i, t)[:, :, ::-1] if m else self.stack(i, t))
-            kinds.append(crop["node_kind"])
-            ekinds.append(MIRROR_KIND[crop["edge_kind"]] if m else crop["edge_kind"])
-            snd.append(crop["senders"] + off)
-            rcv.append(crop["receivers"] + off)
-            ng.append(np.full(len(crop["nodes"]), g))
-            eg.append(np.full(len(crop["edges"]), g))
-            hit = np.nonzero(crop["edges"] == tr["edge"][t])[0]
-            target.append(int(hit[0]) if len(hit) else -1)
-            sizes.append(len(crop["edges"]))
-            off += len(crop["nodes"])
-        cat = lambda a: torch.from_numpy(np.concatenate(a).astype(np.int64))  # noqa: E731
-        return (torch.from_numpy(np.stack(stacks)), cat(kinds), cat(ekinds), cat(snd), cat(rcv), cat(ng), cat(eg),
-                torch.tensor(target), sizes)
-
-
-def per_graph(logits, sizes):
-    """[sum(sizes)] -> [B, max(sizes)] padded with -inf."""
-    out = torch.full((len(sizes), max(sizes)), float("-inf"))
-    k = 0
-    for g, n in enumerate(sizes):
-        out[g, :n] = logits[k:k + n]
-        k += n
-    return out
-
-
-def loss_and_hits(model, data, items, centres, mirrored=None):
-    stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items, centres, mirrored)
-    logits = per_graph(model.forward_batch(stack, nk, ek, s, r, ng, eg), sizes)
-    loss = torch.nn.functional.cross_entropy(logits, target)
-    hits = int((logits.argmax(1) == target).sum())
-    return loss, hits
-
-
-def graph_scores(models, stack, nk, ek, s, r, ng, eg, sizes):
-    """[B, max(sizes)] scores per graph (-inf padding): one model's logits, or for an ensemble the
-    log of its members' mean softmax (the agents' edge probabilities, server/nn LocalizerEnsemble)."""
-    if len(models) == 1:
-        return per_graph(models[0].forward_batch(stack, nk, ek, s, r, ng, eg), sizes)
-    lp = torch.stack([torch.log_softmax(per_graph(m.forward_batch(stack, nk, ek, s, r, ng, eg), sizes), 1) for m in models])
-    return torch.logsumexp(lp, 0) - float(np.log(len(models)))
-
-
-def evaluate(models, data, items, centres, bs=64):
-    """Cross-entropy and accuracy of a model (a list of one) or an ensemble on sampled centres."""
-    for m in models:
-        m.eval()
-    total, hits = 0.0, 0
-    with torch.no_grad():
-        for k in range(0, len(items), bs):
-            stack, nk, ek, s, r, ng, eg, target, sizes = data.batch(items[k:k + bs], centres[k:k + bs])
-            scores = graph_scores(models, stack, nk, ek, s, r, ng, eg, sizes)
-            total += float(torch.nn.functional.cross_entropy(scores, target)) * len(items[k:k + bs])
-            hits += int((scores.argmax(1) == target).sum())
-    for m in models:
-        m.train()
-    return total / max(len(items), 1), hits / max(len(items), 1)
-
-
-def sequential_accuracy(models, data):
-    """The agents' protocol: from the trajectory's first annotated node, the next centre is the
-    source node of the previous prediction (an ensemble's: the edge of highest mean softmax).
-    Accuracy over frames with an annotated edge."""
-    for m in models:
-        m.eval()
-    hits = frames = 0
-    with torch.no_grad():
-        for i, tr in enumerate(data.trajs):
-            topo = data.topos[tr["area"]]
-            known = np.nonzero(tr["node"] >= 0)[0]
-            if not len(known):
-                continue
-            centre = int(tr["node"][known[0]])
-            T = len(tr["edge"])
-            stacks = [torch.from_numpy(np.stack([data.stack(i, t) for t in range(k, min(k + 64, T))])) for k in range(0, T, 64)]
-            u_all = [torch.cat([m.cnn(x) for x in stacks]) for m in models]
-            for t in range(T):
-                crop = topo.crop(centre)
-                if len(crop["edges"]) == 0:
-                    pred = -1
-                else:
-                    z = np.zeros(len(crop["nodes"]), np.int64)
-                    graph = (torch.from_numpy(crop["node_kind"]), torch.from_numpy(crop["edge_kind"]),
-                             torch.from_numpy(crop["senders"]), torch.from_numpy(crop["receivers"]), torch.from_numpy(z),
-                             torch.zeros(len(crop["edges"]), dtype=torch.long))
-                    if len(models) == 1:
-                        scores = models[0].graph_logits(u_all[0][t:t + 1], *graph)
-                    else:
-                        scores = sum(torch.softmax(m.graph_logits(u[t:t + 1], *graph), 0) for m, u in zip(models, u_all))
-                    pred = int(crop["edges"][int(scores.argmax())])
-                    centre = int(topo.src[pred])
-                if tr["edge"][t] >= 0:
-                    frames += 1
-                    hits += int(pred == tr["edge"][t])
-    for m in models:
-        m.train()
-    return {"frames": frames, "correct": hits, "accuracy": hits / max(frames, 1)}
-
-
-def load_gln(path, profile):
-    """A GraphLocalizer of `profile` with the weights of a gln .gnw file."""
-    header, tensors = G.read_weights(path)
-    if header.get("kind") != "gln" or header.get("profile") != profile:
-        raise SystemExit(f"train_gln: {path}: not a {profile} graph localisation network")
-    model = G.GraphLocalizer(profile)
-    missing, unexpected = model.load_state_dict({k: torch.from_numpy(v.copy()) for k, v in tensors.items()}, strict=False)
-    if unexpected or any(not k.endswith("num_batches_tracked") for k in missing):
-        raise SystemExit(f"train_gln: {path}: tensors differ from the {profile} GLN's ({missing + unexpected})")
-    model.eval()
-    return model
+from gln_data import (  # noqa: E402
+    Data,
+    evaluate,
+    find_yaml,
+    load_gln,
+    loss_and_hits,
+    sequential_accuracy,
+)
 
 
 def parse_args():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     T.add_training_args(ap)
-    ap.add_argument("--maps", required=True, action="append", help="folder with AREA.yaml bundles (repeatable)")
-    ap.add_argument("--gnbench-maps", required=True, help="the gnbench-maps binary (reads the topological maps)")
+    ap.add_argument(
+        "--maps", required=True, action="append", help="folder with AREA.yaml bundles (repeatable)"
+    )
+    ap.add_argument(
+        "--gnbench-maps", required=True, help="the gnbench-maps binary (reads the topological maps)"
+    )
     ap.add_argument("--epochs", type=int, default=60)
     ap.add_argument("--epoch-samples", type=int, default=12000)
     ap.add_argument("--val-samples", type=int, default=3000)
     ap.add_argument("--batch", type=int, default=32)
-    ap.add_argument("--no-table", action="store_true", help="skip the sequential accuracy (smoke tests)")
-    ap.add_argument("--mirror", action="store_true",
-                    help="train on each sample left-right mirrored with probability 1/2 (its stack flipped, tl and tr "
-                         "edges swapped); drawn from a generator of its own, so the samples and centres are those of a "
-                         "run without it")
-    ap.add_argument("--checkpoints", default="",
-                    help="also export every epoch's weights to DIR/gln.eNN.gnw and the validation figures to DIR/gln_val.json "
-                         "(for choosing an epoch by driving)")
-    ap.add_argument("--keep-last", action="store_true",
-                    help="keep the last epoch instead of the one with the lowest validation loss (with --epochs K: "
-                         "checkpoint K, an epoch chosen by driving)")
-    ap.add_argument("--member", type=int, default=1,
-                    help="K >= 2: write the network as member K of the GLN ensemble (gln.K.gnw, gln.K.fixture.gnw, "
-                         "gln.K_loss.csv/png, gln.K_accuracy.json, the manifest's entry gln.K), trained from another "
-                         "--seed or by another recipe; --out must hold members 1 to K-1, and the ensemble's Table II goes into "
-                         "the entry as well")
-    ap.add_argument("--average", default="",
-                    help="FIRST-LAST: keep the mean of the weights (and batch-norm statistics) of epochs FIRST to LAST "
-                         "instead of one epoch (stochastic weight averaging)")
+    ap.add_argument(
+        "--no-table", action="store_true", help="skip the sequential accuracy (smoke tests)"
+    )
+    ap.add_argument(
+        "--mirror",
+        action="store_true",
+        help="train on each sample left-right mirrored with probability 1/2 (its stack flipped, tl and tr "
+        "edges swapped); drawn from a generator of its own, so the samples and centres are those of a "
+        "run without it",
+    )
+    ap.add_argument(
+        "--checkpoints",
+        default="",
+        help="also export every epoch's weights to DIR/gln.eNN.gnw and the validation figures to DIR/gln_val.json "
+        "(for choosing an epoch by driving)",
+    )
+    ap.add_argument(
+        "--keep-last",
+        action="store_true",
+        help="keep the last epoch instead of the one with the lowest validation loss (with --epochs K: "
+        "checkpoint K, an epoch chosen by driving)",
+    )
+    ap.add_argument(
+        "--member",
+        type=int,
+        default=1,
+        help="K >= 2: write the network as member K of the GLN ensemble (gln.K.gnw, gln.K.fixture.gnw, "
+        "gln.K_loss.csv/png, gln.K_accuracy.json, the manifest's entry gln.K), trained from another "
+        "--seed or by another recipe; --out must hold members 1 to K-1, and the ensemble's Table II goes into "
+        "the entry as well",
+    )
+    ap.add_argument(
+        "--average",
+        default="",
+        help="FIRST-LAST: keep the mean of the weights (and batch-norm statistics) of epochs FIRST to LAST "
+        "instead of one epoch (stochastic weight averaging)",
+    )
     return ap, ap.parse_args()
 
 
@@ -223,15 +97,28 @@ def check_member(ap, args):
     """The file stem, the earlier members a further one needs in --out (the ensemble's Table II is
     measured), and --average."""
     if args.member < 1:
-        ap.error(f"--member: {args.member} is not a member number (1 for gln.gnw, K >= 2 for gln.K.gnw)")
+        ap.error(
+            f"--member: {args.member} is not a member number (1 for gln.gnw, K >= 2 for gln.K.gnw)"
+        )
     stem = "gln" if args.member == 1 else f"gln.{args.member}"
-    earlier = [os.path.join(args.out, "gln.gnw" if k == 1 else f"gln.{k}.gnw") for k in range(1, args.member)]
+    earlier = [
+        os.path.join(args.out, "gln.gnw" if k == 1 else f"gln.{k}.gnw")
+        for k in range(1, args.member)
+    ]
     for p in earlier:
         if not os.path.exists(p):
-            ap.error(f"--member {args.member}: {p} is missing (member {args.member} joins the members before it)")
-    average = T.parse_average(args.average, args.epochs, "train_gln: --average", "--epochs") if args.average else None
+            ap.error(
+                f"--member {args.member}: {p} is missing (member {args.member} joins the members before it)"
+            )
+    average = (
+        T.parse_average(args.average, args.epochs, "train_gln: --average", "--epochs")
+        if args.average
+        else None
+    )
     if average and args.keep_last:
-        raise SystemExit("train_gln: --average and --keep-last each choose the weights kept; give one")
+        raise SystemExit(
+            "train_gln: --average and --keep-last each choose the weights kept; give one"
+        )
     return stem, earlier, average
 
 
@@ -246,14 +133,22 @@ def load_data(run):
     for m in run.manifests + [run.val_manifest]:
         for a, info in m["areas"].items():
             if info["nodes"] != run.topos[a].names:
-                raise SystemExit(f"train_gln: {a}: the dataset's nodes differ from the map's (regenerate the dataset)")
-    run.train, run.val = Data(run.train_trajs, run.cfg, run.topos), Data(run.val_trajs, run.cfg, run.topos)
+                raise SystemExit(
+                    f"train_gln: {a}: the dataset's nodes differ from the map's (regenerate the dataset)"
+                )
+    run.train, run.val = Data(run.train_trajs, run.cfg, run.topos), Data(
+        run.val_trajs, run.cfg, run.topos
+    )
 
 
 def pick(rng, d, items):
     """A centre for each (trajectory, frame), drawn among those whose crop holds its edge."""
-    return [d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))[
-        rng.integers(len(d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))))] for i, t in items]
+    return [
+        d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))[
+            rng.integers(len(d.centres(d.trajs[i]["area"], int(d.trajs[i]["edge"][t]))))
+        ]
+        for i, t in items
+    ]
 
 
 def train_epochs(run, model, va_items, va_centres):
@@ -264,12 +159,17 @@ def train_epochs(run, model, va_items, va_centres):
     rows, best, steps, averaged = [], T.BestCheckpoint(), 0, T.WeightAverage()
     t0 = time.time()
     for epoch in range(1, args.epochs + 1):
-        order = run.rng.permutation(len(train.items))[:max(args.batch, args.epoch_samples)]
+        order = run.rng.permutation(len(train.items))[: max(args.batch, args.epoch_samples)]
         tot, hits, n = 0.0, 0, 0
         for k in range(0, len(order), args.batch):
-            items = [train.items[j] for j in order[k:k + args.batch]]
-            loss, h = loss_and_hits(model, train, items, pick(run.rng, train, items),
-                                    run.mirror_rng.random(len(items)) < 0.5 if args.mirror else None)
+            items = [train.items[j] for j in order[k : k + args.batch]]
+            loss, h = loss_and_hits(
+                model,
+                train,
+                items,
+                pick(run.rng, train, items),
+                run.mirror_rng.random(len(items)) < 0.5 if args.mirror else None,
+            )
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -280,10 +180,21 @@ def train_epochs(run, model, va_items, va_centres):
             if args.max_steps and steps >= args.max_steps:
                 break
         v, vacc = evaluate([model], run.val, va_items, va_centres)
-        rows.append({"epoch": epoch, "train": tot / n, "train_acc": hits / n, "val": v, "val_acc": vacc,
-                     "seconds": round(time.time() - t0, 1)})
-        print(f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
-              f"({rows[-1]['seconds']} s)", flush=True)
+        rows.append(
+            {
+                "epoch": epoch,
+                "train": tot / n,
+                "train_acc": hits / n,
+                "val": v,
+                "val_acc": vacc,
+                "seconds": round(time.time() - t0, 1),
+            }
+        )
+        print(
+            f"gln epoch {epoch}: train {rows[-1]['train']:.4f} ({hits / n:.3f}) val {v:.4f} ({vacc:.3f}) "
+            f"({rows[-1]['seconds']} s)",
+            flush=True,
+        )
         if args.keep_last:
             best.keep(model, v, epoch)
         else:
@@ -293,12 +204,22 @@ def train_epochs(run, model, va_items, va_centres):
         if args.checkpoints:
             os.makedirs(args.checkpoints, exist_ok=True)
             model.eval()
-            G.write_weights(os.path.join(args.checkpoints, f"gln.e{epoch:02d}.gnw"), "gln", "gln", args.profile,
-                            G.state_tensors(model), {"epoch": epoch, "val_loss": v, "val_acc": vacc},
-                            dict(cfg, **G.GLN_SIZES[args.profile]))
+            G.write_weights(
+                os.path.join(args.checkpoints, f"gln.e{epoch:02d}.gnw"),
+                "gln",
+                "gln",
+                args.profile,
+                G.state_tensors(model),
+                {"epoch": epoch, "val_loss": v, "val_acc": vacc},
+                dict(cfg, **G.GLN_SIZES[args.profile]),
+            )
             model.train()
             with open(os.path.join(args.checkpoints, "gln_val.json"), "w") as f:
-                json.dump({r["epoch"]: {"loss": r["val"], "accuracy": r["val_acc"]} for r in rows}, f, indent=1)
+                json.dump(
+                    {r["epoch"]: {"loss": r["val"], "accuracy": r["val_acc"]} for r in rows},
+                    f,
+                    indent=1,
+                )
         if args.max_steps and steps >= args.max_steps:
             break
     return rows, best, averaged, v, vacc
@@ -307,16 +228,26 @@ def train_epochs(run, model, va_items, va_centres):
 def table_ii(run, model, va_items, va_centres, val_acc):
     """Table II of the network (and, for a further member, of the ensemble it joins)."""
     args, train, val = run.args, run.train, run.val
-    tr_items = [train.items[k] for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[:args.val_samples]]
+    tr_items = [
+        train.items[k]
+        for k in np.random.default_rng(args.seed + 1).permutation(len(train.items))[
+            : args.val_samples
+        ]
+    ]
     tr_centres = pick(run.rng, train, tr_items)
     _, tr_acc = evaluate([model], train, tr_items, tr_centres)
-    table = {"sampled_centre": {"train": {"frames": len(tr_items), "accuracy": tr_acc},
-                                "val": {"frames": len(va_items), "accuracy": val_acc}},
-             "sequential": {
-                 # A further member's own pass over every training frame (minutes) is left out:
-                 # the ensemble's, which the agents run, is measured below.
-                 "train": sequential_accuracy([model], train) if args.member == 1 else None,
-                 "val": sequential_accuracy([model], val)}}
+    table = {
+        "sampled_centre": {
+            "train": {"frames": len(tr_items), "accuracy": tr_acc},
+            "val": {"frames": len(va_items), "accuracy": val_acc},
+        },
+        "sequential": {
+            # A further member's own pass over every training frame (minutes) is left out:
+            # the ensemble's, which the agents run, is measured below.
+            "train": sequential_accuracy([model], train) if args.member == 1 else None,
+            "val": sequential_accuracy([model], val),
+        },
+    }
     print(f"{run.stem} Table II:", json.dumps(table), flush=True)
     if args.member == 1:
         return table, None
@@ -328,12 +259,21 @@ def table_ii(run, model, va_items, va_centres, val_acc):
     _, e_va = evaluate(models, val, va_items, va_centres)
     _, f_tr = evaluate(models[:1], train, tr_items, tr_centres)
     _, f_va = evaluate(models[:1], val, va_items, va_centres)
-    ensemble = {"members": len(models),
-                "sampled_centre": {"train": {"frames": len(tr_items), "accuracy": e_tr},
-                                   "val": {"frames": len(va_items), "accuracy": e_va}},
-                "sequential": {"train": sequential_accuracy(models, train), "val": sequential_accuracy(models, val)},
-                "first_member_sampled_centre": {"train": {"frames": len(tr_items), "accuracy": f_tr},
-                                                "val": {"frames": len(va_items), "accuracy": f_va}}}
+    ensemble = {
+        "members": len(models),
+        "sampled_centre": {
+            "train": {"frames": len(tr_items), "accuracy": e_tr},
+            "val": {"frames": len(va_items), "accuracy": e_va},
+        },
+        "sequential": {
+            "train": sequential_accuracy(models, train),
+            "val": sequential_accuracy(models, val),
+        },
+        "first_member_sampled_centre": {
+            "train": {"frames": len(tr_items), "accuracy": f_tr},
+            "val": {"frames": len(va_items), "accuracy": f_va},
+        },
+    }
     print(f"gln ensemble of {len(models)} Table II:", json.dumps(ensemble), flush=True)
     return table, ensemble
 
@@ -347,37 +287,91 @@ def write_fixture(run, model):
     stack = torch.rand((1, cfg["stack"], cfg["height"], cfg["width"]), generator=g)
     t = lambda a: torch.from_numpy(a)  # noqa: E731
     with torch.no_grad():
-        logits = model(stack, t(crop["node_kind"]), t(crop["edge_kind"]), t(crop["senders"]), t(crop["receivers"]))
-    G.write_weights(os.path.join(run.args.out, run.stem + ".fixture.gnw"), "gln", "fixture", run.args.profile,
-                    [("stack", stack), ("node_kind", t(crop["node_kind"]).float()), ("edge_kind", t(crop["edge_kind"]).float()),
-                     ("senders", t(crop["senders"]).float()), ("receivers", t(crop["receivers"]).float()), ("logits", logits)])
+        logits = model(
+            stack,
+            t(crop["node_kind"]),
+            t(crop["edge_kind"]),
+            t(crop["senders"]),
+            t(crop["receivers"]),
+        )
+    G.write_weights(
+        os.path.join(run.args.out, run.stem + ".fixture.gnw"),
+        "gln",
+        "fixture",
+        run.args.profile,
+        [
+            ("stack", stack),
+            ("node_kind", t(crop["node_kind"]).float()),
+            ("edge_kind", t(crop["edge_kind"]).float()),
+            ("senders", t(crop["senders"]).float()),
+            ("receivers", t(crop["receivers"]).float()),
+            ("logits", logits),
+        ],
+    )
 
 
 def write_outputs(run, model, meta, rows, table):
     """gln.gnw, its fixture, the loss curves, Table II and the manifest entry."""
     args, stem, average, cfg = run.args, run.stem, run.average, run.cfg
     model.eval()
-    G.write_weights(os.path.join(args.out, stem + ".gnw"), "gln", "gln", args.profile, G.state_tensors(model), meta,
-                    dict(cfg, **G.GLN_SIZES[args.profile]))
+    G.write_weights(
+        os.path.join(args.out, stem + ".gnw"),
+        "gln",
+        "gln",
+        args.profile,
+        G.state_tensors(model),
+        meta,
+        dict(cfg, **G.GLN_SIZES[args.profile]),
+    )
     write_fixture(run, model)
     with open(os.path.join(args.out, stem + "_loss.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    T.plot_curves(os.path.join(args.out, stem + "_loss.png"), rows, stem,
-                  [("train", "val", "cross-entropy"), ("train_acc", "val_acc", "edge accuracy")])
+    T.plot_curves(
+        os.path.join(args.out, stem + "_loss.png"),
+        rows,
+        stem,
+        [("train", "val", "cross-entropy"), ("train_acc", "val_acc", "edge accuracy")],
+    )
     with open(os.path.join(args.out, stem + "_accuracy.json"), "w") as f:
         json.dump(table, f, indent=1, sort_keys=True)
         f.write("\n")
     # "kept" goes into the manifest only, so gln.gnw's header stays as before.
-    kept = {"kept": "last"} if args.keep_last else {"kept": f"average of epochs {average[0]}-{average[1]}"} if average else {}
-    T.update_manifest(os.path.join(args.out, "manifest.json"), stem, dict(meta, **kept, seed=args.seed, date=datetime.date.today().isoformat(), training={
-        "optimizer": "Adam", "lr": args.lr, "batch": args.batch, "loss": "softmax cross-entropy over the subgraph's edges",
-        "seed": args.seed, "threads": args.threads, "epoch_samples": args.epoch_samples, "epochs": args.epochs,
-        "train_seeds": [m["seed"] for m in run.manifests], "train_trajectories": len(run.train_trajs),
-        "val_seed": run.val_manifest["seed"],
-        # gnbench-make-floor names its floors floor_SEED.
-        "train_floors": len({a for m in run.manifests for a in m["areas"] if a.startswith("floor_")})}))
+    kept = (
+        {"kept": "last"}
+        if args.keep_last
+        else {"kept": f"average of epochs {average[0]}-{average[1]}"}
+        if average
+        else {}
+    )
+    T.update_manifest(
+        os.path.join(args.out, "manifest.json"),
+        stem,
+        dict(
+            meta,
+            **kept,
+            seed=args.seed,
+            date=datetime.date.today().isoformat(),
+            training={
+                "optimizer": "Adam",
+                "lr": args.lr,
+                "batch": args.batch,
+                "loss": "softmax cross-entropy over the subgraph's edges",
+                "seed": args.seed,
+                "threads": args.threads,
+                "epoch_samples": args.epoch_samples,
+                "epochs": args.epochs,
+                "train_seeds": [m["seed"] for m in run.manifests],
+                "train_trajectories": len(run.train_trajs),
+                "val_seed": run.val_manifest["seed"],
+                # gnbench-make-floor names its floors floor_SEED.
+                "train_floors": len(
+                    {a for m in run.manifests for a in m["areas"] if a.startswith("floor_")}
+                ),
+            },
+        ),
+    )
 
 
 def main():
@@ -388,32 +382,55 @@ def main():
     # the deterministic algorithms are, so a rerun gives the same weights.
     torch.use_deterministic_algorithms(True)
     torch.manual_seed(args.seed)
-    run = SimpleNamespace(args=args, stem=stem, earlier=earlier, average=average, cfg=G.PROFILES[args.profile],
-                          rng=np.random.default_rng(args.seed), mirror_rng=np.random.default_rng([args.seed, 2]))
+    run = SimpleNamespace(
+        args=args,
+        stem=stem,
+        earlier=earlier,
+        average=average,
+        cfg=G.PROFILES[args.profile],
+        rng=np.random.default_rng(args.seed),
+        mirror_rng=np.random.default_rng([args.seed, 2]),
+    )
     os.makedirs(args.out, exist_ok=True)
     load_data(run)
-    va_items = [run.val.items[k] for k in run.rng.permutation(len(run.val.items))[:args.val_samples]]
+    va_items = [
+        run.val.items[k] for k in run.rng.permutation(len(run.val.items))[: args.val_samples]
+    ]
     va_centres = pick(run.rng, run.val, va_items)
     model = G.GraphLocalizer(args.profile)
-    print(f"gln: {len(run.train.items)} training frames, {len(va_items)} validation; areas {', '.join(run.areas)}",
-          flush=True)
+    print(
+        f"gln: {len(run.train.items)} training frames, {len(va_items)} validation; areas {', '.join(run.areas)}",
+        flush=True,
+    )
     rows, best, averaged, v, vacc = train_epochs(run, model, va_items, va_centres)
     best.restore(model)
     if average:
         if averaged.count != average[1] - average[0] + 1:
-            raise SystemExit(f"train_gln: --average {args.average}: training stopped after epoch {len(rows)}")
+            raise SystemExit(
+                f"train_gln: --average {args.average}: training stopped after epoch {len(rows)}"
+            )
         averaged.restore(model)
         v, vacc = evaluate([model], run.val, va_items, va_centres)
-        print(f"{stem} average of epochs {average[0]}-{average[1]}: val {v:.4f} ({vacc:.3f})", flush=True)
+        print(
+            f"{stem} average of epochs {average[0]}-{average[1]}: val {v:.4f} ({vacc:.3f})",
+            flush=True,
+        )
     table, ensemble = {}, None
     if not args.no_table:
         val_acc = vacc if average else rows[best.epoch - 1]["val_acc"]
         table, ensemble = table_ii(run, model, va_items, va_centres, val_acc)
-    meta = {"epochs": len(rows), "best_epoch": None if average else best.epoch, "val_loss": v if average else best.loss,
-            **({"averaged_epochs": list(average)} if average else {}), **({"mirror": True} if args.mirror else {}),
-            **({"ensemble": ensemble} if ensemble else {}),
-            "train_items": len(run.train.items),
-            "val_items": len(va_items), "seconds": rows[-1]["seconds"], "accuracy": table}
+    meta = {
+        "epochs": len(rows),
+        "best_epoch": None if average else best.epoch,
+        "val_loss": v if average else best.loss,
+        **({"averaged_epochs": list(average)} if average else {}),
+        **({"mirror": True} if args.mirror else {}),
+        **({"ensemble": ensemble} if ensemble else {}),
+        "train_items": len(run.train.items),
+        "val_items": len(va_items),
+        "seconds": rows[-1]["seconds"],
+        "accuracy": table,
+    }
     write_outputs(run, model, meta, rows, table)
     return 0
 

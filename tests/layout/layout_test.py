@@ -73,7 +73,10 @@ for bad in ("expert", "nav", "agents", "jobs", "service", "leaderboard", "web", 
         bad not in arrows["eval"],
         "server/eval includes server/%s (%s)" % (bad, arrows["eval"].get(bad)),
     )
-check("service" not in arrows["web"], "server/web includes server/service (%s)" % arrows["web"].get("service"))
+check(
+    "service" not in arrows["web"],
+    "server/web includes server/service (%s)" % arrows["web"].get("service"),
+)
 for path, text in sources("service"):
     for word in re.findall(r'sqlite3\.h|"sbatch|"squeue|sha256|digest', text, re.I):
         failures.append("%s: %r: server/service is only the gRPC layer" % (path, word))
@@ -84,5 +87,8 @@ for m in ("jobs", "leaderboard"):
 
 for f in failures:
     print("FAIL:", f)
-print("layout: %d modules, %d arrows, %d failures" % (len(modules), sum(map(len, arrows.values())), len(failures)))
+print(
+    "layout: %d modules, %d arrows, %d failures"
+    % (len(modules), sum(map(len, arrows.values())), len(failures))
+)
 sys.exit(1 if failures else 0)

@@ -47,7 +47,9 @@ def cpp_functions(lines):
         if line and not line[0].isspace() and not NOT_A_FUNCTION.match(line):
             if not DECLARATION.match(line):
                 k = i
-                while k < len(lines) and not lines[k].rstrip().endswith(("{", ";", "}")) and k - i < 8:
+                while (
+                    k < len(lines) and not lines[k].rstrip().endswith(("{", ";", "}")) and k - i < 8
+                ):
                     k += 1
                 head = " ".join(lines[i : k + 1])
                 if k < len(lines) and lines[k].rstrip().endswith("{") and "(" in head:
@@ -108,7 +110,9 @@ def main():
                     failures.append(f"{rel}: {len(lines) - 1} lines, over {MAX_FILE}")
                 for start, n, fn in FUNCTIONS.get(k, lambda _: [])(lines):
                     if n > MAX_FUNCTION and f"{rel}:{fn}" not in EXEMPT:
-                        failures.append(f"{rel}:{start + 1}: {fn[:60]}: {n} lines, over {MAX_FUNCTION}")
+                        failures.append(
+                            f"{rel}:{start + 1}: {fn[:60]}: {n} lines, over {MAX_FUNCTION}"
+                        )
     for f in failures:
         print("sizes:", f)
     print(f"sizes: {files} files, {len(failures)} failures")

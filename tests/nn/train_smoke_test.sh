@@ -297,7 +297,7 @@ import json, sys
 import numpy as np
 sys.path.insert(0, sys.argv[1])
 import gnbench_nn as G
-import train_gln as T
+import gln_data as T  # the GLN's samples and measures
 _, trajs = G.load_dataset(sys.argv[2])
 cfg = G.PROFILES["compact"]
 data = T.Data(trajs, cfg, {"demo": G.Topo.load(sys.argv[4], sys.argv[3])})
@@ -352,7 +352,7 @@ import numpy as np
 import torch
 sys.path.insert(0, sys.argv[1])
 import gnbench_nn as G
-import train_gln as T
+import gln_data as T  # the GLN's samples and measures
 tmp = sys.argv[2]
 same = lambda a, b: a.keys() == b.keys() and all((a[k] == b[k]).all() for k in a)  # noqa: E731
 first, member, plain = (G.read_weights(f"{tmp}/{p}")[1] for p in ("models/gln.gnw", "glnens/gln.2.gnw", "glnseed5/gln.gnw"))

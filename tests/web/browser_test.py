@@ -66,9 +66,21 @@ def raw_get(host, port, path):
 def start_server(tmp):
     """gnbench-server on free ports with its own database: the process and its two addresses."""
     out = open(os.path.join(tmp, "server.out"), "w+")
-    server = subprocess.Popen([os.path.join(BIN, "gnbench-server"), "--port", "0", "--http-port", "0",
-                               "--workers", "2", "--db", os.path.join(tmp, "jobs.sqlite")],
-                              stdout=out, stderr=subprocess.DEVNULL)
+    server = subprocess.Popen(
+        [
+            os.path.join(BIN, "gnbench-server"),
+            "--port",
+            "0",
+            "--http-port",
+            "0",
+            "--workers",
+            "2",
+            "--db",
+            os.path.join(tmp, "jobs.sqlite"),
+        ],
+        stdout=out,
+        stderr=subprocess.DEVNULL,
+    )
     grpc_addr = http_addr = None
     for _ in range(600):
         out.seek(0)
@@ -84,8 +96,12 @@ def start_server(tmp):
 
 
 def submit(board, agent, name):
-    q = pb.SubmitEntryRequest(suite="demo-v1", split="val", agent=agent,
-                              entry=pb.Entry(name=name, url="https://example.org/" + agent))
+    q = pb.SubmitEntryRequest(
+        suite="demo-v1",
+        split="val",
+        agent=agent,
+        entry=pb.Entry(name=name, url="https://example.org/" + agent),
+    )
     return board.Submit(q).submission.job.id
 
 
@@ -105,33 +121,57 @@ def check_api(base, http_addr, board, ids, subs, standings):
     check(status == 200 and ctype.startswith("application/json"), f"standings: {status} {ctype}")
     check(json_format.Parse(body, pb.StandingsResponse()) == standings, "/api/standings differs")
     status, _, body = get(base + "/api/suites")
-    check(json_format.Parse(body, pb.ListSuitesResponse()) == board.ListSuites(pb.ListSuitesRequest()),
-          "/api/suites differs")
+    check(
+        json_format.Parse(body, pb.ListSuitesResponse())
+        == board.ListSuites(pb.ListSuitesRequest()),
+        "/api/suites differs",
+    )
     status, _, body = get(base + f"/api/submissions/{ids[0]}")
-    check(json_format.Parse(body, pb.GetSubmissionResponse()) == subs[ids[0]], "/api/submissions/ID differs")
+    check(
+        json_format.Parse(body, pb.GetSubmissionResponse()) == subs[ids[0]],
+        "/api/submissions/ID differs",
+    )
     status, ctype, body = get(base + f"/api/submissions/{ids[0]}/episodes/0.png")
-    check(status == 200 and ctype == "image/png" and body[:8] == b"\x89PNG\r\n\x1a\n", "episode picture")
-    for path, code in [("/api/nope", 404), ("/api/standings/demo-v1/dev", 404),
-                       ("/api/submissions/job-999999-000000", 404),
-                       (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
-                       ("/api/submissions?owner=mallory", 400)]:
+    check(
+        status == 200 and ctype == "image/png" and body[:8] == b"\x89PNG\r\n\x1a\n",
+        "episode picture",
+    )
+    for path, code in [
+        ("/api/nope", 404),
+        ("/api/standings/demo-v1/dev", 404),
+        ("/api/submissions/job-999999-000000", 404),
+        (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
+        ("/api/submissions?owner=mallory", 400),
+    ]:
         status, ctype, body = get(base + path)
         check(status == code, f"{path}: {status}, expected {code}")
         err = json.loads(body)
         check(err["message"] and err["code"] in ("NOT_FOUND", "INVALID_ARGUMENT"), f"{path}: {err}")
     host, port = http_addr.rsplit(":", 1)
-    for path in ["/../../../etc/passwd", "/%2e%2e/%2e%2e/etc/passwd", "/app.js/../../etc/passwd",
-                 "/server/web/assets/app.js", "/CMakeLists.txt"]:
+    for path in [
+        "/../../../etc/passwd",
+        "/%2e%2e/%2e%2e/etc/passwd",
+        "/app.js/../../etc/passwd",
+        "/server/web/assets/app.js",
+        "/CMakeLists.txt",
+    ]:
         status, data = raw_get(host, int(port), path)
         check(status in (400, 404), f"{path}: {status}")
-        check(b"root:" not in data and b"cmake_minimum_required" not in data, f"{path} served a file")
+        check(
+            b"root:" not in data and b"cmake_minimum_required" not in data, f"{path} served a file"
+        )
 
 
 def chromium():
     o = Options()
     o.binary_location = "/usr/bin/chromium"
-    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1280,900"]:
+    for a in [
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-dev-shm-usage",
+        "--window-size=1280,900",
+    ]:
         o.add_argument(a)
     return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
 
@@ -142,20 +182,33 @@ def check_standings_page(driver, load, standings):
     check("demo-v1 (version 1)" in driver.find_element(By.ID, "view").text, "the suites page")
     load("#/standings/demo-v1/val")
     rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
-    check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows],
-          "the rendered rows are not the gRPC standings in order")
+    check(
+        [r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows],
+        "the rendered rows are not the gRPC standings in order",
+    )
     for r, want in zip(rows, standings.rows):
         check(r.find_element(By.CSS_SELECTOR, ".method").text == want.job.entry.name, "method name")
         check(r.find_element(By.CSS_SELECTOR, ".rank").text == str(want.rank), "rank")
-        check(r.find_element(By.CSS_SELECTOR, ".success").text == f"{100 * want.score.success.rate:.1f}",
-              "success %")
-        check(len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn")
+        check(
+            r.find_element(By.CSS_SELECTOR, ".success").text
+            == f"{100 * want.score.success.rate:.1f}",
+            "success %",
+        )
+        check(
+            len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn"
+        )
     driver.save_screenshot(os.path.join(BIN, "leaderboard.png"))
-    header = [h for h in driver.find_elements(By.CSS_SELECTOR, "#standings th") if h.text.startswith("success")][0]
+    header = [
+        h
+        for h in driver.find_elements(By.CSS_SELECTOR, "#standings th")
+        if h.text.startswith("success")
+    ][0]
     header.click()  # ascending
     rows = driver.find_elements(By.CSS_SELECTOR, "#standings tbody tr")
-    check([r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows][::-1],
-          "sorting by success did not reorder the rows")
+    check(
+        [r.get_attribute("data-id") for r in rows] == [r.job.id for r in standings.rows][::-1],
+        "sorting by success did not reorder the rows",
+    )
 
 
 def check_submission_page(driver, load, wait, sid, g):
@@ -175,7 +228,11 @@ def check_submission_page(driver, load, wait, sid, g):
     imgs = view.find_elements(By.CSS_SELECTOR, ".pictures img")
     check(len(imgs) == 24, f"{len(imgs)} episode pictures")
     driver.execute_script("arguments[0].scrollIntoView()", imgs[0])
-    wait.until(lambda d: d.execute_script("return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]))
+    wait.until(
+        lambda d: d.execute_script(
+            "return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]
+        )
+    )
     driver.save_screenshot(os.path.join(BIN, "leaderboard_submission.png"))
 
 
@@ -200,16 +257,21 @@ def main():
 
         def load(route):
             driver.get(base + "/" + route)
-            wait.until(lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-loaded") == route)
+            wait.until(
+                lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-loaded") == route
+            )
 
         check_standings_page(driver, load, standings)
         check_submission_page(driver, load, wait, ids[0], subs[ids[0]])
         load(f"#/submission/{live}")
         first = driver.find_element(By.ID, "status").text
         WebDriverWait(driver, 300).until(
-            lambda d: d.find_element(By.ID, "status").text.startswith("finished"))
+            lambda d: d.find_element(By.ID, "status").text.startswith("finished")
+        )
         final = board.GetSubmission(pb.GetSubmissionRequest(id=live))
-        check(driver.find_element(By.ID, "status").text == final.submission.summary, "live status end")
+        check(
+            driver.find_element(By.ID, "status").text == final.submission.summary, "live status end"
+        )
         print(f"live status: '{first}' -> '{final.submission.summary}'")
         print("browser: ok")
     finally:
