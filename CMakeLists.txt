@@ -10,6 +10,8 @@ endif()
 # Every program lands in build/ itself (build/gnbench-eval, build/gnbench-server, ...), whichever
 # module folder defines it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The libraries are linked into the Python package's core module (python/) as well.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # scripts/test --sanitize and scripts/fuzz: a build (build-asan/, clang) under ASan and UBSan, its
 # code instrumented for libFuzzer's coverage when GNBENCH_FUZZ is on.
@@ -78,6 +80,7 @@ add_subdirectory(server/nn)
 add_subdirectory(server/nav)
 add_subdirectory(server/agents)
 add_subdirectory(server/dataset)
+add_subdirectory(server/gym)
 add_subdirectory(server/jobs)
 add_subdirectory(server/leaderboard)
 add_subdirectory(server/service)
@@ -87,6 +90,7 @@ add_subdirectory(server/app)
 add_subdirectory(server/cli)
 add_subdirectory(client)
 add_subdirectory(maps)
+add_subdirectory(python)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

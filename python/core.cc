@@ -1,0 +1,128 @@
+// gnbench._core: the environment's core (server/gym/env_core.h) for Python. Observations are
+// written into numpy arrays the Python side allocates once; the GIL is released while an episode
+// steps.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "server/gym/env_core.h"
+
+namespace py = pybind11;
+using gnbench::gym::EnvConfig;
+using gnbench::gym::EnvCore;
+using gnbench::gym::ObsBuffers;
+using gnbench::gym::StepInfo;
+
+namespace {
+
+template <typename T>
+T* Data(py::array_t<T, py::array::c_style>& a, size_t size, const char* name) {
+  if (static_cast<size_t>(a.size()) != size)
+    throw std::invalid_argument(std::string(name) + ": the buffer has the wrong size");
+  return a.mutable_data();
+}
+
+// The caller's buffers, checked against the environment's sizes.
+struct Buffers {
+  py::array_t<float, py::array::c_style> depth;
+  py::array_t<int32_t, py::array::c_style> plan_nodes, plan_behaviors;
+  py::array_t<uint8_t, py::array::c_style> plan_mask;
+  ObsBuffers For(const EnvCore& env) {
+    const EnvConfig& c = env.config();
+    ObsBuffers b;
+    b.depth = Data(depth, static_cast<size_t>(c.frame_stack) * c.width * c.height, "depth");
+    b.plan_nodes = Data(plan_nodes, c.max_plan_len, "plan_nodes");
+    b.plan_behaviors = Data(plan_behaviors, c.max_plan_len, "plan_behaviors");
+    b.plan_mask = Data(plan_mask, c.max_plan_len, "plan_mask");
+    return b;
+  }
+};
+
+py::dict InfoDict(const StepInfo& s, bool privileged) {
+  py::dict d;
+  d["step"] = s.step;
+  d["done"] = s.done;
+  d["truncated"] = s.truncated;
+  d["task_id"] = s.task_id;
+  d["plan_length"] = s.plan_length;
+  d["max_index"] = s.max_index;
+  d["last_valid_index"] = s.last_valid_index;
+  if (s.done) {
+    d["outcome"] = s.outcome;
+    d["reason"] = s.reason;
+  }
+  if (privileged) {
+    d["pose"] = py::make_tuple(s.pose.x, s.pose.y, s.pose.yaw);
+    d["node"] = s.node;
+    d["plan_index"] = s.plan_index;
+  }
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "gnbench's environment core (C++)";
+  py::register_exception<gnbench::gym::StateError>(m, "StateError", PyExc_RuntimeError);
+  py::class_<EnvConfig>(m, "EnvConfig")
+      .def(py::init<>())
+      .def_readwrite("maps", &EnvConfig::maps)
+      .def_readwrite("area", &EnvConfig::area)
+      .def_readwrite("tasks", &EnvConfig::tasks)
+      .def_readwrite("seed", &EnvConfig::seed)
+      .def_readwrite("protocol", &EnvConfig::protocol)
+      .def_readwrite("width", &EnvConfig::width)
+      .def_readwrite("height", &EnvConfig::height)
+      .def_readwrite("frame_stack", &EnvConfig::frame_stack)
+      .def_readwrite("privileged", &EnvConfig::privileged)
+      .def_readwrite("max_steps", &EnvConfig::max_steps)
+      .def_readwrite("max_plan_len", &EnvConfig::max_plan_len)
+      .def_readwrite("models", &EnvConfig::models);
+  py::class_<Buffers>(m, "Buffers")
+      .def(py::init<>())
+      .def_readwrite("depth", &Buffers::depth)
+      .def_readwrite("plan_nodes", &Buffers::plan_nodes)
+      .def_readwrite("plan_behaviors", &Buffers::plan_behaviors)
+      .def_readwrite("plan_mask", &Buffers::plan_mask);
+  py::class_<EnvCore>(m, "EnvCore")
+      .def(py::init<EnvConfig>(), py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("num_tasks", &EnvCore::num_tasks)
+      .def("task_id", [](const EnvCore& e, int i) { return e.task(i).id; })
+      .def("task_problem", &EnvCore::TaskProblem)
+      .def("node_names",
+           [](const EnvCore& e) {
+             std::vector<std::string> names;
+             for (const auto& n : e.area().topo.nodes) names.push_back(n.name);
+             return names;
+           })
+      .def("reset",
+           [](EnvCore& e, int index, Buffers& b) {
+             const ObsBuffers out = b.For(e);
+             StepInfo s;
+             {
+               py::gil_scoped_release release;
+               s = e.Reset(index, out);
+             }
+             return InfoDict(s, e.config().privileged);
+           })
+      .def("step",
+           [](EnvCore& e, double v, double w, Buffers& b) {
+             const ObsBuffers out = b.For(e);
+             StepInfo s;
+             {
+               py::gil_scoped_release release;
+               s = e.Step(v, w, out);
+             }
+             return InfoDict(s, e.config().privileged);
+           })
+      .def_property_readonly("active", &EnvCore::active)
+      .def("bind_agent", &EnvCore::BindAgent, py::arg("name"), py::arg("models") = "")
+      .def("agent_act", [](EnvCore& e, int agent) {
+        gnbench::Action a;
+        {
+          py::gil_scoped_release release;
+          a = e.AgentAct(agent);
+        }
+        return py::make_tuple(a.v, a.w);
+      });
+}

@@ -1,0 +1,161 @@
+"""gnbench.make's environment: the API checker, what it observes, its reward, and bad input."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gnbench
+
+
+def test_the_checker_passes_plain_and_privileged():
+    for privileged in (False, True):
+        gnbench.check_env(
+            gnbench.make(area="demo", depth=(40, 30), frame_stack=3, privileged=privileged)
+        )
+    gnbench.check_env(gnbench.make(area="demo", render_mode="rgb_array"))
+
+
+def test_the_checker_finds_a_broken_environment():
+    env = gnbench.make(area="demo")
+    env.observation_space.spaces["depth"].high[:] = 0.5  # nearer than the walls are
+    with pytest.raises(AssertionError, match="obs\\['depth'\\] lies outside its space"):
+        gnbench.check_env(env)
+
+
+def test_observations_hold_the_stack_the_plan_and_nothing_privileged():
+    env = gnbench.make(area="demo", depth=(64, 48), frame_stack=4)
+    obs, info = env.reset()
+    assert set(obs) == {"depth", "plan_nodes", "plan_behaviors", "plan_mask", "step"}
+    assert set(info) == {
+        "step",
+        "truncated",
+        "task_id",
+        "plan_length",
+        "max_index",
+        "last_valid_index",
+    }
+    assert obs["depth"].shape == (4, 48, 64) and obs["depth"].dtype == np.float32
+    # The first frame stands for the ones before the start; millimetres / 1000.
+    assert all(np.array_equal(obs["depth"][k], obs["depth"][0]) for k in range(4))
+    mm = obs["depth"].astype(np.float64) * 1000
+    assert np.allclose(mm, np.round(mm), atol=1e-3) and obs["depth"].max() <= 3.5
+    n = info["plan_length"]
+    assert obs["plan_mask"].sum() == n and np.all(obs["plan_nodes"][:n] >= 0)
+    assert np.all(obs["plan_nodes"][n:] == -1) and obs["plan_behaviors"][n - 1] == -1
+    # A step: the newest frame last, the older ones shifted.
+    before = obs["depth"].copy()
+    obs, *_ = env.step([0.5, 0.0])
+    assert np.array_equal(obs["depth"][:3], before[1:]) and obs["step"] == 1
+
+
+def test_privileged_adds_the_pose_node_and_plan_index():
+    env = gnbench.make(area="demo", privileged=True)
+    obs, info = env.reset(options={"task_id": 3})
+    assert info["task_id"] == 3 and info["plan_index"] == 0
+    assert obs["node"] == obs["plan_nodes"][0], "at the start, on the plan's first node"
+    assert obs["pose"].shape == (3,) and tuple(obs["pose"]) == info["pose"]
+
+
+def test_the_reward_counts_new_plan_nodes_and_the_end():
+    env = gnbench.make(area="demo", privileged=True)
+    expert = gnbench.agents.make("expert", env)
+    obs, info = env.reset(options={"task_id": 0})
+    total, term, trunc = 0.0, False, False
+    while not (term or trunc):
+        obs, r, term, trunc, info = env.step(expert.act(obs))
+        total += r
+    assert info["outcome"] == "success" and term and not trunc
+    assert total == info["plan_length"] - 1 + 5.0
+    custom = gnbench.make(area="demo", reward_fn=lambda prev, now: -1.0)
+    custom.reset()
+    assert custom.step([0.0, 0.0])[1] == -1.0
+
+
+def test_the_step_limit_truncates():
+    env = gnbench.make(area="demo", max_steps=3)
+    env.reset()
+    for _ in range(3):
+        _, _, term, trunc, info = env.step([0.0, 0.0])
+    assert trunc and not term and info["outcome"] == "step limit"
+
+
+def test_resets_take_the_tasks_in_order():
+    env = gnbench.make(area="demo", tasks="random:3", seed=5)
+    ids = [env.reset()[1]["task_id"] for _ in range(4)]
+    assert ids == [0, 1, 2, 0]
+
+
+def test_bad_actions():
+    env = gnbench.make(area="demo")
+    with pytest.raises(RuntimeError, match="call reset first"):
+        env.step([0.0, 0.0])
+    env.reset()
+    for bad in ([1.0], [[0.1, 0.2]], "go", [0.1, 0.2, 0.3]):
+        with pytest.raises(ValueError, match=r"expected shape \(2,\)"):
+            env.step(bad)
+    _, _, term, _, info = env.step([math.nan, 0.0])
+    assert term and info["outcome"] == "invalid action"
+    with pytest.raises(RuntimeError, match="the episode has ended"):
+        env.step([0.0, 0.0])
+    env.close()
+    with pytest.raises(RuntimeError, match="closed"):
+        env.reset()
+
+
+def test_bad_arguments_name_what_is_wrong():
+    with pytest.raises(ValueError, match="unknown area 'atlantis'"):
+        gnbench.make(area="atlantis")
+    with pytest.raises(ValueError, match="protocol: unknown protocol 'fast'"):
+        gnbench.make(protocol="fast")
+    with pytest.raises(ValueError, match="tasks: 'most'"):
+        gnbench.make(tasks="most")
+    with pytest.raises(ValueError, match="depth: expected"):
+        gnbench.make(depth=80)
+    with pytest.raises(ValueError, match="unknown environment"):
+        gnbench.make("gnbench/Other-v0")
+    with pytest.raises(ValueError, match="agent: unknown agent 'oracle'"):
+        gnbench.agents.make("oracle", gnbench.make())
+    with pytest.raises(ValueError, match="privileged=True"):
+        gnbench.agents.make("expert", gnbench.make())
+    env = gnbench.make(area="demo")
+    with pytest.raises(gnbench.TaskError, match="no task 99"):
+        env.reset(options={"task_id": 99})
+    short = gnbench.make(area="demo", max_plan_len=3)
+    with pytest.raises(ValueError, match="over max_plan_len 3"):
+        short.reset()
+
+
+def test_a_task_that_cannot_run_is_skipped_in_turn_and_refused_when_picked(tmp_path):
+    # A task list (gnbench-eval's tasks.json format) whose first task's plan has an edge the map
+    # has not.
+    tasks = {
+        "area": "demo",
+        "tasks": [
+            {
+                "id": 0,
+                "area": "demo",
+                "start": {"x": 3.5, "y": 3.8, "yaw": 1.3},
+                "start_node": "office_1",
+                "goal_node": "office_2",
+                "plan": ["office_1", "office_2"],
+            },
+            {
+                "id": 1,
+                "area": "demo",
+                "start": {"x": 3.5, "y": 3.8, "yaw": 1.3},
+                "start_node": "office_1",
+                "goal_node": "office_2",
+                "plan": ["office_1", "office_1_door", "hallway_1-2r", "hallway_1-3r", "office_2"],
+            },
+        ],
+    }
+    path = tmp_path / "tasks.json"
+    path.write_text(json.dumps(tasks))
+    env = gnbench.make(area="demo", tasks=str(path))
+    assert env.reset()[1]["task_id"] == 1, "task 0 cannot run: skipped"
+    with pytest.raises(
+        gnbench.TaskError,
+        match="task 0 of demo cannot run: invalid task: .*no edge office_1 -> office_2",
+    ):
+        env.reset(options={"task_id": 0})
