@@ -6,12 +6,15 @@
 #include <pybind11/stl.h>
 
 #include "server/gym/env_core.h"
+#include "server/gym/vector_core.h"
 
 namespace py = pybind11;
 using gnbench::gym::EnvConfig;
 using gnbench::gym::EnvCore;
 using gnbench::gym::ObsBuffers;
 using gnbench::gym::StepInfo;
+using gnbench::gym::VectorBuffers;
+using gnbench::gym::VectorCore;
 
 namespace {
 
@@ -38,6 +41,37 @@ struct Buffers {
   }
 };
 
+// The batched buffers of a VectorCore, checked against its sizes.
+struct Batch {
+  py::array_t<float, py::array::c_style> depth;
+  py::array_t<int32_t, py::array::c_style> plan_nodes, plan_behaviors, step, task_id, max_index,
+      outcome, node, plan_index;
+  py::array_t<uint8_t, py::array::c_style> plan_mask, terminated, truncated;
+  py::array_t<double, py::array::c_style> reward, pose;
+  VectorBuffers For(VectorCore& v) {
+    const EnvConfig& c = v.env(0).config();
+    const size_t n = v.size();
+    VectorBuffers b;
+    b.depth = Data(depth, n * c.frame_stack * c.width * c.height, "depth");
+    b.plan_nodes = Data(plan_nodes, n * c.max_plan_len, "plan_nodes");
+    b.plan_behaviors = Data(plan_behaviors, n * c.max_plan_len, "plan_behaviors");
+    b.plan_mask = Data(plan_mask, n * c.max_plan_len, "plan_mask");
+    b.step = Data(step, n, "step");
+    b.reward = Data(reward, n, "reward");
+    b.terminated = Data(terminated, n, "terminated");
+    b.truncated = Data(truncated, n, "truncated");
+    b.task_id = Data(task_id, n, "task_id");
+    b.max_index = Data(max_index, n, "max_index");
+    b.outcome = Data(outcome, n, "outcome");
+    if (c.privileged) {
+      b.pose = Data(pose, 3 * n, "pose");
+      b.node = Data(node, n, "node");
+      b.plan_index = Data(plan_index, n, "plan_index");
+    }
+    return b;
+  }
+};
+
 py::dict InfoDict(const StepInfo& s, bool privileged) {
   py::dict d;
   d["step"] = s.step;
@@ -47,6 +81,7 @@ py::dict InfoDict(const StepInfo& s, bool privileged) {
   d["plan_length"] = s.plan_length;
   d["max_index"] = s.max_index;
   d["last_valid_index"] = s.last_valid_index;
+  d["reward"] = s.reward;
   if (s.done) {
     d["outcome"] = s.outcome;
     d["reason"] = s.reason;
@@ -61,7 +96,52 @@ py::dict InfoDict(const StepInfo& s, bool privileged) {
 
 }  // namespace
 
+void BindVector(py::module_& m) {
+  py::class_<Batch>(m, "Batch")
+      .def(py::init<>())
+      .def_readwrite("depth", &Batch::depth)
+      .def_readwrite("plan_nodes", &Batch::plan_nodes)
+      .def_readwrite("plan_behaviors", &Batch::plan_behaviors)
+      .def_readwrite("plan_mask", &Batch::plan_mask)
+      .def_readwrite("step", &Batch::step)
+      .def_readwrite("reward", &Batch::reward)
+      .def_readwrite("terminated", &Batch::terminated)
+      .def_readwrite("truncated", &Batch::truncated)
+      .def_readwrite("task_id", &Batch::task_id)
+      .def_readwrite("max_index", &Batch::max_index)
+      .def_readwrite("outcome", &Batch::outcome)
+      .def_readwrite("pose", &Batch::pose)
+      .def_readwrite("node", &Batch::node)
+      .def_readwrite("plan_index", &Batch::plan_index);
+  py::class_<VectorCore>(m, "VectorCore")
+      .def(py::init<EnvConfig, int, int>(), py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("size", &VectorCore::size)
+      .def("reset",
+           [](VectorCore& v, Batch& b) {
+             const VectorBuffers out = b.For(v);
+             py::gil_scoped_release release;
+             v.Reset(out);
+           })
+      .def("step", [](VectorCore& v, py::array_t<double, py::array::c_style> actions, Batch& b) {
+        if (actions.ndim() != 2 || actions.shape(0) != v.size() || actions.shape(1) != 2) {
+          throw std::invalid_argument("actions: expected shape (" + std::to_string(v.size()) +
+                                      ", 2) of numbers (v, w per environment)");
+        }
+        const VectorBuffers out = b.For(v);
+        const double* a = actions.data();
+        py::gil_scoped_release release;
+        v.Step(a, out);
+      });
+  m.def("outcome_names", [] {
+    std::vector<std::string> names;
+    for (int o = 0; o <= static_cast<int>(gnbench::Outcome::kInvalidAction); ++o)
+      names.push_back(gnbench::OutcomeName(static_cast<gnbench::Outcome>(o)));
+    return names;
+  });
+}
+
 PYBIND11_MODULE(_core, m) {
+  BindVector(m);
   m.doc() = "gnbench's environment core (C++)";
   py::register_exception<gnbench::gym::StateError>(m, "StateError", PyExc_RuntimeError);
   py::class_<EnvConfig>(m, "EnvConfig")

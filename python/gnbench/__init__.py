@@ -11,6 +11,7 @@ from ._version import __version__
 from .errors import Error, TaskError
 from . import spaces
 from .env import ENV_ID, GraphNavEnv, make
+from .vector import VectorEnv
 from . import agents
 from .checker import check_env
 
@@ -22,6 +23,7 @@ __all__ = [
     "ENV_ID",
     "GraphNavEnv",
     "make",
+    "VectorEnv",
     "agents",
     "check_env",
 ]

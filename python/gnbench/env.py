@@ -23,20 +23,13 @@ DEMO_MAPS = os.path.join(HERE, "data", "maps", "demo")
 MODELS = os.path.join(HERE, "data", "models")
 V_MAX, W_MAX = 0.5, 1.5  # the robot's limits (m/s, rad/s): larger commands are capped
 CLIP_M = 3.5  # the camera's range: depth beyond reads 3.5 m
-SUCCESS_BONUS, FAILURE_PENALTY = 5.0, -5.0
-FAILURES = {"deviation", "collision", "stuck", "invalid action", "agent failure"}
 
 
 def default_reward(previous, info):
-    """1 for each new plan node reached, then 5 on success and -5 on a failure (deviation,
-    collision, stuck, an invalid action); 0 at the step limit."""
-    r = float(info["max_index"] - previous["max_index"])
-    outcome = info.get("outcome")
-    if outcome == "success":
-        r += SUCCESS_BONUS
-    elif outcome in FAILURES:
-        r += FAILURE_PENALTY
-    return r
+    """1 for each new plan node reached, then +5 on success and -5 on a failure (deviation,
+    collision, stuck, an invalid action); 0 at the step limit. Computed by the core
+    (server/gym/env_core.h), for VectorEnv alike."""
+    return info["reward"]
 
 
 class GraphNavEnv(Base):
@@ -204,7 +197,7 @@ class GraphNavEnv(Base):
 
 
 def _public(info):
-    return {k: v for k, v in info.items() if k != "done"}
+    return {k: v for k, v in info.items() if k not in ("done", "reward")}
 
 
 def _size(depth):

@@ -123,9 +123,19 @@ StepInfo EnvCore::Step(double v, double w, const ObsBuffers& out) {
   Action a;
   a.v = v;
   a.w = w;
+  const int before = episode_->max_index();
   episode_->Apply(a);
   if (!episode_->done()) Observe(out, false);
-  return Info();
+  StepInfo s = Info();
+  s.reward = s.max_index - before;
+  if (s.done) {
+    const Outcome o = episode_->record().outcome;
+    if (o == Outcome::kSuccess) s.reward += kSuccessBonus;
+    if (o == Outcome::kDeviation || o == Outcome::kCollision || o == Outcome::kStuck ||
+        o == Outcome::kInvalidAction || o == Outcome::kAgentFailure)
+      s.reward += kFailurePenalty;
+  }
+  return s;
 }
 
 EpisodeRecord EnvCore::Record() {

@@ -52,6 +52,10 @@ struct ObsBuffers {
   double* pose = nullptr;             // 3 (x, y, yaw), privileged only
 };
 
+// The default reward (docs/python.md): 1 for each new plan node reached, then +5 on success and
+// -5 on a deviation, collision, stuck, invalid action or agent failure; 0 at the step limit.
+constexpr double kSuccessBonus = 5.0, kFailurePenalty = -5.0;
+
 // What a step (or a reset) tells besides the observation.
 struct StepInfo {
   int step = 0;
@@ -64,6 +68,7 @@ struct StepInfo {
   int node = -1;                            // privileged: the annotated node
   int plan_index = -1;                      // privileged: its index in the plan, -1 none
   Pose2 pose;                               // privileged
+  double reward = 0;                        // the default reward of the step (0 at a reset)
 };
 
 class EnvCore {
