@@ -13,6 +13,7 @@ from . import spaces
 from .env import ENV_ID, GraphNavEnv, make
 from .vector import VectorEnv
 from . import agents
+from . import data
 from .checker import check_env
 
 __all__ = [
@@ -25,5 +26,6 @@ __all__ = [
     "make",
     "VectorEnv",
     "agents",
+    "data",
     "check_env",
 ]
