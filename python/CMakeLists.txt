@@ -30,4 +30,17 @@ add_custom_command(OUTPUT ${pkg}/.copied
   COMMAND ${CMAKE_COMMAND} -E touch ${pkg}/.copied
   DEPENDS ${py_sources} ${demo_files} ${model_files}
   COMMENT "the gnbench Python package in build/python/gnbench")
-add_custom_target(gnbench_python ALL DEPENDS ${pkg}/.copied gnbench_core)
+# The gRPC stubs inside the package (gnbench._proto), with Debian's grpc_python_plugin; the
+# service module imports its messages relatively.
+find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+set(stubs ${pkg}/_proto)
+add_custom_command(OUTPUT ${stubs}/gnbench_pb2.py ${stubs}/gnbench_pb2_grpc.py
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${stubs}
+  COMMAND protobuf::protoc -I ${PROJECT_SOURCE_DIR}/proto --python_out=${stubs} --grpc_out=${stubs}
+    --plugin=protoc-gen-grpc=${GRPC_PYTHON_PLUGIN} ${PROJECT_SOURCE_DIR}/proto/gnbench.proto
+  COMMAND sed -i "s/^import gnbench_pb2 as/from . import gnbench_pb2 as/" ${stubs}/gnbench_pb2_grpc.py
+  COMMAND ${CMAKE_COMMAND} -E touch ${stubs}/__init__.py
+  DEPENDS ${PROJECT_SOURCE_DIR}/proto/gnbench.proto
+  COMMENT "the gRPC stubs in build/python/gnbench/_proto")
+add_custom_target(gnbench_python ALL DEPENDS ${pkg}/.copied ${stubs}/gnbench_pb2_grpc.py
+  gnbench_core)

@@ -14,6 +14,7 @@ from .env import ENV_ID, GraphNavEnv, make
 from .vector import VectorEnv
 from . import agents
 from . import data
+from . import remote
 from .checker import check_env
 
 __all__ = [
@@ -27,5 +28,6 @@ __all__ = [
     "VectorEnv",
     "agents",
     "data",
+    "remote",
     "check_env",
 ]

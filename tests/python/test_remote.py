@@ -1,0 +1,89 @@
+"""gnbench.remote.run against a real gnbench-server on a loopback port: one Python policy gives the
+same episodes through the server as in gnbench.make's environment; refusals are gnbench.Error."""
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+import gnbench
+from conftest import BIN
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    log = tmp_path_factory.mktemp("server") / "out"
+    with open(log, "w") as out:
+        p = subprocess.Popen(
+            [os.path.join(BIN, "gnbench-server"), "--port", "0", "--workers", "1"],
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
+    try:
+        for _ in range(300):
+            lines = [l for l in log.read_text().splitlines() if l.startswith("listening on ")]
+            if lines:
+                break
+            time.sleep(0.1)
+        assert lines, log.read_text()
+        yield lines[0].split()[2]
+    finally:
+        p.send_signal(signal.SIGTERM)
+        p.wait(timeout=30)
+
+
+class Steer:
+    """A deterministic policy of the depth and the plan: towards the more open side, slower near
+    walls; it counts its resets."""
+
+    def __init__(self):
+        self.resets = 0
+
+    def reset(self, episode_info):
+        self.resets += 1
+        assert episode_info["plan"] and episode_info["task_id"] >= 0
+
+    def act(self, obs):
+        d = obs["depth"][-1]
+        h, w = d.shape
+        band = d[h // 3 : h // 2]
+        left, right = float(band[:, : w // 2].mean()), float(band[:, w // 2 :].mean())
+        ahead = float(band[:, w // 3 : 2 * w // 3].min())
+        turn = 0.8 * (left - right) + 0.05 * float(obs["plan_behaviors"][0] - 2)
+        return (0.4 if ahead > 0.6 else 0.05) * float(obs["plan_mask"].sum() > 0), turn
+
+
+def test_one_policy_gives_the_same_episodes_remote_and_local(server):
+    kw = dict(tasks="random:4", seed=3, depth=(32, 24), frame_stack=2)
+    remote_policy = Steer()
+    result = gnbench.remote.run(remote_policy, server=server, areas=["demo"], name="steer", **kw)
+    assert result.job and result.summary["state"] == "JOB_DONE"
+    assert len(result.episodes) == 4 and remote_policy.resets == 4
+    env = gnbench.make(area="demo", **kw)
+    local = Steer()
+    for e in result.episodes:
+        obs, info = env.reset(options={"task_id": e["task_id"]})
+        local.reset(
+            {
+                "plan": [env.node_names[i] for i in obs["plan_nodes"][obs["plan_mask"] > 0]],
+                "task_id": info["task_id"],
+            }
+        )
+        while True:
+            obs, _, term, trunc, info = env.step(local.act(obs))
+            if term or trunc:
+                break
+        assert (info["outcome"], info["step"]) == (e["outcome"], e["steps"]), e
+    assert result.summary["successes"] == sum(e["outcome"] == "success" for e in result.episodes)
+
+
+def test_a_refused_run_is_a_gnbench_error(server):
+    with pytest.raises(gnbench.Error) as refused:
+        gnbench.remote.run(Steer(), server=server, areas=["atlantis"], tasks="random:1")
+    assert refused.value.code == "INVALID_ARGUMENT"
+    assert "unknown area 'atlantis'" in refused.value.message
+    with pytest.raises(gnbench.Error) as gone:
+        gnbench.remote.run(Steer(), server="127.0.0.1:1", tasks="random:1")
+    assert gone.value.code == "UNAVAILABLE"
