@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
 project(gnbench VERSION 0.1.0 LANGUAGES CXX)
+# The version of proto/gnbench.proto's services as clients see them: raised with any change that
+# an older client would misread. The server tells it in ListAreas; the Python package refuses a
+# server of another one.
+set(GNBENCH_PROTOCOL 1)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -15,6 +15,7 @@ from .vector import VectorEnv
 from . import agents
 from . import data
 from . import remote
+from .client import Client
 from .checker import check_env
 
 __all__ = [
@@ -29,5 +30,6 @@ __all__ = [
     "agents",
     "data",
     "remote",
+    "Client",
     "check_env",
 ]

@@ -10,3 +10,6 @@ add_library(gnbench_service
   worker_service.cc)
 target_link_libraries(gnbench_service PUBLIC gnbench_jobs gnbench_submissions gRPC::grpc++
   PRIVATE nlohmann_json::nlohmann_json)
+# What ListAreas tells a client of the server (the Python package compares the protocol).
+target_compile_definitions(gnbench_service PRIVATE GNBENCH_VERSION="${PROJECT_VERSION}"
+  GNBENCH_PROTOCOL=${GNBENCH_PROTOCOL})

@@ -1,6 +1,9 @@
 """The package as the build put it together (build/python), the source tree and the shared maps."""
 import os
+import signal
+import subprocess
 import sys
+import time
 
 import pytest
 
@@ -19,3 +22,25 @@ def have_shared_maps():
 
 
 shared = pytest.mark.skipif(not have_shared_maps(), reason="no ../shared/graphnav-maps")
+
+
+@pytest.fixture(scope="session")
+def server(tmp_path_factory):
+    log = tmp_path_factory.mktemp("server") / "out"
+    with open(log, "w") as out:
+        p = subprocess.Popen(
+            [os.path.join(BIN, "gnbench-server"), "--port", "0", "--workers", "1"],
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
+    try:
+        for _ in range(300):
+            lines = [l for l in log.read_text().splitlines() if l.startswith("listening on ")]
+            if lines:
+                break
+            time.sleep(0.1)
+        assert lines, log.read_text()
+        yield lines[0].split()[2]
+    finally:
+        p.send_signal(signal.SIGTERM)
+        p.wait(timeout=30)

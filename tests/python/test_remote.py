@@ -1,37 +1,9 @@
 """gnbench.remote.run against a real gnbench-server on a loopback port: one Python policy gives the
 same episodes through the server as in gnbench.make's environment; refusals are gnbench.Error."""
-import os
-import signal
-import subprocess
-import time
-
 import numpy as np
 import pytest
 
 import gnbench
-from conftest import BIN
-
-
-@pytest.fixture(scope="module")
-def server(tmp_path_factory):
-    log = tmp_path_factory.mktemp("server") / "out"
-    with open(log, "w") as out:
-        p = subprocess.Popen(
-            [os.path.join(BIN, "gnbench-server"), "--port", "0", "--workers", "1"],
-            stdout=out,
-            stderr=subprocess.STDOUT,
-        )
-    try:
-        for _ in range(300):
-            lines = [l for l in log.read_text().splitlines() if l.startswith("listening on ")]
-            if lines:
-                break
-            time.sleep(0.1)
-        assert lines, log.read_text()
-        yield lines[0].split()[2]
-    finally:
-        p.send_signal(signal.SIGTERM)
-        p.wait(timeout=30)
 
 
 class Steer:

@@ -14,6 +14,8 @@ grpc::Status HandleListAreas(const AreaRegistry& areas, const proto::ListAreasRe
     s->set_width_m(a->width_m());
     s->set_height_m(a->height_m());
   }
+  response->set_server_version(GNBENCH_VERSION);
+  response->set_protocol(GNBENCH_PROTOCOL);
   return grpc::Status::OK;
 }
 
