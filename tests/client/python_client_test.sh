@@ -11,7 +11,7 @@ server=$!
 for _ in $(seq 100); do grep -q "listening on" "$tmp/server.out" && break; sleep 0.1; done
 address=$(sed -n 's/^listening on \([^ ]*\).*/\1/p' "$tmp/server.out")
 [[ -n "$address" ]] || { echo "server did not start"; cat "$tmp/server.err"; exit 1; }
-/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --stubs "$bin/python" \
+/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --package "$bin/python" \
   --tasks random:2 --seed 1 --max-steps 60 --name py-example | tee "$tmp/agent.out"
 [[ $(grep -c "^  result: " "$tmp/agent.out") == 2 ]] || { echo "expected two episode results"; exit 1; }
 grep -q "JOB_DONE: success" "$tmp/agent.out" || { echo "the run did not finish"; exit 1; }
@@ -21,14 +21,14 @@ grep -q '"agent": "py-example"' "$tmp/report.json" || { echo "report lacks the a
 grep -q '"episodes": 2' "$tmp/report.json" || { echo "report lacks the episodes"; exit 1; }
 "$bin/gnbench" --server "$address" jobs | grep -q "$job .*py-example\*" || { echo "jobs does not list the remote run"; exit 1; }
 # A leaderboard submission: the suite's split fixes the areas and tasks (the demo's 24).
-/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --stubs "$bin/python" \
+/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --package "$bin/python" \
   --suite demo-v1 --split val --name py-example --entry "Python example" --width 32 --height 24 >"$tmp/suite.out"
 [[ $(grep -c "^  result: " "$tmp/suite.out") == 24 ]] || { echo "expected 24 episode results"; tail "$tmp/suite.out"; exit 1; }
 "$bin/gnbench" --server "$address" standings demo-v1 --split val | grep -q "| 1 | Python example | anonymous |" \
   || { echo "the standings lack the remote submission"; exit 1; }
 # A refused start comes back as one readable line and exit 2.
 set +e
-/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --stubs "$bin/python" --area nowhere 2>"$tmp/err"
+/usr/bin/python3 "$src/client/python/remote_agent.py" --server "$address" --package "$bin/python" --area nowhere 2>"$tmp/err"
 rc=$?
 set -e
 [[ $rc == 2 ]] || { echo "expected exit 2, got $rc"; exit 1; }
