@@ -158,6 +158,17 @@ class GraphNavEnv(Base):
             raise TaskError(f"no task of {self._config.area} can run")
         self._next = (index + 1) % self._core.num_tasks
         self._info, self._episodes = info, self._episodes + 1
+        plan = [self.node_names[i] for i in self._buf.plan_nodes[: info["plan_length"]]]
+        # What gnbench.remote.run hands a policy's reset for the same episode.
+        self.episode_info = {
+            "episode": self._episodes - 1,
+            "area": self._config.area,
+            "task_id": info["task_id"],
+            "start_node": plan[0],
+            "goal_node": plan[-1],
+            "plan": plan,
+            "max_steps": self._config.max_steps,
+        }
         return self._obs(info), _public(info)
 
     def step(self, action):

@@ -14,3 +14,9 @@ set_tests_properties(docs_cpp_agent_example PROPERTIES
 gnbench_script_test(readme_test /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.py)
 set_tests_properties(readme_test PROPERTIES TIMEOUT 1800)
 set_tests_properties(readme_test PROPERTIES RESOURCE_LOCK python_stubs)
+
+# docs/python.md's tutorial, its five steps with small counts (a server of its own on a free port).
+gnbench_script_test(docs_python_tutorial /usr/bin/python3
+  ${PROJECT_SOURCE_DIR}/docs/examples/tutorial.py --out ${PROJECT_BINARY_DIR}/tutorial --small)
+set_tests_properties(docs_python_tutorial PROPERTIES
+  PASS_REGULAR_EXPRESSION "1\\. dataset: 4 trajectories.*3\\. on 3 demo tasks.*4\\. DAgger: [0-9]+ frames.*5\\. demo-v1 val: job job-")

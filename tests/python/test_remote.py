@@ -15,7 +15,7 @@ class Steer:
 
     def reset(self, episode_info):
         self.resets += 1
-        assert episode_info["plan"] and episode_info["task_id"] >= 0
+        self.infos = getattr(self, "infos", []) + [episode_info]
 
     def act(self, obs):
         d = obs["depth"][-1]
@@ -37,18 +37,16 @@ def test_one_policy_gives_the_same_episodes_remote_and_local(server):
     local = Steer()
     for e in result.episodes:
         obs, info = env.reset(options={"task_id": e["task_id"]})
-        local.reset(
-            {
-                "plan": [env.node_names[i] for i in obs["plan_nodes"][obs["plan_mask"] > 0]],
-                "task_id": info["task_id"],
-            }
-        )
+        local.reset(env.episode_info)
         while True:
             obs, _, term, trunc, info = env.step(local.act(obs))
             if term or trunc:
                 break
         assert (info["outcome"], info["step"]) == (e["outcome"], e["steps"]), e
     assert result.summary["successes"] == sum(e["outcome"] == "success" for e in result.episodes)
+    # Both hand the policy's reset the same episode_info, the episode's index aside.
+    strip = lambda i: {k: v for k, v in i.items() if k != "episode"}  # noqa: E731
+    assert [strip(i) for i in remote_policy.infos] == [strip(i) for i in local.infos]
 
 
 def test_a_refused_run_is_a_gnbench_error(server):
