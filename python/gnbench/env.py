@@ -58,20 +58,20 @@ class GraphNavEnv(Base):
     ):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: {render_mode!r} is not None or 'rgb_array'")
-        width, height = _size(depth)
-        c = _core.EnvConfig()
-        folders = [maps] if isinstance(maps, (str, os.PathLike)) else list(maps or [])
-        c.maps = [os.fspath(m) for m in folders] + [
-            DEMO_MAPS
-        ]  # a list assigned whole: pybind11 copies
-        c.area, c.tasks, c.seed, c.protocol = str(area), os.fspath(tasks), int(seed), str(protocol)
-        c.width, c.height, c.frame_stack = width, height, int(frame_stack)  # noqa
-        c.privileged, c.max_steps, c.max_plan_len = (
-            bool(privileged),
-            int(max_steps),
-            int(max_plan_len),
+        c = config(
+            maps,
+            area,
+            tasks,
+            seed,
+            protocol,
+            depth,
+            frame_stack,
+            privileged,
+            max_steps,
+            max_plan_len,
+            models,
         )
-        c.models = os.fspath(models) if models else MODELS
+        width, height = c.width, c.height
         self._core = _core.EnvCore(c)
         self._config, self._privileged = c, bool(privileged)
         self.render_mode, self._reward_fn = render_mode, reward_fn or default_reward
@@ -205,6 +205,32 @@ class GraphNavEnv(Base):
     def _check_open(self):
         if self._closed:
             raise RuntimeError("the environment is closed")
+
+
+def config(
+    maps,
+    area,
+    tasks,
+    seed,
+    protocol,
+    depth,
+    frame_stack,
+    privileged,
+    max_steps,
+    max_plan_len,
+    models,
+):
+    """The core's configuration of make()'s (and VectorEnv's) arguments; the demo area is always
+    among the maps."""
+    width, height = _size(depth)
+    c = _core.EnvConfig()
+    folders = [maps] if isinstance(maps, (str, os.PathLike)) else list(maps or [])
+    c.maps = [os.fspath(m) for m in folders] + [DEMO_MAPS]  # a list assigned whole: pybind11 copies
+    c.area, c.tasks, c.seed, c.protocol = str(area), os.fspath(tasks), int(seed), str(protocol)
+    c.width, c.height, c.frame_stack = width, height, int(frame_stack)
+    c.privileged, c.max_steps, c.max_plan_len = bool(privileged), int(max_steps), int(max_plan_len)
+    c.models = os.fspath(models) if models else MODELS
+    return c
 
 
 def _public(info):

@@ -9,7 +9,7 @@ import os
 import numpy as np
 
 from . import _core
-from .env import CLIP_M, DEMO_MAPS, MODELS, V_MAX, W_MAX, _size, spaces
+from .env import CLIP_M, V_MAX, W_MAX, config, spaces
 
 OUTCOMES = _core.outcome_names()
 
@@ -33,18 +33,20 @@ class VectorEnv:
         models=None,
         threads=None,
     ):
-        width, height = _size(depth)
-        c = _core.EnvConfig()
-        folders = [maps] if isinstance(maps, (str, os.PathLike)) else list(maps or [])
-        c.maps = [os.fspath(m) for m in folders] + [DEMO_MAPS]
-        c.area, c.tasks, c.seed, c.protocol = str(area), os.fspath(tasks), int(seed), str(protocol)
-        c.width, c.height, c.frame_stack = width, height, int(frame_stack)
-        c.privileged, c.max_steps, c.max_plan_len = (
-            bool(privileged),
-            int(max_steps),
-            int(max_plan_len),
+        c = config(
+            maps,
+            area,
+            tasks,
+            seed,
+            protocol,
+            depth,
+            frame_stack,
+            privileged,
+            max_steps,
+            max_plan_len,
+            models,
         )
-        c.models = os.fspath(models) if models else MODELS
+        width, height = c.width, c.height
         self.num_envs = int(n)
         self._core = _core.VectorCore(c, self.num_envs, int(threads or min(n, os.cpu_count() or 1)))
         self._privileged = bool(privileged)
