@@ -32,6 +32,7 @@ from selenium import webdriver  # noqa: E402
 from selenium.webdriver.chrome.options import Options  # noqa: E402
 from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
+from selenium.common.exceptions import StaleElementReferenceException  # noqa: E402
 from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 
 
@@ -162,6 +163,16 @@ def check_api(base, http_addr, board, ids, subs, standings):
         )
 
 
+def status_text(driver):
+    """The status line's text; the live page redraws it, so a stale element is read again."""
+    for _ in range(50):
+        try:
+            return driver.find_element(By.ID, "status").text
+        except StaleElementReferenceException:
+            time.sleep(0.05)
+    fail("the status line kept being redrawn")
+
+
 def chromium():
     o = Options()
     o.binary_location = "/usr/bin/chromium"
@@ -264,14 +275,13 @@ def main():
         check_standings_page(driver, load, standings)
         check_submission_page(driver, load, wait, ids[0], subs[ids[0]])
         load(f"#/submission/{live}")
-        first = driver.find_element(By.ID, "status").text
-        WebDriverWait(driver, 300).until(
-            lambda d: d.find_element(By.ID, "status").text.startswith("finished")
+        first = status_text(driver)
+        # The live page redraws the status line while it is read: a stale element is read again.
+        WebDriverWait(driver, 300, ignored_exceptions=[StaleElementReferenceException]).until(
+            lambda d: status_text(d).startswith("finished")
         )
         final = board.GetSubmission(pb.GetSubmissionRequest(id=live))
-        check(
-            driver.find_element(By.ID, "status").text == final.submission.summary, "live status end"
-        )
+        check(status_text(driver) == final.submission.summary, "live status end")
         print(f"live status: '{first}' -> '{final.submission.summary}'")
         print("browser: ok")
     finally:
