@@ -1,6 +1,7 @@
 #include "server/gym/vector_core.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace gnbench::gym {
 
@@ -8,7 +9,7 @@ VectorCore::VectorCore(const EnvConfig& config, int n, int threads) {
   if (n < 1 || n > 256) throw std::invalid_argument("n: must lie in 1..256");
   for (int i = 0; i < n; ++i) envs_.push_back(std::make_unique<EnvCore>(config));
   next_.resize(n);
-  pending_.assign(n, false);
+  pending_.assign(n, 0);
   for (int i = 0; i < n; ++i) next_[i] = i % envs_[0]->num_tasks();
   threads_ = std::clamp(threads, 1, n);
   for (int w = 1; w < threads_; ++w) workers_.emplace_back([this, w] { Worker(w); });
@@ -23,37 +24,57 @@ VectorCore::~VectorCore() {
   for (std::thread& t : workers_) t.join();
 }
 
+namespace {
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+}  // namespace
+
+// Spins until ready() or kSpinSeconds have passed, then sleeps on cv_ until ready(). Whoever
+// makes ready() true changes the atomics, then takes mu_ before notifying, so no wake is lost.
+template <typename Ready>
+void VectorCore::Await(Ready ready) {
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(kSpinSeconds));
+  for (int i = 0; !ready(); ++i) {
+    CpuRelax();
+    if ((i & 63) == 63 && std::chrono::steady_clock::now() > until) {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, ready);
+      return;
+    }
+  }
+}
+
 void VectorCore::Worker(int w) {
   int seen = 0;
   for (;;) {
-    const std::function<void(int)>* work;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      work = work_;
-    }
+    Await([&] { return stop_.load() || generation_.load() != seen; });
+    if (stop_) return;
+    seen = generation_.load();
+    const std::function<void(int)>* work = work_;
     try {
       for (int i = w; i < size(); i += threads_) (*work)(i);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       if (!error_) error_ = std::current_exception();
     }
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      --busy_;
+    if (busy_.fetch_sub(1) == 1) {
+      { std::lock_guard<std::mutex> lock(mu_); }
+      cv_.notify_all();
     }
-    cv_.notify_all();
   }
 }
 
 void VectorCore::RunAll(const std::function<void(int)>& work) {
+  work_ = &work;  // published by the generation's store below
+  error_ = nullptr;
+  busy_ = threads_ - 1;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    work_ = &work;
-    busy_ = threads_ - 1;
-    error_ = nullptr;
     ++generation_;
   }
   cv_.notify_all();
@@ -63,8 +84,8 @@ void VectorCore::RunAll(const std::function<void(int)>& work) {
   } catch (...) {
     mine = std::current_exception();
   }
-  std::unique_lock<std::mutex> lock(mu_);
-  cv_.wait(lock, [&] { return busy_ == 0; });
+  Await([&] { return busy_.load() == 0; });
+  std::lock_guard<std::mutex> lock(mu_);  // error_ was written under it
   if (mine) std::rethrow_exception(mine);
   if (error_) std::rethrow_exception(error_);
 }
@@ -107,7 +128,7 @@ void VectorCore::ResetOne(int i, const VectorBuffers& out) {
     if (!s.done) break;
   }
   if (s.done) throw std::invalid_argument("tasks: no task of " + e.config().area + " can run");
-  pending_[i] = false;
+  pending_[i] = 0;
   Write(i, s, out);
 }
 

@@ -4,6 +4,7 @@
 // a single EnvCore of the same config whose first episode is task position i (mod the tasks), then
 // the next in order; an episode that ended is reset at the environment's next step, whose command
 // is then ignored (gymnasium 1.x's NEXT_STEP autoreset).
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <memory>
@@ -51,15 +52,21 @@ class VectorCore {
   void Worker(int w);
 
   std::vector<std::unique_ptr<EnvCore>> envs_;
-  std::vector<int> next_;      // each environment's next task position
-  std::vector<bool> pending_;  // ended: reset at the next step
+  std::vector<int> next_;         // each environment's next task position
+  std::vector<uint8_t> pending_;  // ended: reset at the next step (bytes: written by threads)
   // The pool: workers 1..threads-1 take environments w, w + threads, ...; the caller takes 0's.
+  // A hand-off (new work, work done) is awaited spinning for up to kSpin, then asleep on cv_:
+  // a step takes some 0.1 ms, and waking a sleeping thread costs about as much.
+  static constexpr double kSpinSeconds = 200e-6;
+  template <typename Ready>
+  void Await(Ready ready);
   std::vector<std::thread> workers_;
   std::mutex mu_;
   std::condition_variable cv_;
   const std::function<void(int)>* work_ = nullptr;
-  int generation_ = 0, busy_ = 0, threads_ = 1;
-  bool stop_ = false;
+  std::atomic<int> generation_{0}, busy_{0};
+  std::atomic<bool> stop_{false};
+  int threads_ = 1;
   std::exception_ptr error_;
 };
 
