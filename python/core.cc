@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+
 #include "server/gym/env_core.h"
 #include "server/gym/vector_core.h"
 
@@ -196,6 +198,17 @@ PYBIND11_MODULE(_core, m) {
              return InfoDict(s, e.config().privileged);
            })
       .def_property_readonly("active", &EnvCore::active)
+      .def("render",
+           [](const EnvCore& e, int scale) {
+             gnbench::RgbImage image;
+             {
+               py::gil_scoped_release release;
+               image = e.Render(scale);
+             }
+             py::array_t<uint8_t> out({image.rows, image.cols, 3});
+             std::memcpy(out.mutable_data(), image.data.data(), image.data.size() * 3);
+             return out;
+           })
       .def("bind_agent", &EnvCore::BindAgent, py::arg("name"), py::arg("models") = "")
       .def("agent_act", [](EnvCore& e, int agent) {
         gnbench::Action a;

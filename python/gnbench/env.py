@@ -23,6 +23,7 @@ DEMO_MAPS = os.path.join(HERE, "data", "maps", "demo")
 MODELS = os.path.join(HERE, "data", "models")
 V_MAX, W_MAX = 0.5, 1.5  # the robot's limits (m/s, rad/s): larger commands are capped
 CLIP_M = 3.5  # the camera's range: depth beyond reads 3.5 m
+MIN_RENDER_ROWS, RENDER_GAP = 600, 8  # render(): a small map is drawn larger; pixels between
 
 
 def default_reward(previous, info):
@@ -86,6 +87,7 @@ class GraphNavEnv(Base):
             np.array([-V_MAX, -W_MAX]), np.array([V_MAX, W_MAX]), dtype=np.float64
         )
         self._next, self._info, self._closed, self._episodes = 0, None, False, 0
+        self._render_scale = 1
 
     @property
     def num_tasks(self):
@@ -191,12 +193,26 @@ class GraphNavEnv(Base):
         return self._obs(info), reward, terminated, truncated, _public(info)
 
     def render(self):
-        """An RGB array: the depth stack's newest frame, nearer brighter (render_mode rgb_array)."""
+        """An RGB array (render_mode "rgb_array"): the area with its graph, the plan in yellow, the
+        path so far in teal and the robot in orange, beside the newest depth frame (nearer brighter)
+        scaled to the map's height. It shows the pose whatever `privileged` says: it is a picture
+        for people, never part of an observation."""
         if self.render_mode != "rgb_array":
             return None
+        self._check_open()
+        picture = self._core.render(self._render_scale)
+        if picture.shape[0] < MIN_RENDER_ROWS and self._render_scale == 1:
+            self._render_scale = -(-MIN_RENDER_ROWS // picture.shape[0])
+            picture = self._core.render(self._render_scale)
         d = self._buf.depth[-1]
+        k = max(1, picture.shape[0] // d.shape[0])
         g = (255 * (1 - np.clip(d / CLIP_M, 0, 1))).astype(np.uint8)
-        return np.repeat(g[:, :, None], 3, axis=2)
+        g = np.repeat(np.repeat(g, k, axis=0), k, axis=1)
+        rows = max(picture.shape[0], g.shape[0])
+        out = np.full((rows, picture.shape[1] + RENDER_GAP + g.shape[1], 3), 255, np.uint8)
+        out[: picture.shape[0], : picture.shape[1]] = picture
+        out[: g.shape[0], picture.shape[1] + RENDER_GAP :] = g[:, :, None]
+        return out
 
     def close(self):
         self._closed = True

@@ -9,6 +9,7 @@
 #include "server/common/file_io.h"
 #include "server/eval/task.h"
 #include "server/eval/task_check.h"
+#include "server/gym/episode_picture.h"
 #include "server/sim/sim.h"
 
 namespace gnbench::gym {
@@ -103,6 +104,8 @@ StepInfo EnvCore::Reset(int index, const ObsBuffers& out) {
   episode_ = std::make_unique<SteppedEpisode>(executor_, where_, task, needs, name,
                                               EpisodeSeed(config_.seed, task.id), options_);
   index_ = index;
+  path_.clear();
+  if (episode_->context().plan) path_.push_back(episode_->pose());  // set up: at the start
   if (!episode_->done()) {
     std::optional<bool> consistent_path;
     for (auto& b : agents_) {
@@ -125,6 +128,7 @@ StepInfo EnvCore::Step(double v, double w, const ObsBuffers& out) {
   a.w = w;
   const int before = episode_->max_index();
   episode_->Apply(a);
+  path_.push_back(episode_->pose());
   if (!episode_->done()) Observe(out, false);
   StepInfo s = Info();
   s.reward = s.max_index - before;
@@ -141,6 +145,10 @@ StepInfo EnvCore::Step(double v, double w, const ObsBuffers& out) {
 EpisodeRecord EnvCore::Record() {
   if (!episode_ || !episode_->done()) throw StateError("record: the episode is not done");
   return episode_->Finish();
+}
+
+RgbImage EnvCore::Render(int scale) const {
+  return DrawEpisode(*area_, episode_ ? episode_->context().plan : nullptr, path_, scale);
 }
 
 void EnvCore::Observe(const ObsBuffers& out, bool first) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "server/area/area.h"
+#include "server/area/image_io.h"
 #include "server/eval/agent.h"
 #include "server/eval/episode.h"
 #include "server/eval/executor.h"
@@ -96,6 +97,8 @@ class EnvCore {
   bool active() const { return episode_ && !episode_->done(); }
   // The finished episode's record (after done).
   EpisodeRecord Record();
+  // The area, the plan, the path driven since the reset and the robot (episode_picture.h).
+  RgbImage Render(int scale) const;
 
   // Binds a built-in agent (by registry name, its weights from `models` or the config's); its
   // index. Throws std::invalid_argument for an
@@ -120,6 +123,7 @@ class EnvCore {
   int index_ = -1;
   std::vector<std::unique_ptr<Bound>> agents_;
   std::vector<float> frames_;  // the stack, oldest first
+  std::vector<Pose2> path_;    // the poses since the reset, for Render
 };
 
 }  // namespace gnbench::gym

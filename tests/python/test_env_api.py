@@ -16,6 +16,29 @@ def test_the_checker_passes_plain_and_privileged():
     gnbench.check_env(gnbench.make(area="demo", render_mode="rgb_array"))
 
 
+def test_render_draws_the_map_the_path_and_the_depth():
+    assert gnbench.make(area="demo").render() is None
+    env = gnbench.make(area="demo", depth=(64, 48), render_mode="rgb_array")
+    path = lambda im: np.all(im == (0, 200, 200), axis=2).sum()  # noqa: E731
+    robot = lambda im: np.all(im == (255, 60, 0), axis=2).sum()  # noqa: E731
+    obs, _ = env.reset(options={"task_id": 3})
+    start = env.render()
+    assert start.dtype == np.uint8 and start.ndim == 3 and start.shape[2] == 3
+    assert path(start) == 0 and robot(start) > 20, "the robot at its start, no path yet"
+    for _ in range(10):
+        obs, _, terminated, truncated, _ = env.step([0.4, 0.3])
+        assert not (terminated or truncated)
+    after = env.render()
+    assert after.shape == start.shape and path(after) > 10, "the path driven so far"
+    # Right of the map: the newest depth frame, nearer brighter, scaled by a whole factor.
+    k = after.shape[0] // 48
+    preview = after[: 48 * k, -64 * k :, 0][::k, ::k]
+    expected = (255 * (1 - np.clip(obs["depth"][-1] / 3.5, 0, 1))).astype(np.uint8)
+    assert np.array_equal(preview, expected)
+    env.reset(options={"task_id": 3})
+    assert path(env.render()) == 0, "a reset starts a new path"
+
+
 def test_the_checker_finds_a_broken_environment():
     env = gnbench.make(area="demo")
     env.observation_space.spaces["depth"].high[:] = 0.5  # nearer than the walls are
