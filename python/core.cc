@@ -7,6 +7,7 @@
 
 #include <cstring>
 
+#include "python/remote_stream.h"
 #include "server/gym/env_core.h"
 #include "server/gym/vector_core.h"
 
@@ -17,6 +18,7 @@ using gnbench::gym::ObsBuffers;
 using gnbench::gym::StepInfo;
 using gnbench::gym::VectorBuffers;
 using gnbench::gym::VectorCore;
+using gnbench::python::RemoteStream;
 
 namespace {
 
@@ -142,8 +144,52 @@ void BindVector(py::module_& m) {
   });
 }
 
+// remote.run's transport (python/remote_stream.h).
+void BindRemote(py::module_& m) {
+  py::class_<RemoteStream>(m, "RemoteStream")
+      .def(py::init<std::string, std::string>(), py::call_guard<py::gil_scoped_release>())
+      .def("write",
+           [](RemoteStream& s, const py::bytes& message) {
+             const std::string m = message;
+             py::gil_scoped_release release;
+             return s.Write(m);
+           })
+      .def("writes_done", &RemoteStream::WritesDone, py::call_guard<py::gil_scoped_release>())
+      .def("cancel", &RemoteStream::Cancel)
+      // None at the end; (episode, step) for an observation, its depth in `frame`; else the
+      // message's bytes. Ctrl-C while waiting raises KeyboardInterrupt.
+      .def("read",
+           [](RemoteStream& s, py::array_t<float, py::array::c_style> frame) -> py::object {
+             bool observation = false;
+             int episode = 0, step = 0;
+             std::string other;
+             float* data = frame.mutable_data();
+             const size_t size = frame.size();
+             bool got = false;
+             {
+               py::gil_scoped_release release;
+               got = s.Read(data, size, &observation, &episode, &step, &other, [] {
+                 py::gil_scoped_acquire acquire;
+                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+               });
+             }
+             if (!got) return py::none();
+             if (observation) return py::make_tuple(episode, step);
+             return py::bytes(other);
+           })
+      .def("finish", [](RemoteStream& s) {
+        grpc::Status status;
+        {
+          py::gil_scoped_release release;
+          status = s.Finish();
+        }
+        return py::make_tuple(static_cast<int>(status.error_code()), status.error_message());
+      });
+}
+
 PYBIND11_MODULE(_core, m) {
   BindVector(m);
+  BindRemote(m);
   m.doc() = "gnbench's environment core (C++)";
   py::register_exception<gnbench::gym::StateError>(m, "StateError", PyExc_RuntimeError);
   py::class_<EnvConfig>(m, "EnvConfig")

@@ -96,6 +96,11 @@ class Client:
         """The finished job's report: markdown, json (its text), csv and the Table I cells."""
         return self._dict(self._call(self._bench.GetReport, self._pb.ReportRequest(job=job)))
 
+    def jobs(self, owner=""):
+        """The jobs the server holds (everybody's, or `owner`'s), newest first, as dicts."""
+        r = self._call(self._bench.ListJobs, self._pb.ListJobsRequest(owner=owner))
+        return [self._dict(j) for j in r.jobs]
+
     def cancel(self, job):
         return self._dict(self._call(self._bench.Cancel, self._pb.CancelRequest(job=job)).job)
 

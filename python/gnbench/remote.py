@@ -7,13 +7,10 @@ environment.
     result = gnbench.remote.run(agent, server="127.0.0.1:50051", areas=["demo"], tasks="random:5")
     result.episodes[0]["outcome"], result.summary["success"]
 """
-import queue
-
 import numpy as np
 
+from . import _core
 from .errors import Error
-
-_STOP = object()
 
 
 def _stubs():
@@ -75,9 +72,8 @@ class _Observer:
             "max_steps": e.max_steps,
         }
 
-    def observation(self, o):
-        frame = np.frombuffer(o.depth.depth_mm, "<u2").reshape(o.depth.height, o.depth.width)
-        frame = frame.astype(np.float32) / np.float32(1000)
+    def observation(self, frame, step):
+        """The obs of a step whose newest depth frame (metres, float32) is `frame`."""
         if self.first:
             self.stack[:] = frame
             self.first = False
@@ -89,7 +85,7 @@ class _Observer:
             "plan_nodes": self.nodes.copy(),
             "plan_behaviors": self.behaviors.copy(),
             "plan_mask": self.mask.copy(),
-            "step": np.int32(o.step),
+            "step": np.int32(step),
         }
 
 
@@ -144,7 +140,10 @@ def run(
                 start.entry.CopyFrom(pb.Entry(**entry) if isinstance(entry, dict) else entry)
         else:
             start.spec.CopyFrom(_spec(pb, areas, tasks, seed, protocol, max_steps, name))
-        return _drive(grpc, pb, rpc, channel, metadata, start, agent, frame_stack, max_plan_len)
+        stream = _core.RemoteStream(server, token or "")
+        return _drive(
+            grpc, pb, rpc, channel, metadata, stream, start, agent, frame_stack, max_plan_len
+        )
     finally:
         channel.close()
 
@@ -156,19 +155,21 @@ def _node_index(rpc, pb, channel, metadata, area, cache):
     return cache
 
 
-def _drive(grpc, pb, rpc, channel, metadata, start, agent, frame_stack, max_plan_len):
-    outbox = queue.Queue()
-    outbox.put(pb.AgentMessage(start=start))
-
-    def requests():
-        while (m := outbox.get()) is not _STOP:
-            yield m
-
-    result, index = RemoteResult(), {}
-    observer = None
-    call = rpc.RemoteAgentStub(channel).Run(requests(), metadata=metadata)
+def _drive(grpc, pb, rpc, channel, metadata, stream, start, agent, frame_stack, max_plan_len):
+    """The call: the C++ stream (python/remote_stream.h) reads ahead and converts each
+    observation's depth into `frame`; the other messages come as bytes."""
+    stream.write(pb.AgentMessage(start=start).SerializeToString())
+    frame = np.zeros((start.height, start.width), np.float32)
+    result, index, observer = RemoteResult(), {}, None
     try:
-        for m in call:
+        while (m := stream.read(frame)) is not None:
+            if isinstance(m, tuple):
+                episode, step = m
+                v, w = agent.act(observer.observation(frame, step))
+                action = pb.RemoteAction(episode=episode, step=step, v=float(v), w=float(w))
+                stream.write(pb.AgentMessage(action=action).SerializeToString())
+                continue
+            m = pb.ServerMessage.FromString(m)
             kind = m.WhichOneof("kind")
             if kind == "started":
                 result.job = m.started.id
@@ -179,44 +180,47 @@ def _drive(grpc, pb, rpc, channel, metadata, start, agent, frame_stack, max_plan
                         index, start.width, start.height, frame_stack, max_plan_len
                     )
                 agent.reset(observer.episode(m.episode))
-            elif kind == "observation":
-                v, w = agent.act(observer.observation(m.observation))
-                outbox.put(
-                    pb.AgentMessage(
-                        action=pb.RemoteAction(
-                            episode=m.observation.episode,
-                            step=m.observation.step,
-                            v=float(v),
-                            w=float(w),
-                        )
-                    )
-                )
             elif kind == "result":
-                r = m.result
-                result.episodes.append(
-                    {
-                        "task_id": r.task_id,
-                        "area": r.area,
-                        "outcome": r.outcome,
-                        "reason": r.reason,
-                        "steps": r.steps,
-                        "plan_completion": r.plan_completion,
-                    }
-                )
+                result.episodes.append(_episode(m.result))
             elif kind == "finished":
-                f = m.finished
-                result.summary = {
-                    "state": pb.JobState.Name(f.state),
-                    "done": f.done,
-                    "total": f.total,
-                    "successes": f.successes,
-                }
-                outbox.put(_STOP)
+                result.summary = _summary(pb, m.finished)
+                stream.writes_done()
     except KeyboardInterrupt:
-        call.cancel()
+        stream.cancel()
         raise
-    except grpc.RpcError as e:
+    except grpc.RpcError as e:  # the area's map (GetArea)
+        stream.cancel()
         raise Error(e.details(), code=e.code().name) from None
-    finally:
-        outbox.put(_STOP)
+    code, message = stream.finish()
+    if code != 0:
+        raise Error(message, code=_CODES.get(code, str(code)))
     return result
+
+
+def _episode(r):
+    return {
+        "task_id": r.task_id,
+        "area": r.area,
+        "outcome": r.outcome,
+        "reason": r.reason,
+        "steps": r.steps,
+        "plan_completion": r.plan_completion,
+    }
+
+
+def _summary(pb, f):
+    return {
+        "state": pb.JobState.Name(f.state),
+        "done": f.done,
+        "total": f.total,
+        "successes": f.successes,
+    }
+
+
+def _codes():
+    import grpc
+
+    return {c.value[0]: c.name for c in grpc.StatusCode}
+
+
+_CODES = _codes()

@@ -1,9 +1,35 @@
 """gnbench.remote.run against a real gnbench-server on a loopback port: one Python policy gives the
 same episodes through the server as in gnbench.make's environment; refusals are gnbench.Error."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
 import numpy as np
 import pytest
 
 import gnbench
+
+SLOW_POLICY = textwrap.dedent(
+    """
+    import sys, time
+    sys.path.insert(0, sys.argv[2])
+    import gnbench
+
+    class Slow:
+        def reset(self, episode_info):
+            pass
+
+        def act(self, obs):
+            print("acting", flush=True)
+            time.sleep(0.02)
+            return 0.0, 0.5
+
+    gnbench.remote.run(Slow(), server=sys.argv[1], tasks="random:20", name="interrupted")
+    """
+)
 
 
 class Steer:
@@ -57,3 +83,29 @@ def test_a_refused_run_is_a_gnbench_error(server):
     with pytest.raises(gnbench.Error) as gone:
         gnbench.remote.run(Steer(), server="127.0.0.1:1", tasks="random:1")
     assert gone.value.code == "UNAVAILABLE"
+
+
+def test_ctrl_c_cancels_the_job(server, tmp_path):
+    script = tmp_path / "slow.py"
+    script.write_text(SLOW_POLICY)
+    package = os.path.dirname(os.path.dirname(gnbench.__file__))
+    p = subprocess.Popen(
+        [sys.executable, str(script), server, package],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert p.stdout.readline() == "acting\n", p.stderr.read()
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
+    finally:
+        p.kill()
+    assert p.returncode != 0 and "KeyboardInterrupt" in err, err
+    client = gnbench.Client(server)
+    for _ in range(100):  # the server sees the call cancelled and ends the job
+        (job,) = [j for j in client.jobs() if j["spec"].get("agent") == "interrupted"]
+        if job.get("state") not in (None, "JOB_QUEUED", "JOB_RUNNING"):
+            break
+        time.sleep(0.1)
+    assert job["state"] == "JOB_CANCELLED" and job.get("done", 0) < 20, job
