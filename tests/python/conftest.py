@@ -17,6 +17,14 @@ MAPS = os.environ.get("GNBENCH_MAPS_DIR") or os.path.normpath(
 sys.path.insert(0, os.path.join(BIN, "python"))
 
 
+def native_env():
+    """The environment for the build's programs: without the sanitizer runtime that
+    python_sanitize_test preloads into Python (the programs link their own)."""
+    env = dict(os.environ)
+    env.pop("LD_PRELOAD", None)
+    return env
+
+
 def have_shared_maps():
     return os.path.exists(os.path.join(MAPS, "area_3.yaml"))
 
@@ -32,6 +40,7 @@ def server(tmp_path_factory):
             [os.path.join(BIN, "gnbench-server"), "--port", "0", "--workers", "1"],
             stdout=out,
             stderr=subprocess.STDOUT,
+            env=native_env(),
         )
     try:
         for _ in range(300):

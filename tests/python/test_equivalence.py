@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 import gnbench
-from conftest import BIN, MAPS, have_shared_maps
+from conftest import BIN, MAPS, have_shared_maps, native_env
 
 CASES = [("demo", "expert"), ("demo", "gtl")]
 if have_shared_maps():
@@ -37,6 +37,7 @@ def eval_episodes(tmp_path, area, agent):
             "--out",
             str(out),
         ],
+        env=native_env(),
         check=True,
         capture_output=True,
     )
