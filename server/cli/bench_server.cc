@@ -7,7 +7,8 @@
 //   - a remote agent's steps per second (each step a depth image out and a command back) vs the
 //     same episodes with an in-process agent that gives the same commands.
 //
-//   bench_server [--area demo] [--maps DIR] [--tasks N] [--workers K] [--json]
+//   bench_server [--area demo] [--maps DIR] [--tasks N] [--workers K] [--steps S]
+//                [--remote-episodes E] [--json]
 //   bench_server --soak N [--warmup W]: the server's memory over N cycles of submit / watch /
 //     cancel / remote run, and after a restart on the database they leave
 #include <fcntl.h>
@@ -331,8 +332,7 @@ void Renders(Bench& b, int renders) {
 }
 
 // 4. A remote agent vs the same commands in process.
-void RemoteAgentSteps(Bench& b, int steps) {
-  const int episodes = 4;
+void RemoteAgentSteps(Bench& b, int steps, int episodes) {
   const std::vector<NavTask> few(b.tasks.begin(), b.tasks.begin() + std::min<int>(episodes, b.n));
   EpisodeOptions ro;
   ro.max_steps = steps;
@@ -371,7 +371,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench_server: the gRPC server's cost over in-process runs"};
   std::string area_name = "demo";
   std::vector<std::string> maps;
-  int n = 48, workers = 2, renders = 200, steps = 100;
+  int n = 48, workers = 2, renders = 200, steps = 100, remote_episodes = 4;
   bool json = false;
   app.add_option("--area", area_name, "area to run");
   app.add_option("--maps", maps, "folder of area_X.yaml bundles");
@@ -380,6 +380,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   app.add_option("--renders", renders, "RenderDepth round trips")->check(CLI::Range(1, 100000));
   app.add_option("--steps", steps, "remote-agent steps per episode")->check(CLI::Range(1, 10000));
+  app.add_option("--remote-episodes", remote_episodes, "remote-agent episodes (at most --tasks)")
+      ->check(CLI::Range(1, 10000));
   app.add_flag("--json", json, "JSON instead of a table");
   int soak = 0, warmup = 100;
   app.add_option("--soak", soak,
@@ -408,7 +410,7 @@ int main(int argc, char** argv) {
     OneJob(b, local_eps);
     FourJobs(b);
     Renders(b, renders);
-    RemoteAgentSteps(b, steps);
+    RemoteAgentSteps(b, steps, remote_episodes);
     PrintRows(b.rows, area_name, workers, n, json);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_server: %s\n", e.what());
