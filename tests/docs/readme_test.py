@@ -7,9 +7,9 @@ the sources). One change is made: the tour's port, 50051, becomes a free port, a
 (the clients' default server) points at it, so that the test runs beside others. The server the
 tour starts is stopped by its pid at the end, also when a block fails. Then the outputs the README
 promises are checked: the expert's report, the stored job as JSON, the map, the depth as 16-bit
-millimetres and as a colour preview, gnbench-eval's pictures, the Python agent's run, the gate's
-two exits and its JUnit file. The results table is checked against results/table1.json and
-results/gnbench/table1.json.
+millimetres and as a colour preview, gnbench-eval's pictures, the package's environment and the
+Python agent's runs, the gate's two exits and its JUnit file. The results table is checked against
+results/table1.json and results/gnbench/table1.json.
 
 When this build is the project's build/ (as in CI), the ```sh block's scripts/demo runs too
 (scripts/test is what is running) and its depth picture must be a colour preview.
@@ -166,6 +166,10 @@ check(
     )
     and len(pictures) == 24,
     f"gnbench-eval's folder: reports, episodes.png and 24 pictures ({len(pictures)})",
+)
+check(
+    re.search(r"^python env: task 0 success in \d+ steps$", out, flags=re.M) is not None,
+    "the package's environment ran the expert on the demo's first task to success",
 )
 check(
     len(re.findall(r"^  result: ", out, flags=re.M)) == 3 and "JOB_DONE: success" in out,
