@@ -1,5 +1,6 @@
 #include "server/eval/episode.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace gnbench {
@@ -37,6 +38,13 @@ Outcome OutcomeFromName(const std::string& name) {
     if (name == OutcomeName(o)) return o;
   }
   throw std::invalid_argument("unknown outcome '" + name + "'");
+}
+
+int StepLimit(const EpisodeOptions& options, double plan_length_m) {
+  return options.max_steps > 0
+             ? options.max_steps
+             : options.base_steps +
+                   static_cast<int>(std::ceil(options.steps_per_metre * plan_length_m));
 }
 
 const char* ProtocolName(EpisodeOptions::Protocol p) {

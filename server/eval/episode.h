@@ -109,6 +109,9 @@ struct EpisodeOptions {
   } protocol = Protocol::kAuthors;
 };
 const char* ProtocolName(EpisodeOptions::Protocol p);
+// The step limit of an episode whose plan is `plan_length_m` long (options.max_steps, else the
+// rule above).
+int StepLimit(const EpisodeOptions& options, double plan_length_m);
 // Inverse of ProtocolName; throws std::invalid_argument naming the protocols for an unknown name.
 EpisodeOptions::Protocol ProtocolFromName(const std::string& name);
 

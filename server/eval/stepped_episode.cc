@@ -108,10 +108,7 @@ SteppedEpisode::SteppedEpisode(EpisodeExecutor& executor, const AreaScene& where
   ctx_.seed = seed;
   ctx_.neighbour_protocol = rules_.neighbour_rule;
   ctx_.start_judged = rules_.judge_start;
-  limit_ = options.max_steps > 0
-               ? options.max_steps
-               : options.base_steps +
-                     static_cast<int>(std::ceil(options.steps_per_metre * plan.length_m));
+  limit_ = StepLimit(options, plan.length_m);
   judge_ = std::make_unique<Judge>(area, plan, rt_.goal_node);
   stuck_ = std::make_unique<SummedStuck>(options.stuck_window, options.stuck_distance,
                                          options.stuck_turn);

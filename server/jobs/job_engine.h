@@ -42,15 +42,19 @@ class JobEngine {
   virtual void EndRemote(const std::shared_ptr<Job>& job, proto::JobState state,
                          const std::string& error) = 0;
   virtual bool IsCancelled(const std::shared_ptr<Job>& job) = 0;
-  // Waits up to `wait` for an episode to start; OK with an empty lease when none came.
-  virtual grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
-                             proto::EpisodeLease* out) = 0;
-  // NOT_FOUND once the lease has expired (or its job ended).
-  virtual grpc::Status Renew(const std::string& lease) = 0;
+  // Waits up to `wait` for an episode to start; OK with an empty lease when none came. `worker`
+  // says where it runs (for people), `holder` is the worker token's name: only it may renew and
+  // complete the lease.
+  virtual grpc::Status Lease(const std::string& worker, const std::string& holder,
+                             std::chrono::milliseconds wait, proto::EpisodeLease* out) = 0;
+  // NOT_FOUND once the lease has expired (or its job ended); PERMISSION_DENIED for another holder.
+  virtual grpc::Status Renew(const std::string& lease, const std::string& holder) = 0;
   // Stores the leased episode's result (as the server's threads store theirs), or with `error`
-  // puts it back in the queue. ABORTED for an expired lease: the result is dropped.
-  virtual grpc::Status Complete(const std::string& lease, const proto::EpisodeResult& result,
-                                const std::string& error) = 0;
+  // puts it back in the queue. ABORTED for an expired lease: the result is dropped;
+  // PERMISSION_DENIED for another holder (the lease stays); INVALID_ARGUMENT naming the field for
+  // a record that is not the leased episode's or out of range (result_check.h): it runs again.
+  virtual grpc::Status Complete(const std::string& lease, const std::string& holder,
+                                const proto::EpisodeResult& result, const std::string& error) = 0;
   // OK, or why no work can be stored now (RESOURCE_EXHAUSTED for a full disk, retried each
   // second; UNAVAILABLE for a database deleted or replaced under the server).
   virtual grpc::Status StorageStatus() = 0;

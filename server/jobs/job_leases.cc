@@ -8,6 +8,7 @@
 #include "server/jobs/episode_codec.h"
 #include "server/jobs/job_manager.h"
 #include "server/jobs/quote.h"
+#include "server/jobs/result_check.h"
 
 namespace gnbench {
 
@@ -21,8 +22,8 @@ void JobManager::ConfigureLeases(double lease_s, std::string models_digest) {
   lease_prefix_ = b;
 }
 
-grpc::Status JobManager::Lease(const std::string& worker, std::chrono::milliseconds wait,
-                               proto::EpisodeLease* out) {
+grpc::Status JobManager::Lease(const std::string& worker, const std::string& holder,
+                               std::chrono::milliseconds wait, proto::EpisodeLease* out) {
   std::unique_lock<std::mutex> lock(mu_);
   ExpireLeasesLocked();
   work_cv_.wait_for(lock, wait,
@@ -34,7 +35,7 @@ grpc::Status JobManager::Lease(const std::string& worker, std::chrono::milliseco
   int index = -1;
   TakeLocked(&job, &index, worker);
   const std::string id = lease_prefix_ + "-" + std::to_string(++lease_serial_);
-  leases_[id] = {job, index, worker, std::chrono::steady_clock::now() + lease_time_};
+  leases_[id] = {job, index, worker, holder, std::chrono::steady_clock::now() + lease_time_};
   out->set_lease(id);
   out->set_job(job->info.id());
   out->set_index(index);
@@ -54,14 +55,28 @@ grpc::Status JobManager::Lease(const std::string& worker, std::chrono::milliseco
   return grpc::Status::OK;
 }
 
-grpc::Status JobManager::Renew(const std::string& lease) {
+// A lease taken by another worker token.
+static grpc::Status NotTheHolder(const std::string& call, const std::string& lease) {
+  return {grpc::StatusCode::PERMISSION_DENIED,
+          call + ": lease " + Quote(lease) + " is held by another worker token"};
+}
+
+grpc::Status JobManager::Renew(const std::string& lease, const std::string& holder) {
   std::lock_guard<std::mutex> lock(mu_);
   ExpireLeasesLocked();
   auto it = leases_.find(lease);
   if (it == leases_.end())
     return {grpc::StatusCode::NOT_FOUND, "lease: " + Quote(lease) + " has expired or ended"};
+  if (it->second.holder != holder) return NotTheHolder("renew", lease);
   it->second.deadline = std::chrono::steady_clock::now() + lease_time_;
   return grpc::Status::OK;
+}
+
+std::string JobManager::CheckResultLocked(const Job& job, int index,
+                                          const proto::EpisodeResult& result) const {
+  int t = 0;
+  const AreaTasks& at = job.AreaOf(index, &t);
+  return CheckLeasedResult(result, index, *at.area, at.tasks[t], EpisodeOptionsOf(job.info.spec()));
 }
 
 void JobManager::ExpireLeasesLocked() {
@@ -81,8 +96,8 @@ void JobManager::ExpireLeasesLocked() {
   }
 }
 
-grpc::Status JobManager::Complete(const std::string& lease, const proto::EpisodeResult& result,
-                                  const std::string& error) {
+grpc::Status JobManager::Complete(const std::string& lease, const std::string& holder,
+                                  const proto::EpisodeResult& result, const std::string& error) {
   std::shared_ptr<Job> job;
   int index = -1;
   std::string worker;
@@ -96,6 +111,7 @@ grpc::Status JobManager::Complete(const std::string& lease, const proto::Episode
       return {grpc::StatusCode::ABORTED,
               "lease: " + Quote(lease) + " has expired or its job ended; the result is dropped"};
     }
+    if (it->second.holder != holder) return NotTheHolder("complete", lease);
     job = it->second.job;
     index = it->second.index;
     worker = it->second.worker;
@@ -103,12 +119,10 @@ grpc::Status JobManager::Complete(const std::string& lease, const proto::Episode
     job->in_flight--;
     SetRunningLocked(job, index, "");
     if (!JobActive(job->info.state())) return grpc::Status::OK;
-    if (!error.empty() || result.index() != index) {
+    const std::string wrong = error.empty() ? CheckResultLocked(*job, index, result) : "";
+    if (!error.empty() || !wrong.empty()) {
       RequeueLocked(job, index);
-      const std::string why = error.empty()
-                                  ? "the result is of episode " + std::to_string(result.index()) +
-                                        ", not " + std::to_string(index)
-                                  : error;
+      const std::string why = error.empty() ? wrong : error;
       log_("job " + job->info.id() + ": episode " + std::to_string(index) + " on " + worker +
            " did not run: " + why + "; it runs again");
       return error.empty() ? grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "complete: " + why)

@@ -68,11 +68,11 @@ class JobManager : public JobEngine {
   // threads. A lease lasts `lease_s` unless renewed; an expired one goes back to the queue, first
   // in line, and its late result is dropped.
   void ConfigureLeases(double lease_s, std::string models_digest);
-  grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
-                     proto::EpisodeLease* out) override;
-  grpc::Status Renew(const std::string& lease) override;
-  grpc::Status Complete(const std::string& lease, const proto::EpisodeResult& result,
-                        const std::string& error) override;
+  grpc::Status Lease(const std::string& worker, const std::string& holder,
+                     std::chrono::milliseconds wait, proto::EpisodeLease* out) override;
+  grpc::Status Renew(const std::string& lease, const std::string& holder) override;
+  grpc::Status Complete(const std::string& lease, const std::string& holder,
+                        const proto::EpisodeResult& result, const std::string& error) override;
   // Called when the server begins to stop (SIGTERM): remote runs cut by it are recorded as such.
   void BeginShutdown();
   grpc::Status StorageStatus() override;
@@ -97,6 +97,9 @@ class JobManager : public JobEngine {
   void RequeueLocked(const std::shared_ptr<Job>& job, int index);
   void SetRunningLocked(const std::shared_ptr<Job>& job, int index, const std::string& where);
   void ExpireLeasesLocked();
+  // A worker's record against its leased episode (result_check.h): "" or what is wrong.
+  std::string CheckResultLocked(const Job& job, int index,
+                                const proto::EpisodeResult& result) const;
   // Commits a finished episode before anyone is told of it; a job that has ended (cancelled)
   // keeps no more. Throws StoreError.
   void SaveUnlessEnded(const std::shared_ptr<Job>& job, const proto::EpisodeResult& result);
@@ -142,6 +145,7 @@ class JobManager : public JobEngine {
     std::shared_ptr<Job> job;
     int index = 0;
     std::string worker;
+    std::string holder;  // the worker token's name
     std::chrono::steady_clock::time_point deadline;
   };
   std::map<std::string, LeaseEntry> leases_;

@@ -24,13 +24,13 @@ grpc::Status WorkerService::Lease(const Caller& caller, const proto::LeaseReques
     return {grpc::StatusCode::INVALID_ARGUMENT, "lease: wait_s: must be 0 to 30 seconds"};
   const std::string where = request.worker().empty() ? "worker " + name : request.worker();
   const auto wait = std::chrono::milliseconds(static_cast<long>(request.wait_s() * 1000));
-  return jobs_.Lease(where, wait, response);
+  return jobs_.Lease(where, name, wait, response);
 }
 
 grpc::Status WorkerService::Renew(const Caller& caller, const proto::RenewRequest& request) {
   std::string name;
   if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
-  return jobs_.Renew(request.lease());
+  return jobs_.Renew(request.lease(), name);
 }
 
 grpc::Status WorkerService::Complete(const Caller& caller, const proto::CompleteRequest& request) {
@@ -38,7 +38,7 @@ grpc::Status WorkerService::Complete(const Caller& caller, const proto::Complete
   if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
   if (request.error().size() > 4000)
     return {grpc::StatusCode::INVALID_ARGUMENT, "complete: error: longer than 4000 characters"};
-  return jobs_.Complete(request.lease(), request.result(), request.error());
+  return jobs_.Complete(request.lease(), name, request.result(), request.error());
 }
 
 grpc::Status WorkerService::Lease(grpc::ServerContext* context, const proto::LeaseRequest* request,

@@ -135,18 +135,20 @@ class FakeJobEngine : public JobEngine {
     calls.push_back("EndRemote " + proto::JobState_Name(state) + " " + why);
   }
   bool IsCancelled(const std::shared_ptr<Job>&) override { return false; }
-  grpc::Status Lease(const std::string& worker, std::chrono::milliseconds wait,
-                     proto::EpisodeLease*) override {
-    calls.push_back("Lease " + worker + " " + std::to_string(wait.count()) + " ms");
+  grpc::Status Lease(const std::string& worker, const std::string& holder,
+                     std::chrono::milliseconds wait, proto::EpisodeLease*) override {
+    calls.push_back("Lease " + worker + " by " + holder + " " + std::to_string(wait.count()) +
+                    " ms");
     return grpc::Status::OK;
   }
-  grpc::Status Renew(const std::string& lease) override {
-    calls.push_back("Renew " + lease);
+  grpc::Status Renew(const std::string& lease, const std::string& holder) override {
+    calls.push_back("Renew " + lease + " by " + holder);
     return grpc::Status::OK;
   }
-  grpc::Status Complete(const std::string& lease, const proto::EpisodeResult&,
-                        const std::string& error) override {
-    calls.push_back("Complete " + lease + (error.empty() ? "" : " failed: " + error));
+  grpc::Status Complete(const std::string& lease, const std::string& holder,
+                        const proto::EpisodeResult&, const std::string& error) override {
+    calls.push_back("Complete " + lease + " by " + holder +
+                    (error.empty() ? "" : " failed: " + error));
     return grpc::Status::OK;
   }
   grpc::Status StorageStatus() override { return grpc::Status::OK; }

@@ -269,10 +269,10 @@ TEST_F(HandlersTest, WorkersLeaseOnlyWithAWorkersToken) {
   const grpc::Status leased = service.Lease(Bearer("tok-w1"), lease, &out);
   ASSERT_TRUE(leased.ok()) << leased.error_message();
   ASSERT_FALSE(engine.calls.empty());
-  EXPECT_EQ(engine.calls.back(), "Lease worker w1 1500 ms");
+  EXPECT_EQ(engine.calls.back(), "Lease worker w1 by w1 1500 ms");
   lease.set_worker("node7/3");
   ASSERT_TRUE(service.Lease(Bearer("tok-w1"), lease, &out).ok());
-  EXPECT_EQ(engine.calls.back(), "Lease node7/3 1500 ms");
+  EXPECT_EQ(engine.calls.back(), "Lease node7/3 by w1 1500 ms");
   lease.set_wait_s(31);
   EXPECT_EQ(service.Lease(Bearer("tok-w1"), lease, &out).error_message(),
             "lease: wait_s: must be 0 to 30 seconds");
@@ -283,7 +283,7 @@ TEST_F(HandlersTest, WorkersLeaseOnlyWithAWorkersToken) {
   proto::RenewRequest renew;
   renew.set_lease("L1");
   ASSERT_TRUE(service.Renew(Bearer("tok-w1"), renew).ok());
-  EXPECT_EQ(engine.calls.back(), "Renew L1");
+  EXPECT_EQ(engine.calls.back(), "Renew L1 by w1");
   proto::CompleteRequest done;
   done.set_lease("L1");
   done.set_error(std::string(4001, 'e'));
@@ -291,7 +291,7 @@ TEST_F(HandlersTest, WorkersLeaseOnlyWithAWorkersToken) {
             "complete: error: longer than 4000 characters");
   done.set_error("out of memory");
   ASSERT_TRUE(service.Complete(Bearer("tok-w1"), done).ok());
-  EXPECT_EQ(engine.calls.back(), "Complete L1 failed: out of memory");
+  EXPECT_EQ(engine.calls.back(), "Complete L1 by w1 failed: out of memory");
   EXPECT_EQ(service.Complete(Anonymous(), done).error_code(), grpc::StatusCode::UNAUTHENTICATED);
 }
 
