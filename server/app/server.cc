@@ -109,6 +109,7 @@ void Server::MakeJobsAndServices() {
   if (o_.weights_dir.empty()) o_.weights_dir = BesideDb("weights", &weights_scratch_);
   fs::create_directories(o_.weights_dir);
   o_.board.weights_dir = o_.weights_dir;
+  o_.board.log = log_;
   jobs_ = std::make_unique<JobManager>(*areas_, agents_, *store_, o_.limits, o_.workers, log_,
                                        o_.weights_dir);
   // What workers check their models folder against (read only when there are workers).

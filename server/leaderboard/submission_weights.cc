@@ -1,7 +1,9 @@
 // Submissions: uploaded weight sets, checked as their agent loads them and kept by digest.
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -42,6 +44,23 @@ grpc::Status Submissions::CheckWeights(const std::string& agent, const std::stri
   return grpc::Status::OK;
 }
 
+void Submissions::RemoveStaleUploads() const {
+  if (options_.weights_dir.empty()) return;
+  static const std::regex kStaging(R"(upload-([0-9]+)-[0-9]+)");
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(options_.weights_dir, ec)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (!std::regex_match(name, m, kStaging)) continue;
+    const long pid = std::stol(m[1]);
+    const bool gone =
+        pid == ::getpid() || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+    if (!gone) continue;  // another server's upload, under way
+    std::error_code rm;
+    fs::remove_all(e.path(), rm);
+  }
+}
+
 grpc::Status Submissions::UploadWeights(const std::function<bool(proto::WeightChunk*)>& next,
                                         proto::WeightSet* out) {
   if (options_.weights_dir.empty())
@@ -75,7 +94,7 @@ grpc::Status Submissions::UploadWeights(const std::function<bool(proto::WeightCh
     } else if (!chunk.agent().empty() && chunk.agent() != agent) {
       return Invalid(field + ".agent: the first chunk named " + agent);
     }
-    if (chunk.name() != current) {
+    if (i == 0 || chunk.name() != current) {
       // Only the names a models folder uses: no path, nothing but a network's file.
       if (!std::regex_match(chunk.name(), kName)) {
         return Invalid(field + ".name: " + Quote(chunk.name()) +

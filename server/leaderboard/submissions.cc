@@ -40,6 +40,7 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
       limits_(limits),
       options_(std::move(options)) {
   if (options_.secret.empty()) options_.secret = store_.Secret();
+  RemoveStaleUploads();
   for (const Suite& suite : suites_) {
     for (const SuiteSplit& split : suite.splits) {
       SplitState st;
@@ -58,6 +59,7 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
       const std::string key = suite.name + "/" + split.name;
       std::vector<std::string> names = split.hidden ? areas_.HiddenNames() : split.areas;
       std::string why;
+      bool read_fault = false;  // why: the areas' files, not the server's options
       if (split.procgen) {
         const auto it = options_.procgen_areas.find(key);
         names = it == options_.procgen_areas.end() ? std::vector<std::string>() : it->second;
@@ -97,6 +99,7 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
         }
         if (!s.ok()) {
           why = s.error_message();
+          read_fault = true;
         } else {
           // One file at a time: a hundred floors' files would be half a gigabyte held at once.
           PartsDigest digest;
@@ -118,8 +121,14 @@ Submissions::Submissions(std::vector<Suite> suites, const AreaRegistry& areas,
             info.set_episodes(ex.total);
           } catch (const std::invalid_argument& e) {
             why = e.what();
+            read_fault = true;
           }
         }
+      }
+      if (split.hidden && read_fault && !why.empty()) {
+        // A hidden bundle's path and parse error are the operator's: users see that it failed.
+        if (options_.log) options_.log(key + ": unavailable: " + why);
+        why = "its areas could not be read (the server's log has the reason)";
       }
       info.set_available(why.empty());
       info.set_unavailable(why);

@@ -25,8 +25,9 @@ struct LeaderboardOptions {
   std::map<std::string, std::vector<std::string>> procgen_areas;
   std::string procgen_unavailable =
       "its floors are generated only by a server started with --procgen";
-  std::string weights_dir;               // where uploaded weight sets are kept, by digest
-  int64_t max_weights_bytes = 32 << 20;  // an uploaded set's total size
+  std::string weights_dir;                      // where uploaded weight sets are kept, by digest
+  int64_t max_weights_bytes = 32 << 20;         // an uploaded set's total size
+  std::function<void(const std::string&)> log;  // the operator's log (the server's stderr)
 };
 
 class Submissions {
@@ -79,6 +80,9 @@ class Submissions {
                             const std::string& method);
   // OK when `agent` loads the networks of `dir`, else INVALID_ARGUMENT naming the file and fault.
   grpc::Status CheckWeights(const std::string& agent, const std::string& dir) const;
+  // At start: the staging folders (upload-PID-N) of uploads whose server process is gone (killed
+  // mid-upload) are removed from --weights-dir.
+  void RemoveStaleUploads() const;
   // With limit_mu_ held: OK, or RESOURCE_EXHAUSTED saying when the next is allowed.
   grpc::Status CheckDaily(const std::string& owner, const SplitState& s) const;
   // From `jobs` (the server's, or a list holding all of `owner`'s) when given, else the store.

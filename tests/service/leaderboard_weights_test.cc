@@ -81,21 +81,24 @@ void CheckBadSetsRefused(const std::string& cli, const fs::path& models, const f
 // No path, no other file than a network's; no upload without a token; no unknown set.
 void CheckUploadRefusals(Board& b) {
   {
-    for (const char* token : {"alice-token-1", ""}) {
+    // A path, and no name at all (once refused as a full disk).
+    for (const auto& [token, name] : std::vector<std::pair<std::string, std::string>>{
+             {"alice-token-1", "../cf.gnw"}, {"alice-token-1", ""}, {"", "../cf.gnw"}}) {
       grpc::ClientContext ctx;
       b.Prepare(ctx, token);
       proto::WeightSet set;
       auto writer = proto::Leaderboard::NewStub(b.channel)->UploadWeights(&ctx, &set);
       proto::WeightChunk chunk;
       chunk.set_agent("gtl");
-      chunk.set_name("../cf.gnw");
+      chunk.set_name(name);
       chunk.set_data("x");
       writer->Write(chunk);
       writer->WritesDone();
       const grpc::Status s = writer->Finish();
-      if (*token) {
-        EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
-        EXPECT_EQ(s.error_message().rfind("chunk 0.name: '../cf.gnw' is not a network file", 0), 0u)
+      if (!token.empty()) {
+        EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << s.error_message();
+        EXPECT_EQ(s.error_message().rfind("chunk 0.name: '" + name + "' is not a network file", 0),
+                  0u)
             << s.error_message();
       } else {
         EXPECT_EQ(s.error_code(), StatusCode::UNAUTHENTICATED);
@@ -131,7 +134,14 @@ TEST_F(LeaderboardTest, AWeightSubmissionRunsTheSubmittersNetworksCheckedAsTheLo
   // Too large for the server's limit.
   server.process->Kill(SIGTERM);
   server.process->Wait();
+  // A server killed mid-upload leaves its staging folder: the next start removes it.
+  const std::string dead_pid = testing::RunCommand("sh -c 'echo $$'").output;
+  const fs::path stale = fs::path(db_.string() + ".weights") /
+                         ("upload-" + std::to_string(std::stol(dead_pid)) + "-1");
+  fs::create_directories(stale);
+  std::ofstream(stale / "cf.gnw") << "half a file";
   testing::RunningServer small = Start({"--max-weights-bytes", "1000000"});
+  EXPECT_FALSE(fs::exists(stale)) << "a killed upload's folder outlives the restart";
   ASSERT_FALSE(small.address.empty());
   const testing::CommandResult r = testing::RunCommand(
       "GNBENCH_TOKEN=alice-token-1 " + (testing::BinaryDir() / "gnbench").string() + " --server " +
