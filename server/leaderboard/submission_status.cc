@@ -29,7 +29,9 @@ proto::SubmissionStatus Submissions::StatusOf(const proto::JobInfo& job,
   Redact(areas_, st.mutable_job());
   const double rate = jobs_.EpisodeRate();
   st.set_episodes_per_s(rate);
-  if (job.done() > 0)
+  // A hidden split's running success is not told (redact.h): only its progress.
+  const bool secret_running = Hidden(job) && JobActive(job.state());
+  if (job.done() > 0 && !secret_running)
     st.set_running_success_rate(static_cast<double>(job.successes()) / job.done());
   const int left = job.total() - job.done();
   int position = 0, sharing = 1;
@@ -65,7 +67,10 @@ proto::SubmissionStatus Submissions::StatusOf(const proto::JobInfo& job,
       break;
     case proto::JOB_RUNNING:
       st.set_summary("running: " + std::to_string(job.done()) + "/" + std::to_string(job.total()) +
-                     " episodes, " + Percent(job.successes(), job.done()) + " success so far" +
+                     " episodes" +
+                     (secret_running
+                          ? " (a hidden split: its success once it ends)"
+                          : ", " + Percent(job.successes(), job.done()) + " success so far") +
                      eta);
       break;
     case proto::JOB_DONE:

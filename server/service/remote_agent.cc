@@ -2,6 +2,7 @@
 
 #include "server/eval/executor.h"
 #include "server/jobs/episode_codec.h"
+#include "server/jobs/redact.h"
 #include "server/sim/depth_renderer.h"
 
 namespace gnbench {
@@ -71,6 +72,7 @@ std::string RunRemoteEpisodes(const AreaRegistry& areas, JobEngine& jobs,
       if (!jobs.FinishRemoteEpisode(job, index, rec).ok()) return "storage";
       proto::ServerMessage rm;
       *rm.mutable_result() = WithoutTrace(EncodeEpisode(rec, index));
+      Redact(areas, job->info, rm.mutable_result());
       outbox.Send(rm);
       ++index;
     }

@@ -116,22 +116,33 @@ void CheckHiddenSubmission(Board& b) {
   ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub).ok());
   EXPECT_EQ(sub.quota(), "1 of 2 left today");
   EXPECT_EQ(sub.job().spec().seed(), 0u) << "the secret's seed is not shown";
-  {  // Watching it: counts and running success, no episode.
+  // Watching it, live and replayed once it ended: progress, no episode, and no success count or
+  // rate until the last event (once, each event's count told the episode's outcome).
+  auto watch = [&](bool ended) {
     grpc::ClientContext ctx;
     proto::WatchRequest q;
     q.set_job(sub.job().id());
     auto reader = proto::Benchmark::NewStub(b.channel)->Watch(&ctx, q);
     proto::JobEvent e;
-    int events = 0;
-    while (reader->Read(&e)) {
-      ++events;
-      EXPECT_FALSE(e.has_episode());
-      EXPECT_EQ(e.job().spec().seed(), 0u);
-    }
+    std::vector<proto::JobEvent> events;
+    while (reader->Read(&e)) events.push_back(e);
     EXPECT_TRUE(reader->Finish().ok());
-    EXPECT_GE(events, 2);
-  }
+    EXPECT_GE(events.size(), ended ? 33u : 2u);
+    for (const proto::JobEvent& ev : events) {
+      EXPECT_FALSE(ev.has_episode());
+      EXPECT_EQ(ev.job().spec().seed(), 0u);
+      if (ev.job().state() == proto::JOB_QUEUED || ev.job().state() == proto::JOB_RUNNING) {
+        EXPECT_EQ(ev.job().successes(), 0) << "at " << ev.job().done() << " done";
+        EXPECT_EQ(ev.running_success_rate(), 0) << "at " << ev.job().done() << " done";
+      }
+    }
+    EXPECT_EQ(events.back().job().state(), proto::JOB_DONE);
+    return events.back().job().successes();  // the aggregate, at the end
+  };
+  const int live = watch(false);
   const proto::GetSubmissionResponse g = b.WaitEnd(sub.job().id());
+  EXPECT_EQ(watch(true), g.score().success().successes());
+  EXPECT_EQ(live, g.score().success().successes());
   ASSERT_EQ(g.submission().job().state(), proto::JOB_DONE);
   EXPECT_EQ(g.score().success().attempts(), 32);
   EXPECT_EQ(g.score().per_area().at("annex").attempts(), 24);
@@ -251,6 +262,23 @@ TEST_F(LeaderboardTest, HiddenAreasLeakNothingMetric) {
 // A suite of procgen splits (public floors 5 and 6, two tasks each; three hidden floors, four
 // tasks each; 17 hidden floors, one task each, past the areas a request may name) beside the
 // shipped ones, in a folder of its own.
+
+// A hidden bundle that cannot be read: ListSuites says the split is unavailable, not where its
+// files are or what is wrong in them (once it showed the path and the parse error to anyone).
+TEST_F(LeaderboardTest, AnUnreadableHiddenBundleShowsNoPathOrError) {
+  std::ofstream(hidden_ / "annex_tasks.json") << "{\"area\": \"annex\", \"tasks\": [ oops";
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  const proto::ListSuitesResponse suites = b.Suites();
+  const proto::SuiteSplit* test = FindSplit(suites, "demo-v1", "test");
+  ASSERT_NE(test, nullptr);
+  EXPECT_FALSE(test->available());
+  EXPECT_EQ(test->unavailable(), "its areas could not be read (the server's log has the reason)");
+  const proto::SuiteSplit* val = FindSplit(suites, "demo-v1", "val");
+  ASSERT_NE(val, nullptr);
+  EXPECT_TRUE(val->available()) << "a public split stays open";
+}
 
 }  // namespace
 }  // namespace gnbench

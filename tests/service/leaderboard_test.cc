@@ -231,9 +231,16 @@ void RunRemoteSubmission(Board& b, proto::RemoteAgent::Stub& stub, std::string* 
   auto stream = stub.Run(&ctx);
   ASSERT_TRUE(stream->Write(SuiteStart()));
   proto::ServerMessage sm;
-  int episodes = 0, observations = 0;
+  int episodes = 0, observations = 0, results = 0;
   while (stream->Read(&sm)) {
-    if (sm.has_started()) {
+    if (sm.has_result()) {  // a hidden split's: which episode ended after how many steps, no more
+      ++results;
+      EXPECT_EQ(sm.result().outcome(), "") << "episode " << sm.result().index();
+      EXPECT_EQ(sm.result().plan_completion(), 0);
+      EXPECT_EQ(sm.result().max_index(), 0);
+      EXPECT_EQ(sm.result().path_length(), 0);
+      EXPECT_GT(sm.result().steps(), 0);
+    } else if (sm.has_started()) {
       *id = sm.started().id();
       EXPECT_EQ(sm.started().suite(), "demo-v1");
       EXPECT_EQ(sm.started().method(), "remote");
@@ -255,6 +262,7 @@ void RunRemoteSubmission(Board& b, proto::RemoteAgent::Stub& stub, std::string* 
   }
   ASSERT_TRUE(stream->Finish().ok());
   EXPECT_EQ(episodes, 32);
+  EXPECT_EQ(results, 32);
   EXPECT_GT(observations, 32);
 }
 
