@@ -1,5 +1,6 @@
 // JobManager: finding, cancelling, listing, reporting and watching jobs.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <map>
 
@@ -18,6 +19,12 @@ void JobManager::CacheReportLocked(const std::string& id,
 }
 
 grpc::Status JobManager::Find(const std::string& id, std::shared_ptr<Job>* out, bool episodes) {
+  // Job ids are letters, digits and '-': anything else (a NUL the store would stop at) is no job.
+  const bool plain = std::all_of(id.begin(), id.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '-' || c == '_';
+  });
+  if (!plain || id.empty() || id.size() > 100)
+    return {grpc::StatusCode::NOT_FOUND, "job: unknown job " + Quote(id)};
   {
     std::lock_guard<std::mutex> lock(mu_);
     for (const auto& j : jobs_) {

@@ -99,10 +99,32 @@ int WebServer::Start(const std::string& host, int port, int threads) {
       res.set_content(reinterpret_cast<const char*>(a.data), a.size, a.type);
     });
   }
+  AddApi(svr);
+  svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.status == 404 && res.body.empty()) {
+      const std::string shown = req.path.size() > 100 ? req.path.substr(0, 100) + "..." : req.path;
+      Error(res, grpc::StatusCode::NOT_FOUND,
+            "path: no page or API call at " + shown + " (the API is under /api/)");
+    }
+  });
+  const int bound =
+      port == 0 ? svr.bind_to_any_port(host) : (svr.bind_to_port(host, port) ? port : -1);
+  if (bound <= 0) {
+    server_.reset();
+    throw std::runtime_error("--http-port: cannot listen on " + host + ":" + std::to_string(port));
+  }
+  thread_ = std::thread([&svr] { svr.listen_after_bind(); });
+  return bound;
+}
+
+void WebServer::AddApi(httplib::Server& svr) {
   svr.Get("/api/suites", [this](const httplib::Request&, httplib::Response& res) {
     Json(res, submissions_.ListSuites());
   });
-  svr.Get(R"(/api/standings/([^/]+)/([^/]+))",
+  // Strict routes: a name or id of its own alphabet (what suites, splits and jobs are named with),
+  // so that "ID%00.png" or "ID.json" answer 404 instead of reaching a lookup that may stop at a
+  // NUL.
+  svr.Get(R"(/api/standings/([A-Za-z0-9._-]{1,100})/([A-Za-z0-9._-]{1,100}))",
           [this](const httplib::Request& req, httplib::Response& res) {
             // The JSON of 500 rows costs more than building them: kept until a job ends.
             const std::string key = req.matches[1].str() + "/" + req.matches[2].str();
@@ -136,12 +158,12 @@ int WebServer::Start(const std::string& host, int port, int threads) {
     proto::ListSubmissionsResponse r;
     Reply(res, submissions_.List(q, &r), r);
   });
-  svr.Get(R"(/api/submissions/([^/]+))",
+  svr.Get(R"(/api/submissions/([A-Za-z0-9_-]{1,100}))",
           [this](const httplib::Request& req, httplib::Response& res) {
             proto::GetSubmissionResponse r;
             Reply(res, submissions_.Get(req.matches[1], &r), r);
           });
-  svr.Get(R"(/api/submissions/([^/]+)/episodes/([0-9]{1,9})\.png)",
+  svr.Get(R"(/api/submissions/([A-Za-z0-9_-]{1,100})/episodes/([0-9]{1,9})\.png)",
           [this](const httplib::Request& req, httplib::Response& res) {
             std::string png;
             const grpc::Status s =
@@ -150,21 +172,6 @@ int WebServer::Start(const std::string& host, int port, int threads) {
             res.set_header("Cache-Control", "max-age=3600");
             res.set_content(png, "image/png");
           });
-  svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-    if (res.status == 404 && res.body.empty()) {
-      const std::string shown = req.path.size() > 100 ? req.path.substr(0, 100) + "..." : req.path;
-      Error(res, grpc::StatusCode::NOT_FOUND,
-            "path: no page or API call at " + shown + " (the API is under /api/)");
-    }
-  });
-  const int bound =
-      port == 0 ? svr.bind_to_any_port(host) : (svr.bind_to_port(host, port) ? port : -1);
-  if (bound <= 0) {
-    server_.reset();
-    throw std::runtime_error("--http-port: cannot listen on " + host + ":" + std::to_string(port));
-  }
-  thread_ = std::thread([&svr] { svr.listen_after_bind(); });
-  return bound;
 }
 
 void WebServer::Stop() {

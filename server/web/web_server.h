@@ -33,6 +33,8 @@ class WebServer {
   void Stop();
 
  private:
+  // The /api/ routes (the page's reads).
+  void AddApi(httplib::Server& svr);
   Submissions& submissions_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;

@@ -143,6 +143,11 @@ def check_api(base, http_addr, board, ids, subs, standings):
         ("/api/submissions/job-999999-000000", 404),
         (f"/api/submissions/{ids[0]}/episodes/99.png", 404),
         ("/api/submissions?owner=mallory", 400),
+        (f"/api/submissions/{ids[0]}%00.png", 404),  # once the submission's JSON
+        (f"/api/submissions/{ids[0]}%00", 404),
+        (f"/api/submissions/{ids[0]}.json", 404),
+        (f"/api/submissions/{ids[0]}/episodes/0.png%00.html", 404),
+        ("/api/standings/demo-v1%00/val", 404),
     ]:
         status, ctype, body = get(base + path)
         check(status == code, f"{path}: {status}, expected {code}")
