@@ -221,6 +221,7 @@ void Server::Wait() {
 
 void Server::Shutdown() {
   jobs_->BeginShutdown();  // remote runs it cuts are recorded as cut by it
+  if (worker_service_) worker_service_->StopLeases();
   if (grpc_) grpc_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
 }
 

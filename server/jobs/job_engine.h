@@ -47,6 +47,9 @@ class JobEngine {
   // complete the lease.
   virtual grpc::Status Lease(const std::string& worker, const std::string& holder,
                              std::chrono::milliseconds wait, proto::EpisodeLease* out) = 0;
+  // Waits up to `timeout` until an episode is queued for a lease (or the engine stops); whether
+  // one is (server/service/lease_waiters.h parks idle polls on it).
+  virtual bool WaitForWork(std::chrono::milliseconds timeout) = 0;
   // NOT_FOUND once the lease has expired (or its job ended); PERMISSION_DENIED for another holder.
   virtual grpc::Status Renew(const std::string& lease, const std::string& holder) = 0;
   // Stores the leased episode's result (as the server's threads store theirs), or with `error`

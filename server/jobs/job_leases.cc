@@ -55,6 +55,13 @@ grpc::Status JobManager::Lease(const std::string& worker, const std::string& hol
   return grpc::Status::OK;
 }
 
+bool JobManager::WaitForWork(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mu_);
+  return work_cv_.wait_for(lock, timeout, [&] {
+    return stopping_ || shutting_down_ || (!queue_.empty() && storage_fault_.empty());
+  });
+}
+
 // A lease taken by another worker token.
 static grpc::Status NotTheHolder(const std::string& call, const std::string& lease) {
   return {grpc::StatusCode::PERMISSION_DENIED,

@@ -70,6 +70,7 @@ class JobManager : public JobEngine {
   void ConfigureLeases(double lease_s, std::string models_digest);
   grpc::Status Lease(const std::string& worker, const std::string& holder,
                      std::chrono::milliseconds wait, proto::EpisodeLease* out) override;
+  bool WaitForWork(std::chrono::milliseconds timeout) override;
   grpc::Status Renew(const std::string& lease, const std::string& holder) override;
   grpc::Status Complete(const std::string& lease, const std::string& holder,
                         const proto::EpisodeResult& result, const std::string& error) override;

@@ -7,7 +7,7 @@ add_library(gnbench_service
   handlers/cancel_handler.cc handlers/get_area_handler.cc handlers/list_areas_handler.cc
   handlers/list_jobs_handler.cc handlers/remote_run_handler.cc handlers/render_depth_handler.cc
   handlers/report_handler.cc handlers/submit_handler.cc handlers/watch_handler.cc
-  worker_service.cc)
+  lease_waiters.cc worker_service.cc)
 target_link_libraries(gnbench_service PUBLIC gnbench_jobs gnbench_submissions gRPC::grpc++
   PRIVATE nlohmann_json::nlohmann_json)
 # What ListAreas tells a client of the server (the Python package compares the protocol).

@@ -64,7 +64,7 @@ std::string TokenTable::SharedName(const TokenTable& other) const {
   return "";
 }
 
-Caller CallerOf(const grpc::ServerContext& context) {
+Caller CallerOf(const grpc::ServerContextBase& context) {
   Caller c;
   const auto& md = context.client_metadata();
   if (auto it = md.find("authorization"); it != md.end()) {

@@ -15,7 +15,7 @@ struct Caller {
   std::optional<std::string> authorization;
   std::string peer;
 };
-Caller CallerOf(const grpc::ServerContext& context);
+Caller CallerOf(const grpc::ServerContextBase& context);  // sync or callback
 
 class TokenTable {
  public:

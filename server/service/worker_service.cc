@@ -14,16 +14,24 @@ grpc::Status WorkerService::Check(const Caller& caller, std::string* name) const
   return tokens_.Authenticate(caller, name);
 }
 
-grpc::Status WorkerService::Lease(const Caller& caller, const proto::LeaseRequest& request,
-                                  proto::EpisodeLease* response) {
-  std::string name;
-  if (grpc::Status s = Check(caller, &name); !s.ok()) return s;
+grpc::Status WorkerService::CheckLease(const Caller& caller, const proto::LeaseRequest& request,
+                                       std::string* where, std::string* name,
+                                       std::chrono::milliseconds* wait) const {
+  if (grpc::Status s = Check(caller, name); !s.ok()) return s;
   if (request.worker().size() > 200)
     return {grpc::StatusCode::INVALID_ARGUMENT, "lease: worker: longer than 200 characters"};
   if (!(request.wait_s() >= 0 && request.wait_s() <= 30))
     return {grpc::StatusCode::INVALID_ARGUMENT, "lease: wait_s: must be 0 to 30 seconds"};
-  const std::string where = request.worker().empty() ? "worker " + name : request.worker();
-  const auto wait = std::chrono::milliseconds(static_cast<long>(request.wait_s() * 1000));
+  *where = request.worker().empty() ? "worker " + *name : request.worker();
+  *wait = std::chrono::milliseconds(static_cast<long>(request.wait_s() * 1000));
+  return grpc::Status::OK;
+}
+
+grpc::Status WorkerService::Lease(const Caller& caller, const proto::LeaseRequest& request,
+                                  proto::EpisodeLease* response) {
+  std::string where, name;
+  std::chrono::milliseconds wait{0};
+  if (grpc::Status s = CheckLease(caller, request, &where, &name, &wait); !s.ok()) return s;
   return jobs_.Lease(where, name, wait, response);
 }
 
@@ -41,9 +49,20 @@ grpc::Status WorkerService::Complete(const Caller& caller, const proto::Complete
   return jobs_.Complete(request.lease(), name, request.result(), request.error());
 }
 
-grpc::Status WorkerService::Lease(grpc::ServerContext* context, const proto::LeaseRequest* request,
-                                  proto::EpisodeLease* response) {
-  return Lease(CallerOf(*context), *request, response);
+grpc::ServerUnaryReactor* WorkerService::Lease(grpc::CallbackServerContext* context,
+                                               const proto::LeaseRequest* request,
+                                               proto::EpisodeLease* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  std::string where, name;
+  std::chrono::milliseconds wait{0};
+  grpc::Status s = CheckLease(CallerOf(*context), *request, &where, &name, &wait);
+  if (s.ok()) s = jobs_.Lease(where, name, std::chrono::milliseconds(0), response);
+  if (!s.ok() || !response->lease().empty() || wait.count() == 0) {
+    reactor->Finish(s);
+  } else {  // nothing queued: the poll waits parked, on no thread
+    waiters_.Park({reactor, context, where, name, response, LeaseWaiters::Clock::now() + wait});
+  }
+  return reactor;
 }
 
 grpc::Status WorkerService::Renew(grpc::ServerContext* context, const proto::RenewRequest* request,

@@ -23,6 +23,6 @@ add_dependencies(leaderboard_test gnbench-server gnbench)
 add_test(NAME leaderboard_quick_test COMMAND leaderboard_test
   --gtest_filter=LeaderboardTest.BadRequestsNameTheField:LeaderboardTest.ARemoteAgentSubmitsToTheHiddenSplit)
 set_tests_properties(leaderboard_quick_test PROPERTIES ENVIRONMENT "${GNBENCH_TEST_ENV}")
-gnbench_test(worker_test SOURCES worker_test.cc worker_complete_test.cc LIBS gnbench_proto
-  gRPC::grpc++)
+gnbench_test(worker_test SOURCES worker_test.cc worker_complete_test.cc worker_idle_test.cc
+  LIBS gnbench_proto gRPC::grpc++)
 add_dependencies(worker_test gnbench-server gnbench-worker)

@@ -4,6 +4,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "server/eval/episode.h"
@@ -140,6 +141,10 @@ class FakeJobEngine : public JobEngine {
     calls.push_back("Lease " + worker + " by " + holder + " " + std::to_string(wait.count()) +
                     " ms");
     return grpc::Status::OK;
+  }
+  bool WaitForWork(std::chrono::milliseconds timeout) override {
+    std::this_thread::sleep_for(timeout);
+    return false;
   }
   grpc::Status Renew(const std::string& lease, const std::string& holder) override {
     calls.push_back("Renew " + lease + " by " + holder);
