@@ -24,6 +24,11 @@ target_link_libraries(bench_server PRIVATE gnbench_expert gnbench_proto gRPC::gr
   nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_server PRIVATE ${demo_maps})
 add_dependencies(bench_server gnbench-server)
+add_executable(bench_idle_workers bench_idle_workers.cc)
+target_link_libraries(bench_idle_workers PRIVATE gnbench_proto gRPC::grpc++ CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+target_include_directories(bench_idle_workers PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(bench_idle_workers gnbench-server)
 add_executable(bench_leaderboard bench_leaderboard.cc)
 target_link_libraries(bench_leaderboard PRIVATE gnbench_proto gRPC::grpc++ CLI11::CLI11
   nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
