@@ -101,6 +101,10 @@ void AddLeaderboardFlags(CLI::App& app, ServerOptions& o) {
                  "submissions per owner to a hidden split in any 24 hours (0: unlimited)")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
+  app.add_option("--operators", o.board.operators,
+                 "token names (--tokens) who may name entries as the built-in baselines (GTL, "
+                 "Expert (privileged), ...: gnbench baselines); without --tokens anyone may")
+      ->delimiter(',');
   app.add_option("--daily-submissions-public", o.board.daily_public,
                  "the same for public splits (0: unlimited)")
       ->capture_default_str()

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -202,6 +203,23 @@ grpc::Status Submissions::CheckEntry(const proto::Entry& e) const {
   return grpc::Status::OK;
 }
 
+grpc::Status Submissions::CheckReserved(const std::string& owner, const proto::Entry& e) const {
+  // The baselines' names as `gnbench baselines` gives them, compared in lower case without
+  // spaces or punctuation (so "expert  (Privileged)" or "G.T.L" are theirs too).
+  static const std::set<std::string> kReserved = {
+      "expertprivileged", "expert", "gtl", "graphnav", "graphnavpf", "phasenet", "behavrnn"};
+  std::string key;
+  for (unsigned char c : e.name())
+    if (std::isalnum(c)) key += static_cast<char>(std::tolower(c));
+  if (!kReserved.count(key) || owner == "anonymous") return grpc::Status::OK;
+  if (std::find(options_.operators.begin(), options_.operators.end(), owner) !=
+      options_.operators.end())
+    return grpc::Status::OK;
+  return {grpc::StatusCode::PERMISSION_DENIED,
+          "entry.name: " + Quote(e.name()) +
+              " is a baseline's name, kept for the operator's baselines (--operators)"};
+}
+
 bool Submissions::Counts(const proto::JobInfo& j, const SplitState& s, int64_t now) {
   // A failed submission (the server's fault: it stopped during a remote run, its storage was
   // lost) is not the owner's and does not count. A cancelled one does, whoever cancelled it (its
@@ -272,6 +290,7 @@ grpc::Status Submissions::Submit(const std::string& owner, const std::string& qu
   const SplitState* s = nullptr;
   if (grpc::Status st = OpenSplit(request.suite(), request.split(), request.entry(), &s); !st.ok())
     return st;
+  if (grpc::Status st = CheckReserved(owner, request.entry()); !st.ok()) return st;
   if (request.agent().empty()) return Invalid("agent: empty (a built-in agent of the server)");
   proto::JobSpec spec = s->spec;
   spec.set_agent(request.agent());
@@ -304,6 +323,7 @@ grpc::Status Submissions::AdmitRemote(const std::string& owner, const proto::Rem
   const SplitState* s = nullptr;
   if (grpc::Status st = OpenSplit(start.suite(), start.split(), start.entry(), &s); !st.ok())
     return st;
+  if (grpc::Status st = CheckReserved(owner, start.entry()); !st.ok()) return st;
   const proto::JobSpec& given = start.spec();
   if (given.areas_size() > 0 || given.has_tasks() || given.area_tasks_size() > 0 ||
       given.seed() != 0 || given.max_steps() != 0 || given.protocol() != 0) {

@@ -28,6 +28,9 @@ struct LeaderboardOptions {
   std::string weights_dir;                      // where uploaded weight sets are kept, by digest
   int64_t max_weights_bytes = 32 << 20;         // an uploaded set's total size
   std::function<void(const std::string&)> log;  // the operator's log (the server's stderr)
+  // Owners (token names) who may name entries as the built-in baselines ("GTL", "Expert
+  // (privileged)", ...: gnbench baselines); on a server without --tokens everyone may.
+  std::vector<std::string> operators;
 };
 
 class Submissions {
@@ -83,6 +86,8 @@ class Submissions {
   // At start: the staging folders (upload-PID-N) of uploads whose server process is gone (killed
   // mid-upload) are removed from --weights-dir.
   void RemoveStaleUploads() const;
+  // PERMISSION_DENIED when `owner` names an entry as a baseline without being an operator.
+  grpc::Status CheckReserved(const std::string& owner, const proto::Entry& entry) const;
   // With limit_mu_ held: OK, or RESOURCE_EXHAUSTED saying when the next is allowed.
   grpc::Status CheckDaily(const std::string& owner, const SplitState& s) const;
   // From `jobs` (the server's, or a list holding all of `owner`'s) when given, else the store.

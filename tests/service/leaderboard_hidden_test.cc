@@ -113,7 +113,7 @@ void CheckOutsideASuiteRefused(Board& b) {
 // A submission to the hidden split: aggregate figures only, in its watch, report, listing and row.
 void CheckHiddenSubmission(Board& b) {
   proto::SubmissionStatus sub;
-  ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub).ok());
+  ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Alice's expert", &sub).ok());
   EXPECT_EQ(sub.quota(), "1 of 2 left today");
   EXPECT_EQ(sub.job().spec().seed(), 0u) << "the secret's seed is not shown";
   // Watching it, live and replayed once it ended: progress, no episode, and no success count or
@@ -183,7 +183,7 @@ void CheckHiddenSubmission(Board& b) {
 void CheckDailyLimit(Board& b) {
   proto::SubmissionStatus second, third;
   proto::StandingsResponse st;
-  ASSERT_TRUE(b.Submit("alice-token-1", "test", "gtl", "GTL", &second).ok());
+  ASSERT_TRUE(b.Submit("alice-token-1", "test", "gtl", "Alice's GTL", &second).ok());
   EXPECT_EQ(second.quota(), "0 of 2 left today");
   {
     grpc::ClientContext ctx;

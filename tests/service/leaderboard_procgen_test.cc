@@ -121,7 +121,7 @@ void CheckHiddenFloorReads(Board& b) {
 // drawn at random, on 75 % to 100 %: docs/floors.md).
 void CheckExpertOnHiddenFloors(Board& b) {
   proto::SubmissionStatus sub;
-  ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Expert", &sub, "pg").ok());
+  ASSERT_TRUE(b.Submit("alice-token-1", "test", "expert", "Alice's expert", &sub, "pg").ok());
   const proto::GetSubmissionResponse g = b.WaitEnd(sub.job().id());
   ASSERT_EQ(g.submission().job().state(), proto::JOB_DONE);
   EXPECT_EQ(g.score().success().attempts(), 12);

@@ -35,11 +35,11 @@ void SubmitThree(Board& b, const proto::SuiteSplit* val, proto::SubmissionStatus
                  proto::SubmissionStatus* gtl,
                  std::map<std::string, proto::GetSubmissionResponse>* done) {
   proto::SubmissionStatus phasenet;
-  ASSERT_TRUE(b.Submit("alice-token-1", "val", "expert", "Expert", expert).ok());
+  ASSERT_TRUE(b.Submit("alice-token-1", "val", "expert", "Alice's expert", expert).ok());
   ASSERT_TRUE(
-      b.Submit("bob-token-22", "val", "gtl", "GTL", gtl, "demo-v1", "https://example.org/gtl")
+      b.Submit("bob-token-22", "val", "gtl", "Bob's GTL", gtl, "demo-v1", "https://example.org/gtl")
           .ok());
-  ASSERT_TRUE(b.Submit("alice-token-1", "val", "phasenet", "PhaseNet", &phasenet).ok());
+  ASSERT_TRUE(b.Submit("alice-token-1", "val", "phasenet", "Alice's PhaseNet", &phasenet).ok());
   EXPECT_EQ(expert->job().owner(), "alice");
   EXPECT_EQ(expert->job().digest(), val->digest());
   EXPECT_EQ(expert->job().method(), "builtin");
@@ -135,13 +135,13 @@ void CheckCli(Board& b, const proto::SuiteSplit* val, const proto::SubmissionSta
   r = testing::RunCommand(cli + " standings demo-v1 --split val --format csv", false);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.output.rfind("rank,name,owner,submission,", 0), 0u) << r.output;
-  EXPECT_NE(
-      r.output.find("\n1,Expert,alice," + expert.job().id() + ",builtin,expert,1.000000,24,24,"),
-      std::string::npos)
+  EXPECT_NE(r.output.find("\n1,Alice's expert,alice," + expert.job().id() +
+                          ",builtin,expert,1.000000,24,24,"),
+            std::string::npos)
       << r.output;
   r = testing::RunCommand(cli + " submission " + gtl.job().id(), false);
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.output.find("GTL by bob on demo-v1/val (builtin gtl)"), std::string::npos)
+  EXPECT_NE(r.output.find("Bob's GTL by bob on demo-v1/val (builtin gtl)"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("| demo | "), std::string::npos) << r.output;
   const fs::path junit = tmp / "junit.xml";
@@ -316,17 +316,15 @@ TEST_F(LeaderboardTest, ARemoteAgentSubmitsToTheHiddenSplit) {
   EXPECT_EQ(again.process->Wait(), 0) << "a clean exit (under the sanitizers: no leak, no error)";
 }
 
-TEST_F(LeaderboardTest, BadRequestsNameTheField) {
-  testing::RunningServer server = Start();
-  ASSERT_FALSE(server.address.empty());
-  Board b(server.address);
-  proto::SubmissionStatus out;
-  struct Case {
-    std::string token, suite, split, agent, name, url;
-    StatusCode code;
-    std::string message;  // its start
-  };
-  const std::vector<Case> cases = {
+// A bad submission: its token and fields, and the refusal (its message's start).
+struct BadCase {
+  std::string token, suite, split, agent, name, url;
+  StatusCode code;
+  std::string message;  // its start
+};
+
+std::vector<BadCase> BadSubmissions() {
+  return {
       {"", "demo-v1", "val", "expert", "x", "", StatusCode::UNAUTHENTICATED,
        "authorization: missing"},
       {"alice-token-1", "nope", "val", "expert", "x", "", StatusCode::NOT_FOUND,
@@ -345,8 +343,26 @@ TEST_F(LeaderboardTest, BadRequestsNameTheField) {
        "agent: empty (a built-in agent of the server)"},
       {"alice-token-1", "demo-v1", "val", "nobody", "x", "", StatusCode::INVALID_ARGUMENT,
        "agent: unknown agent 'nobody'"},
+      // The baselines' names are the operator's (once another owner ranked as one).
+      {"bob-token-22", "demo-v1", "val", "expert", "Expert (privileged)", "",
+       StatusCode::PERMISSION_DENIED,
+       "entry.name: 'Expert (privileged)' is a baseline's name, kept for the operator's"},
+      {"bob-token-22", "demo-v1", "val", "gtl", " g.t.l ", "", StatusCode::PERMISSION_DENIED,
+       "entry.name: ' g.t.l ' is a baseline's name"},
+      {"bob-token-22", "demo-v1", "val", "gtl", "GraphNav-PF", "", StatusCode::PERMISSION_DENIED,
+       "entry.name: 'GraphNav-PF' is a baseline's name"},
+      {"bob-token-22", "demo-v1", "val", "gtl", "x", "javascript:alert(1)",
+       StatusCode::INVALID_ARGUMENT, "entry.url: 'javascript:alert(1)' is not an http(s)"},
   };
-  for (const Case& c : cases) {
+}
+
+TEST_F(LeaderboardTest, BadRequestsNameTheField) {
+  testing::RunningServer server = Start();
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  proto::SubmissionStatus out;
+  const std::vector<BadCase> cases = BadSubmissions();
+  for (const BadCase& c : cases) {
     grpc::ClientContext ctx;
     b.Prepare(ctx, c.token);
     proto::SubmitEntryRequest q;
@@ -394,6 +410,18 @@ TEST_F(LeaderboardTest, BadRequestsNameTheField) {
   EXPECT_EQ(bad.Wait(), 2);
   server.process->Kill(SIGTERM);
   EXPECT_EQ(server.process->Wait(), 0) << "a clean exit (under the sanitizers: no leak, no error)";
+}
+
+// An operator (--operators) seeds the baselines under their names.
+TEST_F(LeaderboardTest, TheOperatorNamesTheBaselines) {
+  testing::RunningServer server = Start({"--operators", "alice"});
+  ASSERT_FALSE(server.address.empty());
+  Board b(server.address);
+  proto::SubmissionStatus out;
+  const grpc::Status s = b.Submit("alice-token-1", "val", "gtl", "GTL", &out);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(b.Submit("bob-token-22", "val", "gtl", "GTL", &out).error_code(),
+            StatusCode::PERMISSION_DENIED);
 }
 
 }  // namespace

@@ -247,7 +247,7 @@ echo "server restarted mid-job: resumed on the same 2 worker jobs, byte-identica
 grep -q "pg/test: 2 floors kept in $work/slurm.db.procgen/pg/test" "$work/slurm2.err" \
   || fail "the restarted server did not keep the split's floors"
 GNBENCH_TOKEN=alice-token-0123 timeout 300 "$bin/gnbench" --server "$slurm_address" run --suite pg \
-  --split test --name Expert --agent expert --min-success 0.66 >"$work/procgen.log" 2>&1 \
+  --split test --name "the expert" --agent expert --min-success 0.66 >"$work/procgen.log" 2>&1 \
   || fail "the procgen submission on the workers: $(tail -3 "$work/procgen.log")"
 grep -q "success 6/6 " "$work/procgen.log" || fail "procgen: $(tail -3 "$work/procgen.log")"
 echo "procgen: $(grep -o 'success [0-9]*/6[^.]*' "$work/procgen.log") on the Slurm workers"

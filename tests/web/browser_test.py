@@ -19,6 +19,7 @@ import sys
 import tempfile
 import time
 import urllib.error
+import urllib.parse
 import urllib.request
 
 BIN = os.environ["GNBENCH_BINARY_DIR"]
@@ -96,12 +97,17 @@ def start_server(tmp):
     return server, grpc_addr, http_addr
 
 
-def submit(board, agent, name):
+# Markup in a name and an address shows as text (the page builds nodes, never HTML).
+MARKUP_NAME = 'GTL <b>bold</b><img src=x onerror="window.pwned=1">'
+MARKUP_URL = 'https://example.org/gtl"><b>x</b><img src=x onerror="window.pwned=2">'
+
+
+def submit(board, agent, name, url=None):
     q = pb.SubmitEntryRequest(
         suite="demo-v1",
         split="val",
         agent=agent,
-        entry=pb.Entry(name=name, url="https://example.org/" + agent),
+        entry=pb.Entry(name=name, url=url or "https://example.org/" + agent),
     )
     return board.Submit(q).submission.job.id
 
@@ -213,6 +219,11 @@ def check_standings_page(driver, load, standings):
         check(
             len(r.find_elements(By.CSS_SELECTOR, "svg.interval line")) == 3, "the interval is drawn"
         )
+    check(
+        not driver.find_elements(By.CSS_SELECTOR, "#standings b, #standings img"),
+        "markup in an entry's name became elements",
+    )
+    check(driver.execute_script("return window.pwned") is None, "an entry's markup ran")
     driver.save_screenshot(os.path.join(BIN, "leaderboard.png"))
     header = [
         h
@@ -249,6 +260,14 @@ def check_submission_page(driver, load, wait, sid, g):
             "return arguments[0].complete && arguments[0].naturalWidth > 0", imgs[0]
         )
     )
+    check(view.find_element(By.TAG_NAME, "h1").text == MARKUP_NAME, "the name, as text")
+    url = view.find_element(By.CSS_SELECTOR, "p.url a")
+    href = urllib.parse.unquote(url.get_attribute("href"))
+    check(url.text == MARKUP_URL and href == MARKUP_URL, f"the address, as text and href: {href}")
+    check(not view.find_elements(By.CSS_SELECTOR, "h1 b, h1 img, p.url b, p.url img"), "markup ran")
+    check(driver.execute_script("return window.pwned") is None, "an entry's markup ran")
+    tag = driver.execute_script("return urlLink('javascript:alert(1)').tagName")
+    check(tag == "SPAN", f"a javascript: address is drawn as {tag}, not as text")
     driver.save_screenshot(os.path.join(BIN, "leaderboard_submission.png"))
 
 
@@ -260,7 +279,7 @@ def main():
         check(grpc_addr and http_addr, "the server did not print its addresses")
         base = f"http://{http_addr}"
         board = rpc.LeaderboardStub(grpc.insecure_channel(grpc_addr))
-        ids = [submit(board, "gtl", "GTL"), submit(board, "expert", "Expert")]
+        ids = [submit(board, "gtl", MARKUP_NAME, MARKUP_URL), submit(board, "expert", "Expert")]
         subs = {i: wait_done(board, i) for i in ids}
         check(all(g.submission.job.state == pb.JOB_DONE for g in subs.values()), "not finished")
         standings = board.Standings(pb.StandingsRequest(suite="demo-v1", split="val"))

@@ -36,6 +36,8 @@ const rate = (c) => (c && c.attempts ? c.successes / c.attempts : 0);
 const cell = (c) => (c && c.attempts ? `${pct(rate(c))} (${c.successes}/${c.attempts})` : "-");
 const stateName = (s) => String(s).replace("JOB_", "").toLowerCase();
 const link = (href, text) => el("a", { href }, text);
+// An entry's address: a link only when it is http(s) (the server refuses others; old rows aside).
+const urlLink = (u) => (/^https?:\/\//i.test(u) ? link(u, u) : el("span", {}, u));
 
 // A 95% interval drawn on a 0-100% scale: the bar is the success rate, the whisker the interval.
 function intervalSvg(score) {
@@ -189,7 +191,7 @@ async function submissionPage(id) {
   const out = [el("h1", {}, j.entry.name),
     el("p", {}, `${j.owner} · ${j.method} ${j.spec.agent} · ${j.id}`),
     el("p", { id: "status", class: `state-${stateName(j.state)}` }, st.summary)];
-  if (j.entry.url) out.push(el("p", {}, link(j.entry.url, j.entry.url)));
+  if (j.entry.url) out.push(el("p", { class: "url" }, urlLink(j.entry.url)));
   if (j.entry.description) out.push(el("p", { class: "muted" }, j.entry.description));
   out.push(el("p", { class: "muted" }, st.quota));
   if (j.state === "JOB_DONE") {
