@@ -5,18 +5,23 @@
 //     from its stored report and episodes, then Standings per second (scores cached);
 //   - the web page: GET / (the page), GET /api/standings/SUITE/SPLIT, GET /api/submissions/ID
 //     and the split's whole submission list (which the standings page loads too) per second, one
-//     client at a time and four at once.
+//     client at a time and four at once; and GET /api/suites beside 50 clients that trickle their
+//     headers (a line every 2 s).
 // The submissions run on a suite of its own (2 random demo tasks, 30 steps each), four agents in
 // turn, so that the standings have ties and differences.
 //
 //   bench_leaderboard [--submissions 500] [--seconds 3] [--json]
+#include <arpa/inet.h>
 #include <grpcpp/grpcpp.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -50,6 +55,43 @@ double Rate(int threads, double seconds, const std::function<bool()>& call) {
   if (!ok) throw std::runtime_error("a call failed");
   return n / Since(t0);
 }
+
+// `n` connections to 127.0.0.1:`port` that send a request line and then a header line every 2 s,
+// never ending their headers, until `stop`.
+class SlowClients {
+ public:
+  SlowClients(int port, int n) {
+    for (int i = 0; i < n; ++i) {
+      const int fd = socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in a{};
+      a.sin_family = AF_INET;
+      a.sin_port = htons(static_cast<uint16_t>(port));
+      a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      if (fd < 0 || connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
+        throw std::runtime_error("slow client: cannot connect");
+      Send(fd, "GET / HTTP/1.1\r\nHost: x\r\n");
+      fds_.push_back(fd);
+    }
+    thread_ = std::thread([this] {
+      while (!stop_) {
+        for (int fd : fds_) Send(fd, "X-Slow: 1\r\n");
+        for (int i = 0; i < 20 && !stop_; ++i)
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    });
+  }
+  ~SlowClients() {
+    stop_ = true;
+    thread_.join();
+    for (int fd : fds_) close(fd);
+  }
+
+ private:
+  static void Send(int fd, const char* s) { (void)!send(fd, s, std::strlen(s), MSG_NOSIGNAL); }
+  std::vector<int> fds_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 struct Row {
   std::string what;
@@ -153,6 +195,12 @@ std::vector<Row> Measure(const Child& server, int submissions, double seconds, d
       {"GET /api/submissions/ID", Rate(1, seconds, http("/api/submissions/" + some_id))});
   rows.push_back({"GET /api/submissions?suite=&split= (all 500)",
                   Rate(1, seconds, http("/api/submissions?suite=bench-v1&split=val"))});
+  rows.push_back({"GET /api/suites", Rate(1, seconds, http("/api/suites"))});
+  {
+    SlowClients slow(port, 50);
+    rows.push_back(
+        {"GET /api/suites, 50 slow clients open", Rate(1, seconds, http("/api/suites"))});
+  }
   return rows;
 }
 

@@ -91,7 +91,8 @@ int WebServer::Start(const std::string& host, int port, int threads) {
   httplib::Server& svr = *server_;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   svr.set_payload_max_length(64 * 1024);
-  svr.set_read_timeout(10, 0);
+  svr.set_read_timeout(5, 0);
+  svr.set_keep_alive_timeout(2);
   for (size_t i = 0; i < kWebAssetCount; ++i) {
     const WebAsset& a = kWebAssets[i];
     const std::string path = std::strcmp(a.path, "/index.html") == 0 ? "/" : a.path;

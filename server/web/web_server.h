@@ -28,8 +28,11 @@ class WebServer {
   explicit WebServer(Submissions& submissions);
   ~WebServer();  // stops serving
   // Binds host:port (0: a free port) and serves on threads of its own (at most `threads`
-  // requests at once); returns the bound port. Throws std::runtime_error when it cannot bind.
-  int Start(const std::string& host, int port, int threads = 4);
+  // connections at once); returns the bound port. Throws std::runtime_error when it cannot bind.
+  // A connection holds a thread while it sends its request (cpp-httplib reads it blocking, each
+  // read allowed 5 s) and while it is kept alive (2 s): 64 threads leave the page answering
+  // beside 50 clients that trickle their headers.
+  int Start(const std::string& host, int port, int threads = 64);
   void Stop();
 
  private:

@@ -65,6 +65,41 @@ def raw_get(host, port, path):
     return int(data.split(b" ", 2)[1]), data
 
 
+def check_slow_clients(base, http_addr, clients=50, seconds=8):
+    """50 clients trickling their headers (a line every 2 s, as the probe's did) while fresh GETs
+    of the page and the API each answer within 2 s. Once 4 such clients took every thread."""
+    host, port = http_addr.rsplit(":", 1)
+    slow = []
+    for i in range(clients):
+        s = socket.create_connection((host, int(port)), timeout=10)
+        s.sendall(b"GET / HTTP/1.1\r\nHost: x\r\n")
+        slow.append(s)
+    start, worst, failures = time.time(), 0.0, []
+    try:
+        while time.time() - start < seconds:
+            for s in slow:
+                try:
+                    s.sendall(b"X-Slow: 1\r\n")
+                except OSError:
+                    pass  # the server may cut one; what matters is the fresh GETs
+            for path in ("/", "/api/suites"):
+                t = time.time()
+                try:
+                    with urllib.request.urlopen(base + path, timeout=2) as r:
+                        r.read()
+                        ok = r.status == 200
+                except (OSError, urllib.error.URLError) as e:
+                    ok = False
+                    failures.append(f"{path}: {e}")
+                worst = max(worst, time.time() - t)
+                check(ok, f"{path} beside {clients} slow clients")
+            time.sleep(2)
+    finally:
+        for s in slow:
+            s.close()
+    check(not failures and worst < 2, f"fresh GETs beside slow clients: worst {worst:.3f} s")
+
+
 def start_server(tmp):
     """gnbench-server on free ports with its own database: the process and its two addresses."""
     out = open(os.path.join(tmp, "server.out"), "w+")
@@ -285,6 +320,7 @@ def main():
         standings = board.Standings(pb.StandingsRequest(suite="demo-v1", split="val"))
         check([r.job.id for r in standings.rows] == ids[::-1], "the expert ranks first")
         check_api(base, http_addr, board, ids, subs, standings)
+        check_slow_clients(base, http_addr)
         # A third submission, still running when its page opens.
         live = submit(board, "phasenet", "PhaseNet")
         driver = chromium()
