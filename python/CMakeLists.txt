@@ -10,7 +10,12 @@ find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 set(pkg ${PROJECT_BINARY_DIR}/python/gnbench)
-pybind11_add_module(gnbench_core core.cc remote_stream.cc)
+# Under the sanitizers without pybind11's extras: its link-time optimisation discards the
+# coverage counters' constructors that libFuzzer's instrumentation refers to (a link error).
+if(GNBENCH_SANITIZE)
+  set(core_extras NO_EXTRAS)
+endif()
+pybind11_add_module(gnbench_core ${core_extras} core.cc remote_stream.cc)
 set_target_properties(gnbench_core PROPERTIES OUTPUT_NAME _core LIBRARY_OUTPUT_DIRECTORY ${pkg})
 target_link_libraries(gnbench_core PRIVATE gnbench_gym gnbench_proto)
 
