@@ -193,7 +193,8 @@ def _drive(grpc, pb, rpc, channel, metadata, stream, start, agent, frame_stack, 
         raise Error(e.details(), code=e.code().name) from None
     code, message = stream.finish()
     if code != 0:
-        raise Error(message, code=_CODES.get(code, str(code)))
+        names = {c.value[0]: c.name for c in grpc.StatusCode}
+        raise Error(message, code=names.get(code, str(code)))
     return result
 
 
@@ -215,12 +216,3 @@ def _summary(pb, f):
         "total": f.total,
         "successes": f.successes,
     }
-
-
-def _codes():
-    import grpc
-
-    return {c.value[0]: c.name for c in grpc.StatusCode}
-
-
-_CODES = _codes()

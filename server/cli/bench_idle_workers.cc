@@ -22,15 +22,6 @@ using namespace gnbench;
 
 namespace {
 
-long ProcField(pid_t pid, const std::string& field) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
-  }
-  return -1;
-}
-
 struct Row {
   int polls = 0, refused = 0;
   double median_ms = 0, p99_ms = 0;
@@ -75,8 +66,8 @@ Row Measure(const Child& server, int n, int calls) {
   std::sort(ms.begin(), ms.end());
   row.median_ms = ms[ms.size() / 2];
   row.p99_ms = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-  row.threads = ProcField(server.pid, "Threads");
-  row.rss_kb = ProcField(server.pid, "VmRSS");
+  row.threads = ProcStatus(server.pid, "Threads");
+  row.rss_kb = ProcStatus(server.pid, "VmRSS");
   for (auto& c : contexts) c->TryCancel();
   std::unique_lock<std::mutex> lock(mu);
   cv.wait_for(lock, std::chrono::seconds(60), [&] { return answered == n; });

@@ -104,14 +104,7 @@ int RemoteRun(const std::shared_ptr<grpc::Channel>& channel, const std::string& 
   return done;
 }
 
-long RssKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
+long RssKb(pid_t pid) { return ProcStatus(pid, "VmRSS"); }
 
 struct SoakRss {
   long fresh = 0, start = 0, peak = 0, end = 0, restarted = 0;
