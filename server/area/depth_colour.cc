@@ -1,6 +1,8 @@
 #include "server/area/depth_colour.h"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace gnbench {
 
@@ -19,9 +21,21 @@ Rgb DepthColour(double metres, double clip) {
 }
 
 RgbImage DepthPreviewOfMillimetres(const Grid<uint16_t>& millimetres, double clip) {
+  // Each millimetre value's colour once (the same DepthColour, so the same bytes): a film renders
+  // a preview a frame. Past the table every value is at or beyond the clip.
+  thread_local double table_clip = -1;
+  thread_local std::vector<Rgb> table;
+  if (table_clip != clip) {
+    table.clear();
+    const double last = std::min(65535.0, std::ceil(std::max(0.0, clip) * 1000.0) + 1.0);
+    for (int mm = 0; mm <= static_cast<int>(last); ++mm)
+      table.push_back(DepthColour(mm / 1000.0, clip));
+    table_clip = clip;
+  }
   RgbImage out(millimetres.rows, millimetres.cols);
   for (size_t i = 0; i < millimetres.data.size(); ++i) {
-    out.data[i] = DepthColour(millimetres.data[i] / 1000.0, clip);
+    const uint16_t mm = millimetres.data[i];
+    out.data[i] = mm < table.size() ? table[mm] : DepthColour(mm / 1000.0, clip);
   }
   return out;
 }

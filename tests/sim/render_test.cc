@@ -177,6 +177,19 @@ TEST(Encodings, SixteenBitPngHoldsMillimetres) {
 }
 
 // The client's preview (from the protocol's millimetres) is the renderers' preview: the same ramp,
+// The preview's table of colours (one per millimetre value, kept per thread and clip) gives each
+// value DepthColour's own colour, for every value and after the clip changes.
+TEST(Encodings, ColourPreviewTableIsDepthColourForEveryMillimetre) {
+  Grid<uint16_t> mm(1, 65536);
+  for (int i = 0; i < 65536; ++i) mm.data[i] = static_cast<uint16_t>(i);
+  for (double clip : {3.5, 10.0, 3.5, 0.0015}) {
+    const RgbImage preview = DepthPreviewOfMillimetres(mm, clip);
+    int differing = 0;
+    for (int i = 0; i < 65536; ++i) differing += preview.data[i] != DepthColour(i / 1000.0, clip);
+    EXPECT_EQ(differing, 0) << "clip " << clip;
+  }
+}
+
 // red when near, dark blue at the clip and beyond, for every depth a millimetre image can carry.
 TEST(Encodings, ColourPreviewOfMillimetresIsTheRenderersPreview) {
   const double clip = 10.0;
