@@ -6,8 +6,8 @@ std::vector<std::unique_ptr<Command>> AllCommands() {
   std::vector<std::unique_ptr<Command>> all;
   for (auto make :
        {AreasCommand, AreaCommand, RenderCommand, SubmitCommand, WatchCommand, ReportCommand,
-        JobsCommand, CancelCommand, RunCommand, SuitesCommand, StandingsCommand, SubmissionCommand,
-        BaselinesCommand, SubmissionsCommand, WeightsCommand}) {
+        ReplayCommand, JobsCommand, CancelCommand, RunCommand, SuitesCommand, StandingsCommand,
+        SubmissionCommand, BaselinesCommand, SubmissionsCommand, WeightsCommand}) {
     all.push_back(make());
   }
   return all;

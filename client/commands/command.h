@@ -29,6 +29,7 @@ std::unique_ptr<Command> RenderCommand();
 std::unique_ptr<Command> SubmitCommand();
 std::unique_ptr<Command> WatchCommand();
 std::unique_ptr<Command> ReportCommand();
+std::unique_ptr<Command> ReplayCommand();
 std::unique_ptr<Command> JobsCommand();
 std::unique_ptr<Command> CancelCommand();
 std::unique_ptr<Command> RunCommand();

@@ -6,8 +6,9 @@ add_executable(gnbench-render gnbench_render.cc)
 target_link_libraries(gnbench-render PRIVATE gnbench_sim CLI11::CLI11)
 add_executable(bench_render bench_render.cc)
 target_link_libraries(bench_render PRIVATE gnbench_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
-add_executable(gnbench-eval gnbench_eval.cc)
+add_executable(gnbench-eval gnbench_eval.cc eval_replays.cc)
 target_link_libraries(gnbench-eval PRIVATE gnbench_agents gnbench_episode_codec gnbench_leaderboard
+  gnbench_replay
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(gnbench-eval PRIVATE ${demo_maps})
 add_executable(bench_episode bench_episode.cc)

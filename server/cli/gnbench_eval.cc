@@ -19,6 +19,7 @@
 #include "proto/gnbench.pb.h"
 #include "server/agents/builtin.h"
 #include "server/area/bundle.h"
+#include "server/cli/eval_replays.h"
 #include "server/common/file_io.h"
 #include "server/eval/executor.h"
 #include "server/eval/plots.h"
@@ -238,7 +239,8 @@ struct EvalFlags {
   std::string area_name = "demo", agent = "expert", tasks_spec = "authors", out_dir, difficulty;
   unsigned seed = 0;
   int workers = 1, max_steps = 0;
-  bool no_pictures = false, traces = false;
+  bool no_pictures = false, traces = false, video = false, html = false;
+  double video_speed = 1.0;
   std::string protocol = "authors", models = DefaultModelsDir();
   std::string contacts;  // empty: the protocol's default
   std::string shard_text, random_starts = "node";
@@ -300,6 +302,14 @@ CLI::App* EvalFlags::Add(CLI::App& app) {
   app.add_flag("--no-pictures", no_pictures, "skip pictures/episode_N.png and episodes.png");
   app.add_flag("--traces", traces,
                "also write traces.csv: every step's pose, command, node and behaviours");
+  app.add_flag("--video", video,
+               "also write videos/episode_N.mp4: H.264 films of the map, depth and plan, a frame "
+               "a step");
+  app.add_option("--video-speed", video_speed,
+                 "the films play S times faster than real time (5 fps), with the same frames")
+      ->check(CLI::Range(0.01, 1000.0));
+  app.add_flag("--html", html,
+               "also write index.html: the run's replays, offline (no server, no network)");
   return merge;
 }
 
@@ -442,6 +452,8 @@ int RunEval(EvalFlags& f, const AgentRegistry& registry) {
       WriteReports(f.out_dir, area, tasks, records, f.seed, f.tasks_spec, f.protocol,
                    ContactRuleName(f.Contacts()), !f.no_pictures, f.traces);
   PrintSummary(f, area, summary);
+  WriteReplays(f.out_dir, area, scene, tasks, records,
+               ReplayOutputs{f.video, f.video_speed, f.html, f.workers});
   return 0;
 }
 

@@ -77,6 +77,14 @@ class JobEngine {
                           std::vector<proto::JobEvent>* events,
                           std::chrono::milliseconds timeout) = 0;
   virtual proto::JobEvent Snapshot(const std::shared_ptr<Job>& job) = 0;
+  // The stored episodes of an ended job, with their traces, by index (UNIMPLEMENTED for an
+  // engine that keeps none).
+  virtual grpc::Status StoredEpisodes(const std::string& id,
+                                      std::vector<proto::EpisodeResult>* out) {
+    (void)id;
+    (void)out;
+    return {grpc::StatusCode::UNIMPLEMENTED, "this job engine stores no episodes"};
+  }
 };
 
 }  // namespace gnbench

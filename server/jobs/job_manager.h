@@ -81,6 +81,8 @@ class JobManager : public JobEngine {
                       proto::JobInfo* out) override;
   std::vector<proto::JobInfo> List(const std::string& owner) override;
   grpc::Status Report(const std::string& id, std::shared_ptr<const proto::JobReport>* out) override;
+  grpc::Status StoredEpisodes(const std::string& id,
+                              std::vector<proto::EpisodeResult>* out) override;
   grpc::Status Find(const std::string& id, std::shared_ptr<Job>* out,
                     bool episodes = false) override;
   bool WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,

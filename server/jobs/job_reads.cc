@@ -208,3 +208,27 @@ bool JobManager::WaitEvents(const std::shared_ptr<Job>& job, size_t* cursor,
 }
 
 }  // namespace gnbench
+
+namespace gnbench {
+
+grpc::Status JobManager::StoredEpisodes(const std::string& id,
+                                        std::vector<proto::EpisodeResult>* out) {
+  std::shared_ptr<Job> job;
+  if (grpc::Status s = Find(id, &job); !s.ok()) return s;
+  const proto::JobInfo info = Snapshot(job).job();
+  if (info.state() != proto::JOB_DONE) {
+    return {grpc::StatusCode::FAILED_PRECONDITION, "job: " + id + " has not finished (" +
+                                                       std::to_string(info.done()) + "/" +
+                                                       std::to_string(info.total()) + " episodes)"};
+  }
+  try {
+    *out = store_.LoadEpisodes(id);
+  } catch (const StoreError& e) {
+    return {grpc::StatusCode::UNAVAILABLE, e.what()};
+  }
+  std::sort(out->begin(), out->end(),
+            [](const auto& a, const auto& b) { return a.index() < b.index(); });
+  return grpc::Status::OK;
+}
+
+}  // namespace gnbench

@@ -12,6 +12,7 @@
 
 #include "proto/gnbench.pb.h"
 #include "server/jobs/area_registry.h"
+#include "server/jobs/job_episodes.h"
 #include "server/jobs/job_manager.h"
 #include "server/leaderboard/suite.h"
 
@@ -77,6 +78,13 @@ class Submissions {
   // The picture of a finished public submission's episode `index` (gnbench-eval's
   // pictures/episode_N.png) as PNG bytes; PERMISSION_DENIED on a hidden split.
   grpc::Status EpisodePicture(const std::string& id, int index, std::string* png);
+  // A finished public submission's episodes (`index`, or all when index < 0) with their traces,
+  // areas and tasks (submission_episodes.cc): PERMISSION_DENIED on a hidden split, NOT_FOUND for
+  // a job that is no submission.
+  grpc::Status PublicEpisodes(const std::string& id, int index, std::vector<StoredEpisode>* out);
+  // Whether `job` ran on a hidden split (nothing of its episodes leaves the server).
+  bool Hidden(const proto::JobInfo& job) const;
+  const AreaRegistry& areas() const { return areas_; }
 
  private:
   struct SplitState {
@@ -126,7 +134,6 @@ class Submissions {
   proto::SubmissionStatus StatusOf(const proto::JobInfo& job,
                                    const std::string* quota = nullptr) const;
   grpc::Status ScoreOf(const proto::JobInfo& job, proto::Score* out);
-  bool Hidden(const proto::JobInfo& job) const;
 
   std::vector<Suite> suites_;
   const AreaRegistry& areas_;

@@ -1,6 +1,7 @@
 #include "server/service/benchmark_service.h"
 
 #include "server/service/handlers/cancel_handler.h"
+#include "server/service/handlers/film_handler.h"
 #include "server/service/handlers/list_jobs_handler.h"
 #include "server/service/handlers/remote_run_handler.h"
 #include "server/service/handlers/report_handler.h"
@@ -36,6 +37,13 @@ grpc::Status BenchmarkService::Watch(grpc::ServerContext* context,
                                      grpc::ServerWriter<proto::JobEvent>* writer) {
   StreamSink sink(*context, writer);
   return HandleWatch(ctx_, CallerOf(*context), *request, sink);
+}
+
+grpc::Status BenchmarkService::GetFilm(grpc::ServerContext* context,
+                                       const proto::FilmRequest* request,
+                                       grpc::ServerWriter<proto::FilmChunk>* writer) {
+  return HandleGetFilm(ctx_, CallerOf(*context), *request,
+                       [writer](const proto::FilmChunk& c) { return writer->Write(c); });
 }
 
 grpc::Status BenchmarkService::GetReport(grpc::ServerContext* context,

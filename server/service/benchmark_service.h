@@ -18,6 +18,8 @@ class BenchmarkService final : public proto::Benchmark::Service {
                       proto::CancelResponse* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const proto::ListJobsRequest* request,
                         proto::ListJobsResponse* response) override;
+  grpc::Status GetFilm(grpc::ServerContext* context, const proto::FilmRequest* request,
+                       grpc::ServerWriter<proto::FilmChunk>* writer) override;
 
  private:
   ServiceContext ctx_;

@@ -1,12 +1,12 @@
 #include "server/web/web_server.h"
 
-#include <google/protobuf/util/json_util.h>
 #include <httplib.h>
 
 #include <cstring>
 
-#include "proto/status_name.h"
+#include "server/replay/replay_assets.h"
 #include "server/web/guarded_server.h"
+#include "server/web/http_replies.h"
 
 namespace gnbench {
 
@@ -18,70 +18,7 @@ struct WebAsset {
   size_t size;
 };
 extern const WebAsset kWebAssets[];
-extern const size_t kWebAssetCount;
-
-namespace {
-
-int HttpStatus(grpc::StatusCode c) {
-  switch (c) {
-    case grpc::StatusCode::OK:
-      return 200;
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return 400;
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return 401;
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return 403;
-    case grpc::StatusCode::NOT_FOUND:
-      return 404;
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return 429;
-    case grpc::StatusCode::UNAVAILABLE:
-      return 503;
-    default:
-      return 500;
-  }
-}
-
-void Json(httplib::Response& res, const google::protobuf::Message& m) {
-  std::string out;
-  google::protobuf::util::JsonPrintOptions o;
-  o.preserve_proto_field_names = true;
-  o.always_print_primitive_fields = true;
-  (void)google::protobuf::util::MessageToJsonString(m, &out, o);
-  res.set_header("Cache-Control", "no-store");
-  res.set_content(out, "application/json");
-}
-
-void Error(httplib::Response& res, grpc::StatusCode code, const std::string& message) {
-  res.status = HttpStatus(code);
-  std::string escaped;
-  for (char c : message) {
-    if (c == '"' || c == '\\') {
-      escaped += '\\';
-      escaped += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      escaped += ' ';
-    } else {
-      escaped += c;
-    }
-  }
-  res.set_content(
-      std::string("{\"code\": \"") + StatusCodeName(code) + "\", \"message\": \"" + escaped + "\"}",
-      "application/json");
-}
-
-// Answers with `m` when `s` is OK, else with the error.
-void Reply(httplib::Response& res, const grpc::Status& s, const google::protobuf::Message& m) {
-  if (s.ok()) {
-    Json(res, m);
-  } else {
-    Error(res, s.error_code(), s.error_message());
-  }
-}
-
-}  // namespace
+extern const size_t kWebAssetsCount;
 
 WebServer::WebServer(Submissions& submissions) : submissions_(submissions) {}
 
@@ -95,7 +32,13 @@ int WebServer::Start(const std::string& host, int port, int threads,
   httplib::Server& svr = *server_;
   svr.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   svr.set_payload_max_length(64 * 1024);
-  for (size_t i = 0; i < kWebAssetCount; ++i) {
+  for (size_t i = 0; i < kReplayAssetsCount; ++i) {
+    const ReplayAsset& a = kReplayAssets[i];
+    svr.Get(a.path, [a](const httplib::Request&, httplib::Response& res) {
+      res.set_content(reinterpret_cast<const char*>(a.data), a.size, a.type);
+    });
+  }
+  for (size_t i = 0; i < kWebAssetsCount; ++i) {
     const WebAsset& a = kWebAssets[i];
     const std::string path = std::strcmp(a.path, "/index.html") == 0 ? "/" : a.path;
     svr.Get(path, [a](const httplib::Request&, httplib::Response& res) {
@@ -103,6 +46,7 @@ int WebServer::Start(const std::string& host, int port, int threads,
     });
   }
   AddApi(svr);
+  AddReplayApi(svr);
   svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (res.status == 404 && res.body.empty()) {
       const std::string shown = req.path.size() > 100 ? req.path.substr(0, 100) + "..." : req.path;

@@ -1,5 +1,6 @@
 // The gnbench leaderboard page: one script, no build step, no network but this server's /api.
-// Routes: #/ (suites), #/standings/SUITE/SPLIT, #/submission/ID.
+// Routes: #/ (suites), #/standings/SUITE/SPLIT, #/submission/ID, #/replay/ID/N[?step=K] (the
+// replay of a public submission's episode N, drawn by replay.js).
 "use strict";
 
 const view = document.getElementById("view");
@@ -225,15 +226,15 @@ async function submissionPage(id) {
     }
     const hidden = (r.report.areas || []).length > 0 && !r.report.csv;
     if (!hidden) {
-      out.push(el("h2", {}, "Episodes"));
       const pics = el("div", { class: "pictures" });
       const outcomes = atob(s.outcomes || "");
       for (let i = 0; i < j.total; i++) {
-        pics.append(el("figure", {}, el("img", { src: `/api/submissions/${j.id}/episodes/${i}.png`,
-          loading: "lazy", alt: `episode ${i}` }),
-          el("figcaption", {}, `episode ${i}: ${outcomes.charCodeAt(i) === 1 ? "success" : "failed"}`)));
+        pics.append(el("figure", {}, link(`#/replay/${j.id}/${i}`, el("img", {
+          src: `/api/submissions/${j.id}/episodes/${i}.png`, loading: "lazy", alt: `episode ${i}` })),
+          el("figcaption", {}, `episode ${i}: ${outcomes.charCodeAt(i) === 1 ? "success" : "failed"} · `,
+            link(`#/replay/${j.id}/${i}`, "replay"))));
       }
-      out.push(pics);
+      out.push(await gallery(j.id), el("h2", {}, "All episodes"), pics);
     } else {
       out.push(el("p", { class: "muted" }, "A hidden split: aggregate figures only, no episode pictures."));
     }
@@ -243,11 +244,68 @@ async function submissionPage(id) {
   view.replaceChildren(...out);
 }
 
+// The failed episodes grouped by the judge's cause, each with its picture, where it failed and a
+// link to its replay at the failing step.
+async function gallery(id) {
+  const g = await api(`/api/submissions/${encodeURIComponent(id)}/failures`);
+  const section = el("section", { id: "gallery" }, el("h2", {}, "Failure gallery"));
+  const byCause = {};
+  for (const f of g.failures || []) (byCause[f.outcome] = byCause[f.outcome] || []).push(f);
+  if (!(g.failures || []).length) section.append(el("p", { class: "muted" }, "No failed episode."));
+  for (const cause of Object.keys(byCause).sort()) {
+    const group = el("div", { class: "gallery", "data-cause": cause });
+    for (const f of byCause[cause]) {
+      const where = f.behavior ? `${f.behavior} on edge ${f.edge} (${f.from_node} -> ${f.to_node})` : "never ran";
+      const caption = el("figcaption", {}, `episode ${f.index} (task ${f.task_id}): ${where}`,
+        el("br"), f.reason || "");
+      const fig = el("figure", { "data-index": f.index, "data-cause": f.outcome, "data-step": f.step });
+      if (f.step >= 0) {
+        fig.append(link(`#/replay/${id}/${f.index}?step=${f.step}`, el("img", {
+          src: `/api/submissions/${id}/episodes/${f.index}.png`, loading: "lazy", alt: `episode ${f.index}` })));
+      }
+      fig.append(caption);
+      group.append(fig);
+    }
+    section.append(el("h3", {}, `${cause} (${byCause[cause].length})`), group);
+  }
+  return section;
+}
+
+async function replayPage(id, index, step) {
+  const here = location.hash;
+  // The replay is drawn as soon as it arrives; the submission (a larger answer) only names the
+  // crumbs and the heading when it comes.
+  const sub = api(`/api/submissions/${encodeURIComponent(id)}`);
+  const r = await api(`/api/submissions/${encodeURIComponent(id)}/episodes/${index}/replay`);
+  if (location.hash !== here) return;
+  const base = `/api/submissions/${encodeURIComponent(id)}/episodes/${index}`;
+  const heading = el("h1", {}, `${id}: episode ${index}`);
+  sub.then((g) => {
+    const j = g.submission.job;
+    if (location.hash !== here) return;
+    heading.textContent = `${j.entry.name}: episode ${index}`;
+    setCrumbs(link("#/", "suites"), link(`#/standings/${j.suite}/${j.split}`, `${j.suite} / ${j.split}`),
+      link(`#/submission/${j.id}`, j.entry.name), el("span", {}, `episode ${index}`));
+  }).catch(() => {});
+  const box = el("div", { id: "replay-box" });
+  view.replaceChildren(heading,
+    el("p", { class: "muted" }, `${r.area}, task ${r.episode.task_id}, ${r.episode.steps} steps; ` +
+      "space plays and pauses, the arrows step"), box);
+  GnbenchReplay.mount(box, r, {
+    map: `${base}/map.png`,
+    depthElement: () => el("img", { width: 320, height: 240, alt: "depth" }),
+    depth: (k, img) => { img.src = `${base}/depth/${k}.png`; img.dataset.step = k; },
+  }, step);
+}
+
 async function route() {
   clearTimeout(timer);
-  const parts = location.hash.replace(/^#\/?/, "").split("/").map(decodeURIComponent);
+  const [path, query] = location.hash.replace(/^#\/?/, "").split("?");
+  const parts = path.split("/").map(decodeURIComponent);
+  const step = Number(new URLSearchParams(query || "").get("step") || 0);
   try {
     if (parts[0] === "standings" && parts.length === 3) await standingsPage(parts[1], parts[2]);
+    else if (parts[0] === "replay" && parts.length === 3) await replayPage(parts[1], Number(parts[2]), step);
     else if (parts[0] === "submission" && parts.length === 2) await submissionPage(parts[1]);
     else await suitesPage();
     document.body.dataset.loaded = location.hash || "#/";
