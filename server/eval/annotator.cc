@@ -1,5 +1,6 @@
 #include "server/eval/annotator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -58,6 +59,84 @@ NodeAnnotator::NodeAnnotator(const Area& area, RoomRule rule) : area_(area), rul
     }
     fallback_node_[r.id] = t.FindNode(r.name);
   }
+  BuildBuckets();
+}
+
+const Eigen::Vector2d& NodeAnnotator::Position(int node) const {
+  return rule_ == RoomRule::kNamePrefix ? authors_world_[node] : area_.topo.nodes[node].world;
+}
+
+void NodeAnnotator::BuildBuckets() {
+  const TopoMap& t = area_.topo;
+  const double res = area_.meta.resolution;
+  bucket_x0_ = area_.meta.origin_x - res;
+  bucket_y0_ = area_.meta.origin_y - res;
+  bucket_cols_ = static_cast<int>(std::ceil((area_.cols + 2) * res / kBucketM));
+  bucket_rows_ = static_cast<int>(std::ceil((area_.rows + 2) * res / kBucketM));
+  const size_t count = static_cast<size_t>(bucket_cols_) * bucket_rows_;
+  if (t.nodes.empty() || count > 100000) return;  // no index: every query scans
+  buckets_.resize(count * kBucketNodes);
+  bucket_size_.assign(count, 0);
+  std::vector<Candidate> all(t.nodes.size());
+  for (int by = 0; by < bucket_rows_; ++by) {
+    for (int bx = 0; bx < bucket_cols_; ++bx) {
+      // The bucket's rectangle, widened by a micrometre against rounding at its edges.
+      const double x0 = bucket_x0_ + bx * kBucketM - 1e-6, x1 = x0 + kBucketM + 2e-6;
+      const double y0 = bucket_y0_ + by * kBucketM - 1e-6, y1 = y0 + kBucketM + 2e-6;
+      for (int n = 0; n < static_cast<int>(t.nodes.size()); ++n) {
+        const Eigen::Vector2d& q = Position(n);
+        const double dx = std::max({x0 - q.x(), 0.0, q.x() - x1});
+        const double dy = std::max({y0 - q.y(), 0.0, q.y() - y1});
+        // Rounded down by a millionth: a bound, never above the exact quotient.
+        all[n] = {static_cast<float>(std::hypot(dx, dy) / t.nodes[n].size * (1 - 1e-6)), n};
+      }
+      const int keep = std::min<int>(kBucketNodes, static_cast<int>(all.size()));
+      std::partial_sort(all.begin(), all.begin() + keep, all.end(),
+                        [](const Candidate& a, const Candidate& b) {
+                          return a.bound < b.bound || (a.bound == b.bound && a.node < b.node);
+                        });
+      const size_t b = static_cast<size_t>(by) * bucket_cols_ + bx;
+      std::copy(all.begin(), all.begin() + keep, buckets_.begin() + b * kBucketNodes);
+      bucket_size_[b] = keep;
+    }
+  }
+}
+
+int NodeAnnotator::NearestOfAll(const Eigen::Vector2d& p, double yaw) const {
+  const TopoMap& t = area_.topo;
+  int best = kNone;
+  double best_d = std::numeric_limits<double>::infinity();
+  // The nearest matching node, the first in map order on a tie (whatever the order visited). The
+  // distance is tested first: the heading test (the costlier) runs only for a node that would win.
+  auto consider = [&](int n) {
+    const double d = (Position(n) - p).norm() / t.nodes[n].size;
+    if ((d < best_d || (d == best_d && n < best)) && HeadingMatches(n, yaw)) {
+      best_d = d;
+      best = n;
+    }
+  };
+  const double fx = std::floor((p.x() - bucket_x0_) / kBucketM);
+  const double fy = std::floor((p.y() - bucket_y0_) / kBucketM);
+  if (!buckets_.empty() && fx >= 0 && fy >= 0 && fx < bucket_cols_ && fy < bucket_rows_) {
+    const size_t b = static_cast<size_t>(fy) * bucket_cols_ + static_cast<size_t>(fx);
+    const Candidate* c = &buckets_[b * kBucketNodes];
+    for (int k = 0; k < bucket_size_[b]; ++k) {
+      // Every node after this one is at least as far: none can win.
+      if (c[k].bound > best_d * (1 + 1e-9)) return best;
+      consider(c[k].node);
+    }
+    if (bucket_size_[b] == static_cast<int>(t.nodes.size())) return best;
+  }
+  // No index here, or the listed nodes did not settle it: all of them (a node seen twice gives
+  // the same answer).
+  for (int n = 0; n < static_cast<int>(t.nodes.size()); ++n) {
+    const double bound = best_d * t.nodes[n].size;
+    // Passed over before the square root and the division: a squared distance above
+    // (best_d * size)^2 by more than rounding (1e-9 relative) cannot win.
+    if ((Position(n) - p).squaredNorm() > bound * bound * (1 + 1e-9)) continue;
+    consider(n);
+  }
+  return best;
 }
 
 bool NodeAnnotator::HeadingMatches(int node, double yaw) const {
@@ -106,22 +185,18 @@ int NodeAnnotator::Annotate(const Pose2& pose, bool room_fallback) const {
   if (!room) return kNone;
   const double yaw = authors ? AuthorsYaw(pose.yaw) : pose.yaw;
   const TopoMap& t = area_.topo;
+  const bool in_room = rule_ == RoomRule::kNamePrefix ? InRoomByName(room->name) : room->enclosed;
+  if (!in_room) return NearestOfAll(p, yaw);
   int best = kNone;
   double best_d = std::numeric_limits<double>::infinity();
+  // The nearest matching node, the first in map order on a tie.
   auto consider = [&](int n) {
-    if (!HeadingMatches(n, yaw)) return;
-    const Eigen::Vector2d& at = authors ? authors_world_[n] : t.nodes[n].world;
-    const double d = (at - p).norm() / t.nodes[n].size;
-    if (d < best_d) {
+    const double d = (Position(n) - p).norm() / t.nodes[n].size;
+    if (d < best_d && HeadingMatches(n, yaw)) {
       best_d = d;
       best = n;
     }
   };
-  const bool in_room = rule_ == RoomRule::kNamePrefix ? InRoomByName(room->name) : room->enclosed;
-  if (!in_room) {
-    for (int n = 0; n < static_cast<int>(t.nodes.size()); ++n) consider(n);
-    return best;
-  }
   for (int n : nodes_in_room_[room->id]) consider(n);
   if (rule_ == RoomRule::kExactRoom) {
     return best == kNone ? fallback_node_[room->id] : best;  // the room's node, or none

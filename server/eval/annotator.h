@@ -66,6 +66,24 @@ class NodeAnnotator {
   std::vector<int> node_room_;
   std::vector<std::vector<int>> nodes_in_room_;  // by room id: the candidates the rule keeps
   std::vector<int> fallback_node_;               // by room id: the node standing in, -1 when none
+
+  // Outside rooms every node is a candidate. A grid of buckets over the map lists, per bucket, the
+  // kBucketNodes nodes of the least distance (divided by size) any point of the bucket can have,
+  // ascending, so that a search there stops at the first node that cannot beat the best found.
+  static constexpr double kBucketM = 1.0;
+  static constexpr int kBucketNodes = 32;
+  struct Candidate {
+    float bound;  // at most the distance / size from any point of the bucket
+    int node;
+  };
+  void BuildBuckets();
+  // The nearest node matching `yaw` among all nodes (the rule outside rooms).
+  int NearestOfAll(const Eigen::Vector2d& p, double yaw) const;
+  const Eigen::Vector2d& Position(int node) const;
+  double bucket_x0_ = 0, bucket_y0_ = 0;
+  int bucket_cols_ = 0, bucket_rows_ = 0;
+  std::vector<Candidate> buckets_;  // bucket_rows_ x bucket_cols_ x (up to) kBucketNodes
+  std::vector<int> bucket_size_;
 };
 
 // Whether a name is a room's in the authors' sense (BehaviorDetector.in_room_by_name): it starts
