@@ -38,10 +38,34 @@ class RayCastRenderer : public DepthRenderer {
   void Render(const Pose2& robot, DepthImage& out) override;
 
  private:
+  // An obstacle cell a column's ray crosses: where it enters and leaves (z-depth) and the row of
+  // top_ of its height.
   struct Span {
     float t_in, t_out, height;
+    int top;
   };
-  std::vector<Span> spans_;
+  // Columns are marched in tiles of this many, then written row by row (contiguous stores).
+  static constexpr int kTile = 16;
+  // Walks column u's ray over the grid into spans_[j]; returns where it leaves the map (inf when
+  // it does not within the clip distance).
+  double MarchColumn(int u, double gx0, double gy0, double fx, double fy, int j);
+  // The depths of tile column j, top to bottom, into `column` (camera height values).
+  void ColumnDepths(int j, float* column) const;
+  // The row of top_ of a cell height, added when new (at most kMaxHeights; -1 beyond).
+  int TopRow(float height);
+  static constexpr int kMaxHeights = 64;
+
+  // Per pixel row, computed once: the ray's rise per unit of z-depth, and where it meets the floor
+  // or the ceiling.
+  std::vector<double> s_, t_plane_;
+  int horizon_ = -1;  // the last row looking up or level (s_ >= 0)
+  // Per distinct cell height h met so far: (h - camera height) / s_[v] for each row v (the top
+  // face's depth, looking down), in the arithmetic of the per-pixel formula.
+  std::vector<float> heights_;
+  std::vector<double> top_;
+  std::vector<Span> spans_[kTile];
+  double t_exit_[kTile] = {};
+  std::vector<float> columns_;  // a tile's depths, column by column
 };
 
 // MuJoCo's mjr_render of the compiled model into an OSMesa context owned by this object (no
