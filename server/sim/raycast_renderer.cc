@@ -117,12 +117,17 @@ void RayCastRenderer::ColumnDepths(int j, float* column) const {
     column[v] =
         static_cast<float>(std::min(p < n ? static_cast<double>(spans[p].t_in) : plane, clip));
   }
-  // Looking down: the first span before the floor whose side face or top face the ray meets.
-  for (int v = horizon_ + 1; v < rows; ++v) {
+  // Looking down, from the bottom row up: the first span before the floor whose side face or top
+  // face the ray meets. The spans that start before the floor are a prefix [0, q) that only grows
+  // going up; a span's faces, once missed, stay missed going up, so the search resumes at r.
+  size_t r = 0, q = 0;
+  for (int v = rows - 1; v > horizon_; --v) {
     const double s = s_[v];
-    double hit = t_plane_[v] > t_exit_[j] ? inf : t_plane_[v];
-    for (const Span& sp : spans) {
-      if (sp.t_in >= hit) break;
+    const double plane = t_plane_[v] > t_exit_[j] ? inf : t_plane_[v];
+    while (q < n && spans[q].t_in < plane) ++q;
+    double hit = plane;
+    for (; r < q; ++r) {
+      const Span& sp = spans[r];
       if (hc + s * sp.t_in <= sp.height) {  // the side face
         hit = sp.t_in;
         break;
