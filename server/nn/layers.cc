@@ -1,5 +1,10 @@
 #include "server/nn/layers.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +17,25 @@ RowMatrix AsMatrix(const NamedTensor& t, int rows, int cols) {
 
 Eigen::VectorXf AsVector(const NamedTensor& t) {
   return Eigen::Map<const Eigen::VectorXf>(t.data.data(), static_cast<Eigen::Index>(t.data.size()));
+}
+
+// dst[k] = row[k * stride] for k < n: a copy (no arithmetic), four at a time with SSE2 (every
+// x86-64 has it) where stride is 2 and the eight floats read lie before `end`.
+void CopyRow(const float* row, int stride, int n, [[maybe_unused]] const float* end, float* dst) {
+  int k = 0;
+#if defined(__SSE2__)
+  if (stride == 2) {
+    for (; k + 4 <= n && row + 2 * k + 8 <= end; k += 4) {
+      const __m128 a = _mm_loadu_ps(row + 2 * k), b = _mm_loadu_ps(row + 2 * k + 4);
+      _mm_storeu_ps(dst + k, _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0)));
+    }
+  }
+#endif
+  if (stride == 1) {
+    std::copy(row, row + n, dst);
+    return;
+  }
+  for (; k < n; ++k) dst[k] = row[k * stride];
 }
 
 }  // namespace
@@ -45,6 +69,7 @@ FeatureMap Conv2d::Forward(const FeatureMap& x) const {
   const int cols = y.height * y.width;
   thread_local RowMatrix columns_;  // im2col scratch, one per thread
   columns_.resize(static_cast<Eigen::Index>(in_) * kh_ * kw_, cols);
+  const float* end = x.data.data() + x.data.size();
   for (int c = 0; c < in_; ++c) {
     const float* src = x.data.data() + static_cast<size_t>(c) * x.height * x.width;
     for (int i = 0; i < kh_; ++i) {
@@ -52,7 +77,7 @@ FeatureMap Conv2d::Forward(const FeatureMap& x) const {
         float* dst = columns_.data() + static_cast<size_t>((c * kh_ + i) * kw_ + j) * cols;
         for (int oy = 0; oy < y.height; ++oy) {
           const float* row = src + static_cast<size_t>(oy * stride_ + i) * x.width + j;
-          for (int ox = 0; ox < y.width; ++ox) dst[oy * y.width + ox] = row[ox * stride_];
+          CopyRow(row, stride_, y.width, end, dst + oy * y.width);
         }
       }
     }
