@@ -15,7 +15,8 @@ each the median of --runs runs, with NEW / OLD (time: OLD / NEW, so above 1 is f
 With --identical it also runs gnbench-eval --traces (two workers) with both builds on each area's
 authors' tasks, for the expert, gtl and graphnav_pf under the default protocol and for the expert
 under gnbench's, and compares every file they write (report.json, episodes.csv, traces.csv,
-pictures/; not timings.json, the wall times) byte for byte. Exit status 1 when a file differs.
+pictures/; not timings.json, the wall times) byte for byte. Exit status 1 when a file differs, 2
+on bad input (naming the argument).
 """
 import argparse
 import filecmp
@@ -31,16 +32,24 @@ TARGETS = ["bench_render", "bench_episode", "gnbench-eval"]
 AGENTS = ["expert", "gtl", "graphnav_pf"]
 
 
+def die(message):
+    """Bad input: the message on stderr, exit status 2."""
+    print(message, file=sys.stderr)
+    sys.exit(2)
+
+
 def build(rev):
     """The build folder holding TARGETS for `rev` (`.`: this checkout's, built by scripts/bench)."""
     if rev == ".":
         return os.path.join(ROOT, "build")
-    sha = subprocess.run(
-        ["git", "-C", ROOT, "rev-parse", "--short=12", rev + "^{commit}"],
-        check=True,
+    found = subprocess.run(
+        ["git", "-C", ROOT, "rev-parse", "--short=12", "--verify", "--quiet", rev + "^{commit}"],
         capture_output=True,
         text=True,
-    ).stdout.strip()
+    )
+    if found.returncode != 0:
+        die(f"compare: {rev!r}: not a commit of this repository (OLD and NEW: a revision or .)")
+    sha = found.stdout.strip()
     top = os.path.join(ROOT, "build", "compare", sha)
     src, out = os.path.join(top, "src"), os.path.join(top, "build")
     if all(os.path.exists(os.path.join(out, t)) for t in TARGETS):
@@ -158,9 +167,11 @@ def main():
     ap.add_argument("--identical-areas", default="area_1,area_3,area_5b,area_6")
     ap.add_argument("--no-figures", action="store_true", help="only the byte comparison")
     a = ap.parse_args()
+    if a.runs < 1:
+        die(f"compare: --runs: {a.runs}: at least 1")
     for area in a.areas.split(",") + a.identical_areas.split(","):
         if not os.path.exists(os.path.join(a.maps, area + ".yaml")):
-            sys.exit(f"compare: {os.path.join(a.maps, area + '.yaml')}: no such area bundle")
+            die(f"compare: {os.path.join(a.maps, area + '.yaml')}: no such area bundle")
     old, new = build(a.old), build(a.new)
     if not a.no_figures:
         compare_figures(old, new, a.maps, a.areas.split(","), a.runs)
