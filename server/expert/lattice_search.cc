@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 
 #include "server/area/tasks.h"
@@ -180,6 +182,8 @@ struct PlanConsistentSearch::Search {
     goal = plan.nodes.back();
     goal_pos = topo.nodes[goal].world;
     neighbour = o.options_.neighbour_rule;
+    diagnose = o.options_.diagnose;
+    if (diagnose) reached.assign(plan.nodes.size(), 0);
     P = neighbour ? static_cast<int>(plan.nodes.size()) : 1;
     dense = P == 1;
     if (dense && o.dense_cost_.size() != o.free_.size() * kH) {
@@ -204,20 +208,35 @@ struct PlanConsistentSearch::Search {
     if (!Adjacent(plan.nodes[p], n)) return p;  // unlabelled under the neighbour rule
     return plan_index[n] >= 0 ? plan_index[n] : -1;
   }
-  bool SetOk(int p, const std::array<int16_t, 4>& set) const {
+  bool SetOk(int p, const std::array<int16_t, 4>& set) {
     for (int16_t n : set) {
       if (n == kMixed) return false;
-      if (n != kNotComputed && Step(p, n) < 0) return false;
+      if (n != kNotComputed && Step(p, n) < 0) return Blocked(n);
     }
     return true;
   }
   // A state's annotation, with the margin when asked: the new p, or -1.
   int Enter(int p, int lattice, int k) {
-    const int q = Step(p, owner.Annotation(lattice, k));
-    if (q < 0 || !margin) return q;
+    const int n = owner.Annotation(lattice, k);
+    const int q = Step(p, n);
+    if (q < 0) {
+      Blocked(n);
+      return q;
+    }
+    if (!margin) return q;
     const auto [lo, hi] = owner.MarginAnnotations(lattice, k);
-    if (Step(p, lo) < 0 || Step(p, hi) < 0) return -1;
+    for (int m : {lo, hi}) {
+      if (Step(p, m) < 0) {
+        Blocked(m);
+        return -1;
+      }
+    }
     return q;
+  }
+  // Counts node n as a blocker of the state being expanded when diagnosing; false.
+  bool Blocked(int n) {
+    if (diagnose) blocked.push_back({n, expanding});
+    return false;
   }
   // Whether the annotator keeps the plan for the robot at the start position facing `yaw`.
   bool StartOk(const Pose2& start, double yaw) const {
@@ -266,7 +285,11 @@ struct PlanConsistentSearch::Search {
   int goal = -1;
   Eigen::Vector2d goal_pos;
   bool neighbour = false;
-  int P = 1;  // label states
+  bool diagnose = false;
+  std::vector<std::pair<int, int>> blocked;  // (off-plan node, lattice point it stopped)
+  int expanding = -1;                        // the lattice point being expanded
+  std::vector<uint8_t> reached;  // per plan index: annotated at an expanded state (diagnose)
+  int P = 1;                     // label states
   bool dense = true;
   std::unordered_map<long long, std::pair<float, long long>> sparse;
   using Item = std::pair<float, long long>;  // f, id
@@ -355,13 +378,20 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
     if (f - sr.Heuristic(lattice) > g + 1e-4f) continue;  // stale
     if (++result.expansions > options_.max_expansions) break;
     const int here = Annotation(lattice, k);
+    if (sr.diagnose) {
+      sr.expanding = lattice;
+      if (here >= 0 && sr.plan_index[here] >= 0) sr.reached[sr.plan_index[here]] = 1;
+    }
     if (here == sr.goal && (!sr.neighbour || sr.Adjacent(plan.nodes[p], sr.goal))) {
       found = id;
       break;
     }
     Expand(sr, id, g, start_lattice, margin);
   }
-  if (found < 0) return result;
+  if (found < 0) {
+    if (sr.diagnose) Diagnose(sr, result);
+    return result;
+  }
   std::vector<int> states;
   for (long long id = found; id >= 0; id = sr.ParentOf(id)) {
     states.push_back(static_cast<int>(id / sr.P));
@@ -370,6 +400,39 @@ PathSearchResult PlanConsistentSearch::FindWithMargin(const Plan& plan, const Po
   PathSearchResult path = ToPath(ExtendIntoGoal(std::move(states), sr.goal), start_turn);
   path.expansions = result.expansions;
   return path;
+}
+
+// The blockers that count are those met near the gap: within kGapReach of the first plan node
+// after the last one reached (the goal when that is the one before it) or of the last reached.
+// Most frequent first; a blocker standing where a plan node stands (a corridor node's twin) comes
+// after the others, as no edit could move it out of the way without the plan node.
+void PlanConsistentSearch::Diagnose(const Search& sr, PathSearchResult& result) {
+  constexpr double kGapReach = 2.5;   // m
+  constexpr double kSamePlace = 0.3;  // m
+  int last = 0;
+  for (size_t i = 0; i < sr.reached.size(); ++i) {
+    if (!sr.reached[i]) continue;
+    result.reached.push_back(sr.plan.nodes[i]);
+    last = static_cast<int>(i);
+  }
+  const int gap = sr.plan.nodes[std::min<size_t>(last + 1, sr.plan.nodes.size() - 1)];
+  const Eigen::Vector2d gap_pos = sr.topo.nodes[gap].world;
+  const Eigen::Vector2d last_pos = sr.topo.nodes[sr.plan.nodes[last]].world;
+  std::map<int, int> count;
+  for (const auto& [n, lattice] : sr.blocked) {
+    const Eigen::Vector2d w = LatticeWorld(lattice);
+    if ((w - gap_pos).norm() <= kGapReach || (w - last_pos).norm() <= kGapReach) ++count[n];
+  }
+  auto on_plan_spot = [&](int n) {
+    for (int m : sr.plan.nodes) {
+      if ((sr.topo.nodes[m].world - sr.topo.nodes[n].world).norm() < kSamePlace) return true;
+    }
+    return false;
+  };
+  std::vector<std::tuple<bool, int, int>> order;  // on a plan node's spot, -count, node
+  for (const auto& [n, c] : count) order.emplace_back(on_plan_spot(n), -c, n);
+  std::sort(order.begin(), order.end());
+  for (const auto& [spot, c, n] : order) result.blockers.push_back({n, -c});
 }
 
 std::vector<int> PlanConsistentSearch::ExtendIntoGoal(std::vector<int> states, int goal) {

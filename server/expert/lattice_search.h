@@ -40,6 +40,8 @@ struct PathSearchOptions {
   int goal_overshoot_moves = 3;
   // The dataset annotator's neighbour rule as the protocol (see EpisodeOptions::protocol).
   bool neighbour_rule = false;
+  // Record why a search fails (PathSearchResult::reached and blockers); off in episodes.
+  bool diagnose = false;
 };
 
 struct PathSearchResult {
@@ -49,6 +51,12 @@ struct PathSearchResult {
   std::vector<double> headings;         // heading at each point (the direction of travel into it)
   std::vector<int> turns;  // in-place turn at each point: steps of the 16 headings, signed
   int expansions = 0;
+  // With PathSearchOptions::diagnose: the plan nodes annotated at the states the search expanded
+  // (node indices, in plan order), and the nodes off the plan whose annotation stopped a move or a
+  // turn within 2.5 m of the gap (the last plan node reached and the one after it), each with how
+  // many times, the most frequent first, those standing on a plan node's spot last.
+  std::vector<int> reached;
+  std::vector<std::pair<int, int>> blockers;
 };
 
 // A* over (lattice point, 16 headings) states: a state moves forward along its heading (one of 16
@@ -64,6 +72,7 @@ class PlanConsistentSearch {
   // Tries with the heading margin first, then without.
   PathSearchResult Find(const Plan& plan, const Pose2& start);
   void set_neighbour_rule(bool on) { options_.neighbour_rule = on; }
+  void set_diagnose(bool on) { options_.diagnose = on; }
   PathSearchResult FindWithMargin(const Plan& plan, const Pose2& start, bool margin);
 
   // The direction of lattice move k (radians, counter-clockwise from +x).
@@ -95,6 +104,8 @@ class PlanConsistentSearch {
   // Whether the forward move k from (a, b) to (na, nb) stays on free lattice points (diagonal and
   // knight moves also need the points they pass between).
   bool MoveIsFree(int a, int b, int k) const;
+  // Fills a failed search's reached plan nodes and blockers.
+  void Diagnose(const Search& sr, PathSearchResult& result);
   // The lattice states of a found path, extended past the first goal state.
   std::vector<int> ExtendIntoGoal(std::vector<int> states, int goal);
   // Points, headings and in-place turns of a found path.
