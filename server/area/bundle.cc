@@ -87,6 +87,7 @@ std::string Beside(const std::string& yaml, const std::string& name) {
 using bundle::Beside;
 using bundle::LinkRoomsAndNodes;
 using bundle::ReadGraph;
+using bundle::ReadGraphJson;
 using bundle::ReadMat;
 using bundle::ReadYaml;
 
@@ -95,6 +96,12 @@ void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes) {
   YAML::Node yaml;
   if (sizes == NodeSizes::kFromYaml) ReadYaml(area.yaml_path, yaml, false);
   ReadGraph(graph_json, yaml, area.yaml_path, area);
+  LinkRoomsAndNodes(area);
+}
+
+void SetGraph(Area& area, const nlohmann::json& graph, const std::string& label) {
+  area.topo = TopoMap{};
+  ReadGraphJson(graph, label, YAML::Node{}, area.yaml_path, area);
   LinkRoomsAndNodes(area);
 }
 

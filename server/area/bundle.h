@@ -1,5 +1,6 @@
 #pragma once
 // Import of an upstream GraphNav map bundle: area_X.yaml and the png, mat and graph json it names.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ Area LoadArea(const std::string& yaml_path, GraphLoad graph = GraphLoad::kRead);
 // With kFromYaml the node_sizes of the area's yaml apply to the nodes they name.
 enum class NodeSizes { kNone, kFromYaml };
 void ReadGraphFile(Area& area, const std::string& graph_json, NodeSizes sizes = NodeSizes::kNone);
+// The same from a graph in memory (the authors' json); errors name `label`.
+void SetGraph(Area& area, const nlohmann::json& graph, const std::string& label);
 
 // Writes a bundle yaml at `out_yaml` for the area's image and .mat and the graph `graph_json`
 // (each named relative to the new yaml's folder), with the area's metadata and invalid_rooms.

@@ -47,11 +47,6 @@ nlohmann::json ParseGraph(const std::string& file) {
   } catch (const nlohmann::json::parse_error& e) {
     throw BundleError(file, "graph", std::string("JSON parse error: ") + e.what());
   }
-  for (const char* key : {"oval", "line", "text"}) {
-    if (!j.is_object() || !j.contains(key) || !j[key].is_array()) {
-      throw BundleError(file, key, "missing list");
-    }
-  }
   return j;
 }
 
@@ -175,7 +170,16 @@ void ReadNodeSizes(const YAML::Node& yaml, const std::string& yaml_file, Area& a
 
 void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::string& yaml_file,
                Area& area) {
-  const nlohmann::json j = ParseGraph(file);
+  ReadGraphJson(ParseGraph(file), file, yaml, yaml_file, area);
+}
+
+void ReadGraphJson(const nlohmann::json& j, const std::string& file, const YAML::Node& yaml,
+                   const std::string& yaml_file, Area& area) {
+  for (const char* key : {"oval", "line", "text"}) {
+    if (!j.is_object() || !j.contains(key) || !j[key].is_array()) {
+      throw BundleError(file, key, "missing list");
+    }
+  }
   const std::unordered_map<std::string, std::string> text_by_tags = TextsByTags(j, file);
   TopoMap& topo = area.topo;
   std::unordered_map<std::string, int> node_by_tag;

@@ -5,6 +5,7 @@
 // covers each).
 #include <yaml-cpp/yaml.h>
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "server/area/area.h"
@@ -24,6 +25,9 @@ void ReadMat(const std::string& file, Area& area, double yaml_resolution);
 // The graph json's nodes and edges into area.topo; node_sizes from the yaml.
 void ReadGraph(const std::string& file, const YAML::Node& yaml, const std::string& yaml_file,
                Area& area);
+// The same from a parsed graph; errors name `file`.
+void ReadGraphJson(const nlohmann::json& graph, const std::string& file, const YAML::Node& yaml,
+                   const std::string& yaml_file, Area& area);
 
 // The graph's nodes named as rooms become those rooms' nodes.
 void LinkRoomsAndNodes(Area& area);

@@ -81,6 +81,10 @@ struct TopoBuildResult {
 // Deterministic: the same layers and options give the same json, byte for byte once dumped.
 TopoBuildResult BuildTopoMap(const Area& area, const TopoBuildOptions& options = {});
 
+// A topological map in the authors' json, as BuildTopoMap writes its own (nodes and edges in
+// index order, node sizes not written): SetGraph of it gives the same nodes and edges back.
+nlohmann::json GraphJsonOf(const TopoMap& topo);
+
 // The options by their field names above (clearance, station_gap, ...), in declaration order.
 std::vector<std::string> TopoOptionNames();
 // Sets one option from its field name and a number (gnbench-maps topo --param NAME=VALUE). Throws

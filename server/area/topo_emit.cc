@@ -245,6 +245,24 @@ nlohmann::json GraphJson(const std::vector<OutNode>& nodes, const std::vector<Ou
   return {{"oval", ovals}, {"text", texts}, {"line", lines}};
 }
 
+}  // namespace gnbench::topo
+
+namespace gnbench {
+
+nlohmann::json GraphJsonOf(const TopoMap& topo) {
+  std::vector<topo::OutNode> nodes;
+  std::vector<topo::OutEdge> edges;
+  for (const Node& n : topo.nodes) {
+    nodes.push_back({n.name, {n.pixel.y(), n.pixel.x()}, NodeKindName(n.kind)});
+  }
+  for (const Edge& e : topo.edges) edges.push_back({e.source, e.target, e.behavior});
+  return topo::GraphJson(nodes, edges);
+}
+
+}  // namespace gnbench
+
+namespace gnbench::topo {
+
 TopoBuildResult Builder::Emit() {
   std::vector<OutNode> nodes;
   std::vector<OutEdge> edges;
