@@ -1,7 +1,7 @@
 # server/cli: the command-line tools and benchmark programs (bench_*).
 set(demo_maps GNBENCH_DEMO_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps/demo")
-add_executable(gnbench-maps gnbench_maps.cc)
-target_link_libraries(gnbench-maps PRIVATE gnbench_area CLI11::CLI11)
+add_executable(gnbench-maps gnbench_maps.cc maps_check.cc)
+target_link_libraries(gnbench-maps PRIVATE gnbench_mapcheck CLI11::CLI11)
 add_executable(gnbench-render gnbench_render.cc)
 target_link_libraries(gnbench-render PRIVATE gnbench_sim CLI11::CLI11)
 add_executable(bench_render bench_render.cc)

@@ -16,6 +16,7 @@
 #include "server/area/tasks.h"
 #include "server/area/topo_builder.h"
 #include "server/area/topo_compare.h"
+#include "server/cli/maps_check.h"
 
 namespace {
 using namespace gnbench;
@@ -83,7 +84,8 @@ void PrintPlan(const Area& area, const Plan& plan) {
 }
 
 int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::string& yaml_out,
-              const std::vector<std::string>& params) {
+              const std::vector<std::string>& params, const std::string& repair,
+              bool allow_transit) {
   TopoBuildOptions options;
   for (const std::string& p : params) {
     const size_t eq = p.find('=');
@@ -93,9 +95,12 @@ int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::
   }
   const Area area = LoadArea(yaml, GraphLoad::kSkip);
   const TopoBuildResult built = BuildTopoMap(area, options);
+  const nlohmann::json graph =
+      repair == "none" ? built.graph
+                       : RepairBuiltGraph(area, built.graph, repair == "robust", allow_transit);
   {
     std::ofstream f(graph_out);
-    f << built.graph.dump() << "\n";
+    f << graph.dump() << "\n";
     f.close();
     if (!f) throw BundleError(graph_out, "graph", "cannot write the file");
   }
@@ -177,9 +182,13 @@ struct MapsFlags {
   std::vector<std::string> draw_plan;
   std::string graph_out, yaml_out, auto_json, authors_json;
   std::vector<std::string> topo_params;
+  std::string repair = "robust";
+  bool transit = false;
   double radius = 1.0;
   bool compare_json = false;
-  CLI::App *info, *plan, *tasks, *draw, *topo, *compare;  // the subcommands
+  CheckFlags check_flags;
+  RepairFlags repair_flags;
+  CLI::App *info, *plan, *tasks, *draw, *topo, *compare, *check, *repair_cmd;  // the subcommands
 };
 
 void AddFlags(CLI::App& app, MapsFlags& f) {
@@ -210,6 +219,32 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
       ->add_option("--param", f.topo_params,
                    "NAME=VALUE: a builder option other than its default (docs/topo.md), repeatable")
       ->allow_extra_args(false);
+  f.topo
+      ->add_option("--repair", f.repair,
+                   "robust (a path with the expert's margins), plain (any plan-consistent "
+                   "path) or none (the map as built)")
+      ->check(CLI::IsMember({"robust", "plain", "none"}));
+  f.topo->add_flag("--transit", f.transit,
+                   "let plans pass through rooms other than their start and goal");
+  f.check = app.add_subcommand(
+      "check", "whether the robot can follow the map: edges, room pairs, plans through rooms");
+  f.check->add_option("AREA_YAML", f.check_flags.yaml)->required();
+  f.check->add_option("--pictures", f.check_flags.pictures, "write a PNG per problem here");
+  f.check->add_option("--starts", f.check_flags.starts_per_room, "starts tried per room")
+      ->check(CLI::Range(1, 64));
+  f.check->add_flag("--json", f.check_flags.json, "print one JSON object");
+  f.repair_cmd = app.add_subcommand(
+      "repair",
+      "check the bundle's own map and repair it as gnbench-maps topo repairs a built one");
+  f.repair_cmd->add_option("AREA_YAML", f.repair_flags.yaml)->required();
+  f.repair_cmd->add_option("-o,--output", f.repair_flags.graph_out, "output graph json")
+      ->required();
+  f.repair_cmd->add_option("--yaml", f.repair_flags.yaml_out,
+                           "also write a bundle yaml for the area's png and .mat with this graph");
+  f.repair_cmd->add_option("--repair", f.repair_flags.mode, "robust or plain (docs/mapcheck.md)")
+      ->check(CLI::IsMember({"robust", "plain"}));
+  f.repair_cmd->add_flag("--transit", f.repair_flags.transit,
+                         "let plans pass through rooms other than their start and goal");
   f.compare = app.add_subcommand(
       "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
   f.compare->add_option("AREA_YAML", f.yaml)->required();
@@ -285,7 +320,10 @@ int RunDraw(const Area& area, const MapsFlags& f) {
 }
 
 int Run(const MapsFlags& f) {
-  if (*f.topo) return BuildTopo(f.yaml, f.graph_out, f.yaml_out, f.topo_params);
+  if (*f.topo)
+    return BuildTopo(f.yaml, f.graph_out, f.yaml_out, f.topo_params, f.repair, f.transit);
+  if (*f.check) return RunMapCheck(f.check_flags);
+  if (*f.repair_cmd) return RunMapRepair(f.repair_flags);
   if (*f.compare)
     return CompareTopo(f.yaml, f.auto_json, f.authors_json, f.tasks_json, f.radius, f.compare_json);
   const Area area = LoadArea(f.yaml);

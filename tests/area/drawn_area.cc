@@ -82,4 +82,21 @@ Pixel CellCentre(const Drawing& d, int row, int col) {
   return {row * d.cell_px + d.cell_px / 2, col * d.cell_px + d.cell_px / 2};
 }
 
+Drawing OfficeAndHallway(bool east) {
+  Drawing d;
+  const std::string wall(40, '#');
+  d.rows.push_back(wall);
+  for (int i = 0; i < 14; ++i) d.rows.push_back("#" + std::string(20, 'o') + std::string(19, '#'));
+  d.rows.push_back("########.....###########################");
+  d.rows.back().resize(40);
+  for (int i = 0; i < 7; ++i) {
+    const char end = east && i > 0 && i < 6 ? '.' : '#';
+    d.rows.push_back("#" + std::string(30, 'h') + end + std::string(7, east ? 'p' : '#') + "#");
+  }
+  d.rows.push_back(wall);
+  d.rooms = {{'h', "hallway_1"}, {'o', "office_1"}};
+  if (east) d.rooms['p'] = "office_2";
+  return d;
+}
+
 }  // namespace gnbench::testing

@@ -21,6 +21,10 @@ struct Drawing {
 // The area as LoadArea would make it from such a bundle, without a topological map.
 Area DrawnArea(const Drawing& d);
 
+// An office (4 x 2.8 m) above the west part of a 7.6 m hallway, its doorway 1 m wide; `east`
+// adds a second office at the hallway's east end, through a doorway in its end wall.
+Drawing OfficeAndHallway(bool east);
+
 // The pixel at the centre of character (row, col) of the drawing.
 Pixel CellCentre(const Drawing& d, int row, int col);
 

@@ -1,6 +1,7 @@
 // gnbench-maps, run as a person would run it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "server/area/bundle.h"
@@ -54,7 +55,16 @@ TEST(MapsCli, TopoBuildsABundleThatLoadsAndComparesAsJson) {
                                " --yaml " + yaml);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // The demo's own map has 52 edges: its 6 s edges straight across the corridor are not built.
-  EXPECT_NE(r.output.find("34 nodes, 46 edges (cf 14, fd 8, tl 12, tr 12, s 0)"), std::string::npos)
+  // As built, 46; six plans turn round through a room (the corridor has no U-turn), and the repair
+  // adds an exit each, the other way out of the door (tl or tr), leaving none.
+  EXPECT_NE(r.output.find("check of the built map: 6 problems (edges 0, routes 0, no plan 0, "
+                          "transit 6)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("repair: added office_1_door -tl-> hallway_1-2l"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("check after 6 repairs: 0 problems"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("34 nodes, 52 edges (cf 14, fd 8, tl 15, tr 15, s 0)"), std::string::npos)
       << r.output;
   // The written yaml names the demo's png and .mat relative to itself, and the built graph.
   const Area area = LoadArea(yaml);
@@ -87,8 +97,15 @@ TEST(MapsCli, TopoTakesBuilderOptions) {
   auto r = testing::RunCommand(Tool() + " topo --param station_spacing=2 " + testing::DemoYaml() +
                                " -o " + graph + " --param door_depth=0.3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("44 nodes, 62 edges (cf 24, fd 8, tl 15, tr 15, s 0)"), std::string::npos)
+      << r.output;
+  // Without the repair, the map as built.
+  r = testing::RunCommand(Tool() + " topo --param station_spacing=2 " + testing::DemoYaml() +
+                          " -o " + graph + " --repair none");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("44 nodes, 56 edges (cf 24, fd 8, tl 12, tr 12, s 0)"), std::string::npos)
       << r.output;
+  EXPECT_EQ(r.output.find("check"), std::string::npos) << r.output;
   r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " + graph +
                           " --param station_spacing");
   EXPECT_EQ(r.exit_code, 2);
@@ -98,6 +115,41 @@ TEST(MapsCli, TopoTakesBuilderOptions) {
                           " --param spacing=2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("spacing=2: no builder option 'spacing'"), std::string::npos) << r.output;
+}
+
+// check: the built and repaired demo map passes (exit 0); the demo's own map does not (exit 1):
+// its five s edges straight across the corridor pass a station the robot is annotated on.
+TEST(MapsCli, CheckTellsWhetherAMapCanBeFollowed) {
+  testing::TempDir dir;
+  const std::string yaml = (dir.path() / "demo.yaml").string();
+  auto r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " +
+                               (dir.path() / "g.json").string() + " --yaml " + yaml);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunCommand(Tool() + " check " + yaml, false);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("52 edges, 56 room pairs from 24 starts checked"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("problems: 0 (edges 0, routes 0, no plan 0, transit 0): the map passes"),
+            std::string::npos)
+      << r.output;
+  const std::string pictures = (dir.path() / "pictures").string();
+  r = testing::RunCommand(
+      Tool() + " check " + testing::DemoYaml() + " --json --pictures " + pictures, false);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_EQ(j["counts"]["edge"], 5);
+  EXPECT_EQ(j["counts"]["route"], 0);
+  for (const auto& p : j["problems"]) {
+    EXPECT_EQ(p["kind"], "edge");
+    EXPECT_EQ(p["plan"].size(), 2u);
+    EXPECT_FALSE(p["blockers"].empty()) << p.dump();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "pictures" / "problem_000_edge.png"));
+  // Bad input names the file.
+  r = testing::RunCommand(Tool() + " check no/such.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no/such.yaml: yaml: file not found"), std::string::npos) << r.output;
 }
 
 TEST(MapsCli, TasksOnTheDemo) {

@@ -12,25 +12,6 @@ namespace {
 
 using testing::Drawing;
 
-// An office (4 x 2.8 m) above the west part of a 7.6 m hallway, its doorway 1 m wide; `east`
-// adds a second office at the hallway's east end, through a doorway in its end wall.
-Drawing OfficeAndHallway(bool east) {
-  Drawing d;
-  const std::string wall(40, '#');
-  d.rows.push_back(wall);
-  for (int i = 0; i < 14; ++i) d.rows.push_back("#" + std::string(20, 'o') + std::string(19, '#'));
-  d.rows.push_back("########.....###########################");
-  d.rows.back().resize(40);
-  for (int i = 0; i < 7; ++i) {
-    const char end = east && i > 0 && i < 6 ? '.' : '#';
-    d.rows.push_back("#" + std::string(30, 'h') + end + std::string(7, east ? 'p' : '#') + "#");
-  }
-  d.rows.push_back(wall);
-  d.rooms = {{'h', "hallway_1"}, {'o', "office_1"}};
-  if (east) d.rooms['p'] = "office_2";
-  return d;
-}
-
 TopoBuildResult Build(const Area& area, const TopoBuildOptions& o, topo::Builder& b) {
   b.Label();
   b.FindDoors();
@@ -63,7 +44,7 @@ std::set<std::string> Edges(const nlohmann::json& graph) {
 }
 
 TEST(TopoEmit, AStationBesideTheDoorAndTheTurnsIntoAndOutOfTheRoom) {
-  const Area area = testing::DrawnArea(OfficeAndHallway(false));
+  const Area area = testing::DrawnArea(testing::OfficeAndHallway(false));
   const TopoBuildOptions o;
   topo::Builder b(area, o);
   const TopoBuildResult r = Build(area, o, b);
@@ -85,7 +66,7 @@ TEST(TopoEmit, AStationBesideTheDoorAndTheTurnsIntoAndOutOfTheRoom) {
 }
 
 TEST(TopoEmit, BetweenTwoDoorsCorridorFollowBothWays) {
-  const Area area = testing::DrawnArea(OfficeAndHallway(true));
+  const Area area = testing::DrawnArea(testing::OfficeAndHallway(true));
   const TopoBuildOptions o;
   topo::Builder b(area, o);
   const TopoBuildResult r = Build(area, o, b);
@@ -110,7 +91,7 @@ TEST(TopoEmit, BetweenTwoDoorsCorridorFollowBothWays) {
 }
 
 TEST(TopoEmit, TheJsonIsTheAuthorsFormat) {
-  const Area area = testing::DrawnArea(OfficeAndHallway(false));
+  const Area area = testing::DrawnArea(testing::OfficeAndHallway(false));
   const TopoBuildOptions o;
   topo::Builder b(area, o);
   const nlohmann::json g = Build(area, o, b).graph;

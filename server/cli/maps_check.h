@@ -1,0 +1,37 @@
+#pragma once
+// gnbench-maps check and the topo builder's repair loop: the subcommands' bodies.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "server/area/area.h"
+
+namespace gnbench {
+
+struct CheckFlags {
+  std::string yaml;
+  std::string pictures;  // a folder for a picture per problem, or empty
+  bool json = false;
+  int starts_per_room = 3;
+};
+
+// Prints the check of the bundle's map; 0 when it passes, 1 when it finds problems.
+int RunMapCheck(const CheckFlags& flags);
+
+struct RepairFlags {
+  std::string yaml, graph_out, yaml_out;
+  std::string mode = "robust";  // robust or plain
+  bool transit = false;
+};
+
+// gnbench-maps repair: the bundle's own map checked and repaired, written to graph_out (and a
+// bundle yaml for it when yaml_out is set). 0 when the repaired map passes, 1 when problems are
+// left.
+int RunMapRepair(const RepairFlags& flags);
+
+// The builder's repair of a built graph on `area` (its png and .mat): prints the check before and
+// after and each edit, returns the repaired graph.
+// `robust`: the check asks for paths with the expert's margins (MapCheckOptions::robust).
+nlohmann::json RepairBuiltGraph(const Area& area, const nlohmann::json& graph, bool robust,
+                                bool allow_transit);
+
+}  // namespace gnbench

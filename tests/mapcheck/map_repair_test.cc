@@ -1,0 +1,117 @@
+// The builder's repair loop (server/mapcheck/map_repair.h): each fault of map_check_test.cc
+// repaired, and area_3 end to end.
+#include "server/mapcheck/map_repair.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "server/area/bundle.h"
+#include "server/area/topo_builder.h"
+#include "server/eval/report.h"
+#include "server/expert/expert_agent.h"
+#include "server/mapcheck/map_edits.h"
+#include "server/mapcheck/map_problem.h"
+#include "tests/mapcheck/drawings.h"
+#include "tests/support/episodes.h"
+#include "tests/support/test_support.h"
+
+namespace gnbench {
+namespace {
+
+Area Repaired(const Area& base, const MapRepairResult& r) {
+  Area area = base;
+  SetGraph(area, r.graph, "repaired");
+  return area;
+}
+
+TEST(MapRepair, TheStretchWithAStrayStationIsMadeFollowable) {
+  const Area area = WithStrayStation(Built(testing::TwoOffices()));
+  const MapRepairResult r = RepairMap(area);
+  EXPECT_FALSE(r.before.ok());
+  const Area fixed = Repaired(area, r);
+  for (const MapProblem& p : r.after.problems) ADD_FAILURE() << DescribeProblem(fixed, p);
+  ASSERT_FALSE(r.edits.empty());
+  // Only the stretch between the stations is edited: the stray nodes or the edges past them.
+  for (const std::string& e : r.edits) {
+    EXPECT_NE(e.find("hallway_1-"), std::string::npos) << e;
+    EXPECT_EQ(e.find("office_"), std::string::npos) << e;
+  }
+  // The offices' edges are as built.
+  const Area built = Built(testing::TwoOffices());
+  for (const Edge& e : built.topo.edges) {
+    const Node &s = built.topo.nodes[e.source], &t = built.topo.nodes[e.target];
+    if (s.kind == NodeKind::kCorridor && t.kind == NodeKind::kCorridor) continue;
+    EXPECT_GE(fixed.topo.FindEdge(fixed.topo.FindNode(s.name), fixed.topo.FindNode(t.name)), 0)
+        << s.name << " -> " << t.name;
+  }
+  EXPECT_EQ(GraphProblems(fixed), 0);
+}
+
+TEST(MapRepair, APassingMapIsLeftAsItIs) {
+  const Area area = Built(testing::TwoOffices());
+  const MapRepairResult r = RepairMap(area);
+  EXPECT_TRUE(r.before.ok());
+  EXPECT_TRUE(r.edits.empty());
+  EXPECT_EQ(r.graph.dump(), GraphJsonOf(area.topo).dump());
+}
+
+TEST(MapRepair, TheTwoDoorRoomKeepsOneDoorAndNoPlanPassesThroughIt) {
+  const Area area = Built(testing::TwoDoorRoom());
+  MapRepairOptions o;
+  o.check.check_routes = false;  // the transit repair alone
+  o.check.check_edges = false;
+  const MapRepairResult r = RepairMap(area, o);
+  ASSERT_GT(r.before.Count(ProblemKind::kTransit), 0);
+  EXPECT_EQ(r.after.Count(ProblemKind::kTransit), 0);
+  EXPECT_EQ(r.after.Count(ProblemKind::kNoPlan), 0) << "every room can still be reached";
+  const Area fixed = Repaired(area, r);
+  int doors = 0;
+  for (const Node& n : fixed.topo.nodes) doors += n.kind == NodeKind::kDoor && n.room == "office_1";
+  EXPECT_EQ(doors, 1);
+  EXPECT_EQ(fixed.topo.nodes[HomeDoor(fixed, "office_1")].room, "office_1");
+  // office_2 to office_3 now goes round by the hallways.
+  const auto plan =
+      PlanPath(fixed.topo, fixed.topo.FindNode("office_2"), fixed.topo.FindNode("office_3"));
+  ASSERT_TRUE(plan);
+  for (int n : plan->nodes) EXPECT_NE(fixed.topo.nodes[n].room, "office_1");
+  // Unless the user asks for plans through rooms.
+  o.allow_transit = true;
+  EXPECT_TRUE(RepairMap(area, o).edits.empty());
+}
+
+// End to end on area_3 (the validation area): the map built from its png and .mat, repaired, and
+// the expert on the authors' 100 tasks planned on it (authors' protocol, fatal contacts): the
+// issue's targets, a protocol ceiling within 3 points of the area's own map's and at least 98% of
+// success within it.
+TEST(MapRepair, Area3BuiltAndRepairedMeetsTheTargets) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  Area area = LoadArea(testing::SharedYaml("area_3"), GraphLoad::kSkip);
+  SetGraph(area, BuildTopoMap(area).graph, "built");
+  const MapRepairResult r = RepairMap(area);
+  EXPECT_LE(r.after.problems.size(), r.before.problems.size());
+  EXPECT_EQ(r.after.Count(ProblemKind::kTransit), 0);
+  EXPECT_EQ(r.after.Count(ProblemKind::kNoPlan), 0);
+  const Area fixed = Repaired(area, r);
+  const Area own = LoadArea(testing::SharedYaml("area_3"));
+  auto run = [](const Area& a) {
+    const auto scene = CompiledScene::Compile(a);
+    const std::vector<NavTask> tasks = AuthorsTasks(a, testing::SharedTasks("area_3"));
+    SuiteOptions opt;
+    opt.workers = 2;
+    opt.episode.contacts = ContactRule::kFatal;
+    return Summarize(a, tasks, RunSuite({&a, scene}, tasks, testing::Make<ExpertAgent>(), opt));
+  };
+  const RunSummary built = run(fixed), reference = run(own);
+  std::printf("area_3 repaired: ceiling %d/%d (own map %d/%d), within ceiling %s, %zu edits\n",
+              built.ceiling.successes, built.ceiling.attempts, reference.ceiling.successes,
+              reference.ceiling.attempts, RateCell(built.success_within_ceiling).c_str(),
+              r.edits.size());
+  EXPECT_GE(built.ceiling.successes, reference.ceiling.successes - 3);
+  ASSERT_GT(built.success_within_ceiling.attempts, 0);
+  EXPECT_GE(*built.success_within_ceiling.value(), 0.98);
+}
+
+}  // namespace
+}  // namespace gnbench
