@@ -36,11 +36,22 @@ def met(f):
 
 def main():
     root, variants = sys.argv[1], sys.argv[2:]
-    areas = sorted(
+
+    def done(v, a):
+        return all(
+            os.path.exists(os.path.join(root, v, a, "expert-" + m, "report.json"))
+            for m in ("built", "authors")
+        )
+
+    listed = sorted(
         d
         for d in os.listdir(os.path.join(root, variants[0]))
         if os.path.isdir(os.path.join(root, variants[0], d))
     )
+    areas = [a for a in listed if all(done(v, a) for v in variants)]
+    for a in listed:
+        if a not in areas:
+            print("left out (not run for every variant): %s" % a)
     fig = {(v, a): figures(root, v, a) for v in variants for a in areas}
     print("| variant | area | ceiling built / own | within ceiling | success | score | targets |")
     print("| --- | --- | ---: | ---: | ---: | ---: | --- |")
