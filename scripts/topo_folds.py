@@ -96,9 +96,7 @@ def main():
         )
     means = {v: sum(score(fig[(v, a)]) for a in areas) / len(areas) for v in variants}
     print()
-    print(
-        "mean score over the four areas: " + ", ".join("%s %+.1f" % (v, means[v]) for v in variants)
-    )
+    print("mean score over the areas: " + ", ".join("%s %+.1f" % (v, means[v]) for v in variants))
 
 
 if __name__ == "__main__":
