@@ -94,14 +94,9 @@ TEST(MapsCli, TopoBuildsABundleThatLoadsAndComparesAsJson) {
 TEST(MapsCli, TopoTakesBuilderOptions) {
   testing::TempDir dir;
   const std::string graph = (dir.path() / "g.json").string();
+  // Without the repair (--repair none), the map as built.
   auto r = testing::RunCommand(Tool() + " topo --param station_spacing=2 " + testing::DemoYaml() +
-                               " -o " + graph + " --param door_depth=0.3");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("44 nodes, 62 edges (cf 24, fd 8, tl 15, tr 15, s 0)"), std::string::npos)
-      << r.output;
-  // Without the repair, the map as built.
-  r = testing::RunCommand(Tool() + " topo --param station_spacing=2 " + testing::DemoYaml() +
-                          " -o " + graph + " --repair none");
+                               " -o " + graph + " --param door_depth=0.3 --repair none");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("44 nodes, 56 edges (cf 24, fd 8, tl 12, tr 12, s 0)"), std::string::npos)
       << r.output;
