@@ -85,7 +85,7 @@ void PrintPlan(const Area& area, const Plan& plan) {
 
 int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::string& yaml_out,
               const std::vector<std::string>& params, const std::string& repair,
-              bool allow_transit) {
+              const RepairSettings& settings) {
   TopoBuildOptions options;
   for (const std::string& p : params) {
     const size_t eq = p.find('=');
@@ -95,9 +95,10 @@ int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::
   }
   const Area area = LoadArea(yaml, GraphLoad::kSkip);
   const TopoBuildResult built = BuildTopoMap(area, options);
+  RepairSettings how = settings;
+  how.robust = repair == "robust";
   const nlohmann::json graph =
-      repair == "none" ? built.graph
-                       : RepairBuiltGraph(area, built.graph, repair == "robust", allow_transit);
+      repair == "none" ? built.graph : RepairBuiltGraph(area, built.graph, how);
   {
     std::ofstream f(graph_out);
     f << graph.dump() << "\n";
@@ -183,13 +184,20 @@ struct MapsFlags {
   std::string graph_out, yaml_out, auto_json, authors_json;
   std::vector<std::string> topo_params;
   std::string repair = "robust";
-  bool transit = false;
+  RepairSettings repair_settings;
   double radius = 1.0;
   bool compare_json = false;
   CheckFlags check_flags;
   RepairFlags repair_flags;
   CLI::App *info, *plan, *tasks, *draw, *topo, *compare, *check, *repair_cmd;  // the subcommands
 };
+
+// --threads of the check's searches (the same output for any number).
+void AddThreads(CLI::App& cmd, int& threads) {
+  cmd.add_option("--threads", threads,
+                 "threads of the check's searches, 0 for one per core (the output is the same)")
+      ->check(CLI::Range(0, 256));
+}
 
 void AddFlags(CLI::App& app, MapsFlags& f) {
   app.require_subcommand(1);
@@ -224,8 +232,9 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
                    "robust (a path with the expert's margins), plain (any plan-consistent "
                    "path) or none (the map as built)")
       ->check(CLI::IsMember({"robust", "plain", "none"}));
-  f.topo->add_flag("--transit", f.transit,
+  f.topo->add_flag("--transit", f.repair_settings.allow_transit,
                    "let plans pass through rooms other than their start and goal");
+  AddThreads(*f.topo, f.repair_settings.threads);
   f.check = app.add_subcommand(
       "check", "whether the robot can follow the map: edges, room pairs, plans through rooms");
   f.check->add_option("AREA_YAML", f.check_flags.yaml)->required();
@@ -233,6 +242,7 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
   f.check->add_option("--starts", f.check_flags.starts_per_room, "starts tried per room")
       ->check(CLI::Range(1, 64));
   f.check->add_flag("--json", f.check_flags.json, "print one JSON object");
+  AddThreads(*f.check, f.check_flags.threads);
   f.repair_cmd = app.add_subcommand(
       "repair",
       "check the bundle's own map and repair it as gnbench-maps topo repairs a built one");
@@ -245,6 +255,7 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
       ->check(CLI::IsMember({"robust", "plain"}));
   f.repair_cmd->add_flag("--transit", f.repair_flags.transit,
                          "let plans pass through rooms other than their start and goal");
+  AddThreads(*f.repair_cmd, f.repair_flags.threads);
   f.compare = app.add_subcommand(
       "compare-topo", "score a built topological map against the authors' (nodes, edges, plans)");
   f.compare->add_option("AREA_YAML", f.yaml)->required();
@@ -321,7 +332,7 @@ int RunDraw(const Area& area, const MapsFlags& f) {
 
 int Run(const MapsFlags& f) {
   if (*f.topo)
-    return BuildTopo(f.yaml, f.graph_out, f.yaml_out, f.topo_params, f.repair, f.transit);
+    return BuildTopo(f.yaml, f.graph_out, f.yaml_out, f.topo_params, f.repair, f.repair_settings);
   if (*f.check) return RunMapCheck(f.check_flags);
   if (*f.repair_cmd) return RunMapRepair(f.repair_flags);
   if (*f.compare)

@@ -1,8 +1,10 @@
 #include "server/cli/maps_check.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "server/area/bundle.h"
 #include "server/area/errors.h"
@@ -13,10 +15,15 @@
 
 namespace gnbench {
 
+int CheckThreads(int threads) {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 int RunMapCheck(const CheckFlags& f) {
   const Area area = LoadArea(f.yaml);
   MapCheckOptions options;
   options.starts_per_room = f.starts_per_room;
+  options.threads = CheckThreads(f.threads);
   const MapCheckReport report = CheckMap(area, options);
   if (!f.pictures.empty()) {
     std::error_code ec;
@@ -49,8 +56,12 @@ int RunMapCheck(const CheckFlags& f) {
 
 int RunMapRepair(const RepairFlags& f) {
   const Area area = LoadArea(f.yaml);
-  const nlohmann::json graph =
-      RepairBuiltGraph(area, GraphJsonOf(area.topo), f.mode == "robust", f.transit);
+  RepairSettings settings;
+  settings.robust = f.mode == "robust";
+  settings.allow_transit = f.transit;
+  settings.threads = f.threads;
+  bool passes = false;
+  const nlohmann::json graph = RepairBuiltGraph(area, GraphJsonOf(area.topo), settings, &passes);
   {
     std::ofstream out(f.graph_out);
     out << graph.dump() << "\n";
@@ -66,18 +77,17 @@ int RunMapRepair(const RepairFlags& f) {
     LoadArea(f.yaml_out);
     std::printf("wrote %s\n", f.yaml_out.c_str());
   }
-  MapCheckOptions options;
-  options.robust = f.mode == "robust";
-  return CheckMap(repaired, options).ok() ? 0 : 1;
+  return passes ? 0 : 1;
 }
 
-nlohmann::json RepairBuiltGraph(const Area& base, const nlohmann::json& graph, bool robust,
-                                bool allow_transit) {
+nlohmann::json RepairBuiltGraph(const Area& base, const nlohmann::json& graph,
+                                const RepairSettings& settings, bool* passes) {
   Area area = base;
   SetGraph(area, graph, "the built graph");
   MapRepairOptions options;
-  options.allow_transit = allow_transit;
-  options.check.robust = robust;
+  options.allow_transit = settings.allow_transit;
+  options.check.robust = settings.robust;
+  options.check.threads = CheckThreads(settings.threads);
   const MapRepairResult r = RepairMap(area, options);
   auto counts = [](const MapCheckReport& c) {
     char line[160];
@@ -94,6 +104,7 @@ nlohmann::json RepairBuiltGraph(const Area& base, const nlohmann::json& graph, b
   for (const MapProblem& p : r.after.problems) {
     std::printf("  left: %s\n", DescribeProblem(repaired, p).c_str());
   }
+  if (passes) *passes = r.after.ok();
   return r.graph;
 }
 

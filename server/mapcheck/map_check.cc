@@ -1,9 +1,12 @@
 #include "server/mapcheck/map_check.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
+#include <thread>
 
 #include "server/area/planner.h"
 
@@ -123,10 +126,6 @@ int GraphProblems(const Area& area) {
 
 namespace {
 
-// Whether the plan can be followed from `start` as the options ask; `problem` filled when not.
-bool Follow(PlanConsistentSearch& search, const MapCheckOptions& o, ProblemKind kind,
-            const Plan& plan, const Pose2& start, MapProblem& problem);
-
 MapProblem SearchProblem(ProblemKind kind, const Plan& plan, const Pose2& start,
                          const PathSearchResult& r) {
   MapProblem p;
@@ -140,6 +139,7 @@ MapProblem SearchProblem(ProblemKind kind, const Plan& plan, const Pose2& start,
   return p;
 }
 
+// Whether the plan can be followed from `start` as the options ask; `problem` filled when not.
 bool Follow(PlanConsistentSearch& search, const MapCheckOptions& o, ProblemKind kind,
             const Plan& plan, const Pose2& start, MapProblem& problem) {
   const PathSearchResult r = search.FindWithMargin(plan, start, o.robust);
@@ -149,78 +149,141 @@ bool Follow(PlanConsistentSearch& search, const MapCheckOptions& o, ProblemKind 
   return false;
 }
 
-void CheckEdges(const Area& area, PlanConsistentSearch& search, const MapCheckOptions& options,
-                MapCheckReport& report) {
+// One unit of the check: an edge driven on its own, or a room pair's plan followed from the
+// start room's starts (its graph-only problems, no plan or a transit, found when it is listed).
+struct CheckItem {
+  int edge = -1;  // an edge, or a room pair (edge < 0):
+  int room = -1;  // the start room's index among the plan rooms
+  std::optional<Plan> plan;
+  std::vector<MapProblem> graph;
+  int u = -1, v = -1;  // the edge's ends or the pair's room nodes (options.first)
+};
+
+std::optional<MapProblem> SearchItem(const Area& area, PlanConsistentSearch& search,
+                                     const MapCheckOptions& o, const CheckItem& item,
+                                     const std::vector<Pose2>& starts) {
   const TopoMap& t = area.topo;
-  for (size_t e = 0; e < t.edges.size(); ++e) {
-    if (options.edge_filter && !options.edge_filter(t.edges[e].source, t.edges[e].target)) continue;
-    const Plan plan = TwoNodePlan(t, static_cast<int>(e));
+  MapProblem p;
+  if (item.edge >= 0) {
+    const Plan plan = TwoNodePlan(t, item.edge);
     const Eigen::Vector2d& from = t.nodes[plan.nodes[0]].world;
     const Pose2 start{from.x(), from.y(), YawTowards(from, t.nodes[plan.nodes[1]].world)};
-    ++report.edges_checked;
-    MapProblem p;
-    if (Follow(search, options, ProblemKind::kEdge, plan, start, p)) continue;
-    p.edge = static_cast<int>(e);
-    report.problems.push_back(std::move(p));
+    if (Follow(search, o, ProblemKind::kEdge, plan, start, p)) return std::nullopt;
+    p.edge = item.edge;
+    return p;
   }
-}
-
-void CheckRoute(const Area& area, PlanConsistentSearch& search, const MapCheckOptions& options,
-                const Plan& plan, const std::vector<Pose2>& starts, MapCheckReport& report) {
-  const TopoMap& t = area.topo;
-  const Eigen::Vector2d& next = t.nodes[plan.nodes[1]].world;
+  const Eigen::Vector2d& next = t.nodes[item.plan->nodes[1]].world;
   for (Pose2 start : starts) {
     start.yaw = YawTowards({start.x, start.y}, next);
-    MapProblem p;
-    if (Follow(search, options, ProblemKind::kRoute, plan, start, p)) continue;
-    report.problems.push_back(std::move(p));
-    return;  // one problem a pair: the first start that fails
+    if (!Follow(search, o, ProblemKind::kRoute, *item.plan, start, p)) return p;  // the first
   }
+  return std::nullopt;
+}
+
+std::vector<CheckItem> ListItems(const Area& area, const MapCheckOptions& options,
+                                 const std::vector<const Room*>& rooms, MapCheckReport& report) {
+  const TopoMap& t = area.topo;
+  std::vector<CheckItem> items;
+  for (size_t e = 0; options.check_edges && e < t.edges.size(); ++e) {
+    if (options.edge_filter && !options.edge_filter(t.edges[e].source, t.edges[e].target)) continue;
+    ++report.edges_checked;
+    CheckItem item;
+    item.edge = static_cast<int>(e);
+    item.u = t.edges[e].source;
+    item.v = t.edges[e].target;
+    items.push_back(std::move(item));
+  }
+  for (size_t i = 0; i < rooms.size(); ++i) {
+    for (size_t j = 0; j < rooms.size(); ++j) {
+      if (i == j) continue;
+      CheckItem item;
+      item.room = static_cast<int>(i);
+      item.u = rooms[i]->node;
+      item.v = rooms[j]->node;
+      item.plan = PlanPath(t, item.u, item.v);
+      if (options.pair_filter &&
+          !options.pair_filter(item.u, item.v, item.plan ? item.plan->nodes : std::vector<int>{}))
+        continue;
+      ++report.pairs_checked;
+      MapProblem p;
+      p.start_node = item.u;
+      p.goal_node = item.v;
+      if (!item.plan) {
+        p.kind = ProblemKind::kNoPlan;
+        item.graph.push_back(std::move(p));
+      } else if (auto through = TransitRooms(area, item.plan->nodes); !through.empty()) {
+        p.kind = ProblemKind::kTransit;
+        p.plan = item.plan->nodes;
+        p.through = std::move(through);
+        item.graph.push_back(std::move(p));
+      }
+      items.push_back(std::move(item));
+    }
+  }
+  return items;
+}
+
+// Searches the items (those options.first accepts first) on options.threads threads into
+// `found`, one entry per item; false when it stopped at options.stop_at problems.
+bool SearchItems(const Area& area, const MapCheckOptions& o, const std::vector<CheckItem>& items,
+                 const std::vector<std::vector<Pose2>>& starts, int graph_problems,
+                 std::vector<std::optional<MapProblem>>& found) {
+  std::vector<int> order;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < items.size(); ++i) {
+      const CheckItem& it = items[i];
+      if (it.edge < 0 && (!it.plan || !o.check_routes)) continue;
+      const bool early = o.first && o.first(it.u, it.v);
+      if (early == (pass == 0)) order.push_back(static_cast<int>(i));
+    }
+  }
+  found.assign(items.size(), std::nullopt);
+  const NodeAnnotator annotator(area, o.rule);
+  std::atomic<size_t> next{0};
+  std::atomic<int> problems{graph_problems};
+  std::atomic<bool> stop{o.stop_at > 0 && graph_problems >= o.stop_at};
+  auto work = [&] {
+    PathSearchOptions so = o.search;
+    so.diagnose = true;
+    PlanConsistentSearch search(area, annotator, so);
+    while (!stop.load()) {
+      const size_t k = next.fetch_add(1);
+      if (k >= order.size()) return;
+      const CheckItem& it = items[order[k]];
+      found[order[k]] = SearchItem(area, search, o, it, it.edge < 0 ? starts[it.room] : starts[0]);
+      if (found[order[k]] && o.stop_at > 0 && problems.fetch_add(1) + 1 >= o.stop_at) stop = true;
+    }
+  };
+  const int n = std::clamp(static_cast<int>(order.size()), 1, std::max(1, o.threads));
+  if (n == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < n; ++i) pool.emplace_back(work);
+    for (std::thread& th : pool) th.join();
+  }
+  return !stop.load();
 }
 
 }  // namespace
 
 MapCheckReport CheckMap(const Area& area, const MapCheckOptions& options) {
   MapCheckReport report;
-  const NodeAnnotator annotator(area, options.rule);
-  PathSearchOptions so = options.search;
-  so.diagnose = true;
-  PlanConsistentSearch search(area, annotator, so);
-  if (options.check_edges) CheckEdges(area, search, options, report);
   const std::vector<const Room*> rooms = PlanRooms(area);
   std::vector<std::vector<Pose2>> starts;
   for (const Room* r : rooms) {
     starts.push_back(RoomStarts(area, *r, options));
     report.starts += static_cast<int>(starts.back().size());
   }
-  for (size_t i = 0; i < rooms.size(); ++i) {
-    for (size_t j = 0; j < rooms.size(); ++j) {
-      if (i == j) continue;
-      const auto plan = PlanPath(area.topo, rooms[i]->node, rooms[j]->node);
-      if (options.pair_filter && !options.pair_filter(rooms[i]->node, rooms[j]->node,
-                                                      plan ? plan->nodes : std::vector<int>{}))
-        continue;
-      ++report.pairs_checked;
-      if (!plan) {
-        MapProblem p;
-        p.kind = ProblemKind::kNoPlan;
-        p.start_node = rooms[i]->node;
-        p.goal_node = rooms[j]->node;
-        report.problems.push_back(std::move(p));
-        continue;
-      }
-      const std::vector<std::string> through = TransitRooms(area, plan->nodes);
-      if (!through.empty()) {
-        MapProblem p;
-        p.kind = ProblemKind::kTransit;
-        p.start_node = rooms[i]->node;
-        p.goal_node = rooms[j]->node;
-        p.plan = plan->nodes;
-        p.through = through;
-        report.problems.push_back(std::move(p));
-      }
-      if (options.check_routes) CheckRoute(area, search, options, *plan, starts[i], report);
-    }
+  if (starts.empty()) starts.emplace_back();  // edges only
+  std::vector<CheckItem> items = ListItems(area, options, rooms, report);
+  int graph_problems = 0;
+  for (const CheckItem& it : items) graph_problems += static_cast<int>(it.graph.size());
+  std::vector<std::optional<MapProblem>> found;
+  report.complete = SearchItems(area, options, items, starts, graph_problems, found);
+  for (size_t i = 0; i < items.size(); ++i) {
+    for (MapProblem& p : items[i].graph) report.problems.push_back(std::move(p));
+    if (found[i]) report.problems.push_back(std::move(*found[i]));
   }
   return report;
 }

@@ -36,6 +36,15 @@ struct MapCheckOptions {
   // they accept are checked (the repair loop's check around an edit).
   std::function<bool(int, int)> edge_filter;
   std::function<bool(int, int, const std::vector<int>&)> pair_filter;
+  // Searches run on this many threads (each with its own search caches); the report is the same
+  // for any number.
+  int threads = 1;
+  // When above 0, the check stops once it has found this many problems and the report says
+  // complete = false (the repair's check around an edit, which only asks whether fewer problems
+  // are left than before). The edges (source, target) and room pairs (start node, goal node) that
+  // `first` accepts are searched before the others, so that a check that will stop stops early.
+  int stop_at = 0;
+  std::function<bool(int, int)> first;
 };
 
 enum class ProblemKind {
@@ -62,6 +71,9 @@ struct MapCheckReport {
   int edges_checked = 0;
   int pairs_checked = 0;
   int starts = 0;  // starts sampled over all rooms
+  // False when the check stopped at options.stop_at problems: then only their number is defined
+  // (at least stop_at), not which they are.
+  bool complete = true;
   std::vector<MapProblem> problems;
   int Count(ProblemKind k) const;
   bool ok() const { return problems.empty(); }
@@ -70,7 +82,8 @@ struct MapCheckReport {
 // The start poses the check uses in a room (the room node first); empty for a room with no node.
 std::vector<Pose2> RoomStarts(const Area& area, const Room& room, const MapCheckOptions& options);
 
-// Checks every edge, then every ordered pair of rooms with a node. Deterministic.
+// Checks every edge, then every ordered pair of rooms with a node; the problems in that order.
+// Deterministic for any number of threads.
 MapCheckReport CheckMap(const Area& area, const MapCheckOptions& options = {});
 
 // The room pairs whose plan passes through another room, or that have no plan: the check's

@@ -294,7 +294,7 @@ std::string DropDoor(Area& area, int door) {
          " beside it (plans went through " + room + ")";
 }
 
-std::vector<std::string> DropIsolated(Area& area) {
+std::vector<std::string> DropIsolated(Area& area, std::vector<int>* numbers) {
   TopoMap& t = area.topo;
   std::vector<int> index(t.nodes.size(), -1);
   std::vector<Node> kept;
@@ -315,6 +315,7 @@ std::vector<std::string> DropIsolated(Area& area) {
   for (size_t i = 0; i < kept.size(); ++i) kept[i].index = static_cast<int>(i);
   t.nodes = std::move(kept);
   t.Index();
+  if (numbers) *numbers = std::move(index);
   return lines;
 }
 

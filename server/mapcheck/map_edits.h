@@ -29,8 +29,9 @@ int NearestDoor(const Area& area, const std::string& room, const Eigen::Vector2d
 // to any other door of the room. Returns what it did.
 std::string DropDoor(Area& area, int door);
 
-// Drops the corridor nodes left without edges (the last step of the repair).
-std::vector<std::string> DropIsolated(Area& area);
+// Drops the corridor nodes left without edges (the last step of the repair); `index` (when given)
+// gets each old node's new number, -1 for a dropped one.
+std::vector<std::string> DropIsolated(Area& area, std::vector<int>* index = nullptr);
 
 struct Candidate {
   std::function<std::string(Area&)> apply;  // the edit's line, empty when it does not apply

@@ -82,10 +82,20 @@ bool KeepIfFewer(Area& area, Area& trial, const std::vector<int>& nodes,
     return q.kind == ProblemKind::kEdge ? local.edge_filter(q.plan[0], q.plan[1])
                                         : local.pair_filter(q.start_node, q.goal_node, q.plan);
   };
+  std::set<std::pair<int, int>> failing;  // the problems there now, searched first
+  for (const MapProblem& q : report.problems) {
+    if (!checked(q)) continue;
+    failing.insert(q.kind == ProblemKind::kEdge ? std::pair(q.plan[0], q.plan[1])
+                                                : std::pair(q.start_node, q.goal_node));
+  }
   const int before =
       static_cast<int>(std::count_if(report.problems.begin(), report.problems.end(), checked));
+  if (before == 0) return false;
+  // Only whether fewer are left matters until the edit is kept: the check stops at as many.
+  local.stop_at = before;
+  local.first = [&](int u, int v) { return failing.count({u, v}) > 0; };
   MapCheckReport after = CheckMap(trial, local);
-  if (static_cast<int>(after.problems.size()) >= before) return false;
+  if (!after.complete || static_cast<int>(after.problems.size()) >= before) return false;
   std::vector<MapProblem> kept;
   for (MapProblem& q : report.problems) {
     if (!checked(q)) kept.push_back(std::move(q));
@@ -94,6 +104,31 @@ bool KeepIfFewer(Area& area, Area& trial, const std::vector<int>& nodes,
   report.problems = std::move(kept);
   area = std::move(trial);
   return true;
+}
+
+// The report of the map before DropIsolated as a report of the map after: a node without edges
+// annotates no pose and lies on no plan, so the check finds the same problems, with the nodes
+// numbered anew (`index`: old to new) and the edges found again by their ends. False when a
+// problem names a dropped node or a lost edge (the caller then checks again).
+bool Renumber(const TopoMap& after, const std::vector<int>& index, MapCheckReport& report) {
+  bool ok = true;
+  auto to = [&](int& n) {
+    if (n < 0) return;
+    n = n < static_cast<int>(index.size()) ? index[n] : -1;
+    ok = ok && n >= 0;
+  };
+  for (MapProblem& p : report.problems) {
+    to(p.start_node);
+    to(p.goal_node);
+    for (int& n : p.plan) to(n);
+    for (int& n : p.reached) to(n);
+    for (auto& b : p.blockers) to(b.first);
+    if (p.kind == ProblemKind::kEdge && ok) {
+      p.edge = after.FindEdge(p.plan[0], p.plan[1]);
+      ok = p.edge >= 0;
+    }
+  }
+  return ok;
 }
 
 }  // namespace
@@ -197,11 +232,12 @@ MapRepairResult RepairMap(const Area& given, const MapRepairOptions& options) {
     for (std::string& e : edits) result.edits.push_back(std::move(e));
     ++result.rounds;
   }
-  const std::vector<std::string> dropped = DropIsolated(area);
+  std::vector<int> index;
+  const std::vector<std::string> dropped = DropIsolated(area, &index);
   if (!dropped.empty()) {
     for (const std::string& e : dropped) result.edits.push_back(e);
     SetGraph(area, GraphJsonOf(area.topo), "repair");
-    report = CheckMap(area, options.check);  // node indices moved
+    if (!Renumber(area.topo, index, report)) report = CheckMap(area, options.check);
   }
   result.after = report;
   result.graph = GraphJsonOf(area.topo);

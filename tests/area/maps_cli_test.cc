@@ -141,6 +141,13 @@ TEST(MapsCli, CheckTellsWhetherAMapCanBeFollowed) {
     EXPECT_FALSE(p["blockers"].empty()) << p.dump();
   }
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "pictures" / "problem_000_edge.png"));
+  // The same report on one thread and on three.
+  const auto one =
+      testing::RunCommand(Tool() + " check " + testing::DemoYaml() + " --threads 1", false);
+  const auto three =
+      testing::RunCommand(Tool() + " check " + testing::DemoYaml() + " --threads 3", false);
+  EXPECT_EQ(one.exit_code, 1) << one.output;
+  EXPECT_EQ(three.output, one.output);
   // Bad input names the file.
   r = testing::RunCommand(Tool() + " check no/such.yaml");
   EXPECT_EQ(r.exit_code, 2);

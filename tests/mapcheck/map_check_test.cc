@@ -11,6 +11,7 @@
 #include "server/area/topo_builder.h"
 #include "server/mapcheck/map_problem.h"
 #include "tests/mapcheck/drawings.h"
+#include "tests/support/test_support.h"
 
 namespace gnbench {
 namespace {}  // namespace
@@ -125,6 +126,38 @@ TEST(MapCheck, APlanThroughATwoDoorRoomIsATransit) {
       TransitRooms(area, {area.topo.FindNode("office_1"), area.topo.FindNode("office_1_door")}),
       std::vector<std::string>{})
       << "a plan's own start room is no transit";
+}
+
+// The check's threads and its stop count on real data: area_3's built map (38 problems).
+TEST(MapCheck, Area3TheReportIsTheSameOnAnyNumberOfThreads) {
+  GNBENCH_REQUIRE_SHARED_MAPS();
+  Area area = LoadArea(testing::SharedYaml("area_3"), GraphLoad::kSkip);
+  SetGraph(area, BuildTopoMap(area).graph, "built");
+  const MapCheckReport one = CheckMap(area);
+  ASSERT_GT(one.problems.size(), 10u);
+  const std::string text = CheckReportJson(area, one).dump();
+  MapCheckOptions o;
+  o.threads = 3;
+  const MapCheckReport three = CheckMap(area, o);
+  EXPECT_TRUE(three.complete);
+  EXPECT_EQ(CheckReportJson(area, three).dump(), text);
+  // Searching some items first leaves the complete report as it is.
+  o.first = [&](int u, int v) { return u == one.problems.back().start_node && v >= 0; };
+  EXPECT_EQ(CheckReportJson(area, CheckMap(area, o)).dump(), text);
+  // A stop count: the check ends at that many problems and says so; one more than there are
+  // lets it finish with the same report.
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    o.stop_at = 5;
+    const MapCheckReport stopped = CheckMap(area, o);
+    EXPECT_FALSE(stopped.complete);
+    EXPECT_GE(stopped.problems.size(), 5u);
+    EXPECT_LT(stopped.problems.size(), one.problems.size());
+    o.stop_at = static_cast<int>(one.problems.size()) + 1;
+    const MapCheckReport all = CheckMap(area, o);
+    EXPECT_TRUE(all.complete);
+    EXPECT_EQ(CheckReportJson(area, all).dump(), text);
+  }
 }
 
 }  // namespace

@@ -47,6 +47,12 @@ TEST(MapRepair, TheStretchWithAStrayStationIsMadeFollowable) {
         << s.name << " -> " << t.name;
   }
   EXPECT_EQ(GraphProblems(fixed), 0);
+  // The same repair on three threads.
+  MapRepairOptions three;
+  three.check.threads = 3;
+  const MapRepairResult again = RepairMap(area, three);
+  EXPECT_EQ(again.graph.dump(), r.graph.dump());
+  EXPECT_EQ(again.edits, r.edits);
 }
 
 TEST(MapRepair, APassingMapIsLeftAsItIs) {
@@ -89,11 +95,21 @@ TEST(MapRepair, Area3BuiltAndRepairedMeetsTheTargets) {
   GNBENCH_REQUIRE_SHARED_MAPS();
   Area area = LoadArea(testing::SharedYaml("area_3"), GraphLoad::kSkip);
   SetGraph(area, BuildTopoMap(area).graph, "built");
-  const MapRepairResult r = RepairMap(area);
+  MapRepairOptions options;
+  options.check.threads = 2;  // the same report as on one (MapCheck.Area3TheReportIs...)
+  const MapRepairResult r = RepairMap(area, options);
   EXPECT_LE(r.after.problems.size(), r.before.problems.size());
   EXPECT_EQ(r.after.Count(ProblemKind::kTransit), 0);
   EXPECT_EQ(r.after.Count(ProblemKind::kNoPlan), 0);
   const Area fixed = Repaired(area, r);
+  // The report after the repair is the check of the map written (renumbered in place after the
+  // corridor nodes left without edges were dropped).
+  const bool dropped = std::any_of(r.edits.begin(), r.edits.end(), [](const std::string& e) {
+    return e.find("left without edges") != std::string::npos;
+  });
+  EXPECT_TRUE(dropped) << "area_3's repair drops nodes left without edges";
+  EXPECT_EQ(CheckReportJson(fixed, r.after).dump(),
+            CheckReportJson(fixed, CheckMap(fixed, options.check)).dump());
   const Area own = LoadArea(testing::SharedYaml("area_3"));
   auto run = [](const Area& a) {
     const auto scene = CompiledScene::Compile(a);
