@@ -358,7 +358,13 @@ int main(int argc, char** argv) {
   CLI::App app{"gnbench-maps: inspect a GraphNav map bundle (area_X.yaml and the files it names)"};
   MapsFlags f;
   AddFlags(app, f);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; a bad flag is bad input: 2, as the subcommands' (check's 1 means
+    // problems found).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   try {
     return Run(f);
   } catch (const std::exception& e) {

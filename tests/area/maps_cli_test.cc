@@ -148,7 +148,10 @@ TEST(MapsCli, CheckTellsWhetherAMapCanBeFollowed) {
       testing::RunCommand(Tool() + " check " + testing::DemoYaml() + " --threads 3", false);
   EXPECT_EQ(one.exit_code, 1) << one.output;
   EXPECT_EQ(three.output, one.output);
-  // Bad input names the file.
+  // Bad input names the file or the flag.
+  r = testing::RunCommand(Tool() + " check " + testing::DemoYaml() + " --threads -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
   r = testing::RunCommand(Tool() + " check no/such.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("no/such.yaml: yaml: file not found"), std::string::npos) << r.output;
