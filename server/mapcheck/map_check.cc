@@ -161,7 +161,7 @@ struct CheckItem {
 
 std::optional<MapProblem> SearchItem(const Area& area, PlanConsistentSearch& search,
                                      const MapCheckOptions& o, const CheckItem& item,
-                                     const std::vector<Pose2>& starts) {
+                                     const std::vector<std::vector<Pose2>>& starts) {
   const TopoMap& t = area.topo;
   MapProblem p;
   if (item.edge >= 0) {
@@ -173,7 +173,7 @@ std::optional<MapProblem> SearchItem(const Area& area, PlanConsistentSearch& sea
     return p;
   }
   const Eigen::Vector2d& next = t.nodes[item.plan->nodes[1]].world;
-  for (Pose2 start : starts) {
+  for (Pose2 start : starts[item.room]) {
     start.yaw = YawTowards({start.x, start.y}, next);
     if (!Follow(search, o, ProblemKind::kRoute, *item.plan, start, p)) return p;  // the first
   }
@@ -250,7 +250,7 @@ bool SearchItems(const Area& area, const MapCheckOptions& o, const std::vector<C
       const size_t k = next.fetch_add(1);
       if (k >= order.size()) return;
       const CheckItem& it = items[order[k]];
-      found[order[k]] = SearchItem(area, search, o, it, it.edge < 0 ? starts[it.room] : starts[0]);
+      found[order[k]] = SearchItem(area, search, o, it, starts);
       if (found[order[k]] && o.stop_at > 0 && problems.fetch_add(1) + 1 >= o.stop_at) stop = true;
     }
   };
@@ -275,7 +275,6 @@ MapCheckReport CheckMap(const Area& area, const MapCheckOptions& options) {
     starts.push_back(RoomStarts(area, *r, options));
     report.starts += static_cast<int>(starts.back().size());
   }
-  if (starts.empty()) starts.emplace_back();  // edges only
   std::vector<CheckItem> items = ListItems(area, options, rooms, report);
   int graph_problems = 0;
   for (const CheckItem& it : items) graph_problems += static_cast<int>(it.graph.size());
