@@ -95,8 +95,9 @@ int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::
   }
   const Area area = LoadArea(yaml, GraphLoad::kSkip);
   const TopoBuildResult built = BuildTopoMap(area, options);
-  RepairSettings how = settings;
-  how.robust = repair == "robust";
+  RepairSettings how = RepairMode(repair);
+  how.allow_transit = settings.allow_transit;
+  how.threads = settings.threads;
   const nlohmann::json graph =
       repair == "none" ? built.graph : RepairBuiltGraph(area, built.graph, how);
   {
@@ -229,9 +230,10 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
       ->allow_extra_args(false);
   f.topo
       ->add_option("--repair", f.repair,
-                   "robust (a path with the expert's margins), plain (any plan-consistent "
-                   "path) or none (the map as built)")
-      ->check(CLI::IsMember({"robust", "plain", "none"}));
+                   "robust (a path with the expert's margins), strict or passing (robust, and "
+                   "no edit makes a new problem, or an edge or room pair fail that passed), "
+                   "plain (any plan-consistent path) or none (the map as built)")
+      ->check(CLI::IsMember({"robust", "strict", "passing", "plain", "none"}));
   f.topo->add_flag("--transit", f.repair_settings.allow_transit,
                    "let plans pass through rooms other than their start and goal");
   AddThreads(*f.topo, f.repair_settings.threads);
@@ -251,8 +253,10 @@ void AddFlags(CLI::App& app, MapsFlags& f) {
       ->required();
   f.repair_cmd->add_option("--yaml", f.repair_flags.yaml_out,
                            "also write a bundle yaml for the area's png and .mat with this graph");
-  f.repair_cmd->add_option("--repair", f.repair_flags.mode, "robust or plain (docs/mapcheck.md)")
-      ->check(CLI::IsMember({"robust", "plain"}));
+  f.repair_cmd
+      ->add_option("--repair", f.repair_flags.mode,
+                   "robust, strict, passing or plain (docs/mapcheck.md)")
+      ->check(CLI::IsMember({"robust", "strict", "passing", "plain"}));
   f.repair_cmd->add_flag("--transit", f.repair_flags.transit,
                          "let plans pass through rooms other than their start and goal");
   AddThreads(*f.repair_cmd, f.repair_flags.threads);

@@ -54,10 +54,18 @@ int RunMapCheck(const CheckFlags& f) {
   return report.ok() ? 0 : 1;
 }
 
+RepairSettings RepairMode(const std::string& mode) {
+  RepairSettings settings;
+  settings.robust = mode != "plain";
+  settings.keep = mode == "strict"    ? KeepRule::kNoNewProblem
+                  : mode == "passing" ? KeepRule::kNoNewFailure
+                                      : KeepRule::kFewer;
+  return settings;
+}
+
 int RunMapRepair(const RepairFlags& f) {
   const Area area = LoadArea(f.yaml);
-  RepairSettings settings;
-  settings.robust = f.mode == "robust";
+  RepairSettings settings = RepairMode(f.mode);
   settings.allow_transit = f.transit;
   settings.threads = f.threads;
   bool passes = false;
@@ -86,6 +94,7 @@ nlohmann::json RepairBuiltGraph(const Area& base, const nlohmann::json& graph,
   SetGraph(area, graph, "the built graph");
   MapRepairOptions options;
   options.allow_transit = settings.allow_transit;
+  options.keep = settings.keep;
   options.check.robust = settings.robust;
   options.check.threads = CheckThreads(settings.threads);
   const MapRepairResult r = RepairMap(area, options);

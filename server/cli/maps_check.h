@@ -4,6 +4,7 @@
 #include <string>
 
 #include "server/area/area.h"
+#include "server/mapcheck/map_repair.h"
 
 namespace gnbench {
 
@@ -20,14 +21,19 @@ int RunMapCheck(const CheckFlags& flags);
 
 // How the builder's repair runs (gnbench-maps topo and repair).
 struct RepairSettings {
-  bool robust = true;          // the check asks for paths with the expert's margins
-  bool allow_transit = false;  // plans may pass through rooms (--transit)
-  int threads = 0;             // the check's search threads; 0: one per core
+  bool robust = true;                // the check asks for paths with the expert's margins
+  bool allow_transit = false;        // plans may pass through rooms (--transit)
+  KeepRule keep = KeepRule::kFewer;  // when an edit is kept (map_repair.h)
+  int threads = 0;                   // the check's search threads; 0: one per core
 };
+
+// RepairSettings of a --repair mode: robust, strict, passing (robust, with their keep rules) or
+// plain.
+RepairSettings RepairMode(const std::string& mode);
 
 struct RepairFlags {
   std::string yaml, graph_out, yaml_out;
-  std::string mode = "robust";  // robust or plain
+  std::string mode = "robust";  // robust, strict, passing or plain
   bool transit = false;
   int threads = 0;
 };

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "server/area/bundle.h"
 #include "server/area/planner.h"
@@ -58,11 +59,19 @@ bool PlanNear(const Area& area, int s, int g, const std::vector<Eigen::Vector2d>
   return false;
 }
 
+// What a problem is about: an edge's ends, or a pair's room nodes, with its kind under
+// kNoNewProblem (an edge's and a pair's apart under either rule).
+std::tuple<ProblemKind, int, int> KeyOf(const MapProblem& q, KeepRule keep) {
+  if (q.kind == ProblemKind::kEdge) return {q.kind, q.plan[0], q.plan[1]};
+  return {keep == KeepRule::kNoNewProblem ? q.kind : ProblemKind::kRoute, q.start_node,
+          q.goal_node};
+}
+
 // The check again around an edit (the edges and room pairs with a node within kEditReach of the
-// edited nodes, before or after): when it finds fewer problems there than `report` lists, `trial`
-// becomes `area` and `report` is updated there; else both stay.
+// edited nodes, before or after): when it finds fewer problems there than `report` lists (and
+// none new, as `keep` says), `trial` becomes `area` and `report` is updated there; else both stay.
 bool KeepIfFewer(Area& area, Area& trial, const std::vector<int>& nodes,
-                 const MapCheckOptions& options, MapCheckReport& report) {
+                 const MapCheckOptions& options, KeepRule keep, MapCheckReport& report) {
   std::vector<Eigen::Vector2d> points;
   for (int n : nodes) {
     points.push_back(area.topo.nodes[n].world);
@@ -83,10 +92,12 @@ bool KeepIfFewer(Area& area, Area& trial, const std::vector<int>& nodes,
                                         : local.pair_filter(q.start_node, q.goal_node, q.plan);
   };
   std::set<std::pair<int, int>> failing;  // the problems there now, searched first
+  std::set<std::tuple<ProblemKind, int, int>> keys;
   for (const MapProblem& q : report.problems) {
     if (!checked(q)) continue;
-    failing.insert(q.kind == ProblemKind::kEdge ? std::pair(q.plan[0], q.plan[1])
-                                                : std::pair(q.start_node, q.goal_node));
+    const auto key = KeyOf(q, keep);
+    keys.insert(key);
+    failing.insert({std::get<1>(key), std::get<2>(key)});
   }
   const int before =
       static_cast<int>(std::count_if(report.problems.begin(), report.problems.end(), checked));
@@ -96,6 +107,11 @@ bool KeepIfFewer(Area& area, Area& trial, const std::vector<int>& nodes,
   local.first = [&](int u, int v) { return failing.count({u, v}) > 0; };
   MapCheckReport after = CheckMap(trial, local);
   if (!after.complete || static_cast<int>(after.problems.size()) >= before) return false;
+  if (keep != KeepRule::kFewer) {
+    for (const MapProblem& q : after.problems) {
+      if (!keys.count(KeyOf(q, keep))) return false;  // it breaks what passed
+    }
+  }
   std::vector<MapProblem> kept;
   for (MapProblem& q : report.problems) {
     if (!checked(q)) kept.push_back(std::move(q));
@@ -134,7 +150,7 @@ bool Renumber(const TopoMap& after, const std::vector<int>& index, MapCheckRepor
 }  // namespace
 
 std::vector<std::string> RepairTransits(Area& area, MapCheckReport& report,
-                                        const MapCheckOptions& options) {
+                                        const MapCheckOptions& options, KeepRule keep) {
   const TopoMap& t = area.topo;
   std::set<int> drop;  // door nodes
   for (const MapProblem& p : report.problems) {
@@ -165,7 +181,7 @@ std::vector<std::string> RepairTransits(Area& area, MapCheckReport& report,
     const std::string what = AddShortcut(trial, p, options, &nodes);
     if (what.empty()) continue;
     if (GraphProblems(trial) >= GraphProblems(area)) continue;
-    if (!KeepIfFewer(area, trial, nodes, options, report)) continue;
+    if (!KeepIfFewer(area, trial, nodes, options, keep, report)) continue;
     edits.push_back(what);
   }
   if (!edits.empty()) {
@@ -188,7 +204,7 @@ bool RepairProblem(Area& area, const MapProblem& p, const MapRepairOptions& opti
     SetGraph(trial, GraphJsonOf(trial.topo), "repair");
     if (GraphProblems(trial) > graph_problems) continue;  // no new plans through rooms
     if (!Passes(trial, p, c.source_after, options.check)) continue;
-    if (!KeepIfFewer(area, trial, c.nodes, options.check, report)) continue;
+    if (!KeepIfFewer(area, trial, c.nodes, options.check, options.keep, report)) continue;
     if (edit) *edit = what;
     return true;
   }
@@ -205,7 +221,8 @@ MapRepairResult RepairMap(const Area& given, const MapRepairOptions& options) {
   for (int pass = 0; pass < 8 && !options.allow_transit && report.Count(ProblemKind::kTransit) > 0;
        ++pass) {
     MapCheckReport current = report;
-    const std::vector<std::string> edits = RepairTransits(area, current, options.check);
+    const std::vector<std::string> edits =
+        RepairTransits(area, current, options.check, options.keep);
     if (edits.empty()) break;
     for (const std::string& e : edits) result.edits.push_back(e);
     report = CheckMap(area, options.check);

@@ -21,10 +21,18 @@
 
 namespace gnbench {
 
+// When an edit is kept: the check around it finds fewer problems than before (kFewer, --repair
+// robust and plain) and, besides, no problem it did not list (kNoNewProblem, --repair strict: no
+// edge or room pair fails that passed, no pair's problem changes its kind), or no edge or room pair
+// failing that passed (kNoNewFailure, --repair passing: a pair's problem may change its kind, as a
+// plan through a room that becomes one the robot cannot follow).
+enum class KeepRule { kFewer, kNoNewProblem, kNoNewFailure };
+
 struct MapRepairOptions {
   MapCheckOptions check;
-  bool allow_transit = false;  // keep plans through rooms (the user asks for it)
-  int max_rounds = 4;          // rounds of edits, each followed by a full check
+  bool allow_transit = false;        // keep plans through rooms (the user asks for it)
+  KeepRule keep = KeepRule::kFewer;  // the default, robust, is the variant the folds chose
+  int max_rounds = 4;                // rounds of edits, each followed by a full check
   // How far a blocker is moved away from the gap, tried in turn (m).
   std::vector<double> moves_m = {0.5, 1.0};
   // A moved node keeps at least this clearance (m): the builder's passable cells.
@@ -42,7 +50,8 @@ struct MapRepairResult {
 MapRepairResult RepairMap(const Area& area, const MapRepairOptions& options = {});
 
 // The first edit of one problem that lets its own plan through and leaves fewer problems within
-// 4 m of the edited nodes than `report` (the current check of `area`) lists there, applied to
+// 4 m of the edited nodes than `report` (the current check of `area`) lists there (with
+// options.keep, none new), applied to
 // `area` (its graph replaced) and `report` (updated there); false, and both unchanged, when none
 // does. Public for the tests.
 bool RepairProblem(Area& area, const MapProblem& problem, const MapRepairOptions& options,
@@ -51,6 +60,7 @@ bool RepairProblem(Area& area, const MapProblem& problem, const MapRepairOptions
 // Drops the doors of the transit problems' rooms as above; returns one line per door dropped.
 // `report` is the check of `area`, kept up to date around each shortcut.
 std::vector<std::string> RepairTransits(Area& area, MapCheckReport& report,
-                                        const MapCheckOptions& options);
+                                        const MapCheckOptions& options,
+                                        KeepRule keep = KeepRule::kFewer);
 
 }  // namespace gnbench

@@ -90,7 +90,8 @@ TEST(MapsCli, TopoBuildsABundleThatLoadsAndComparesAsJson) {
 }
 
 // --param sets a builder option: stations at most 2 m apart put more of them on the demo's
-// corridor (10 pairs of nodes, each with its cf edge), and a bad option is refused by name.
+// corridor (10 pairs of nodes, each with its cf edge), and a bad option or repair mode is refused
+// by name.
 TEST(MapsCli, TopoTakesBuilderOptions) {
   testing::TempDir dir;
   const std::string graph = (dir.path() / "g.json").string();
@@ -110,6 +111,13 @@ TEST(MapsCli, TopoTakesBuilderOptions) {
                           " --param spacing=2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("spacing=2: no builder option 'spacing'"), std::string::npos) << r.output;
+  // The repair's modes, and a bad one refused by name.
+  r = testing::RunCommand(Tool() + " topo " + testing::DemoYaml() + " -o " + graph +
+                          " --repair robustly");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--repair: robustly not in {robust,strict,passing,plain,none}"),
+            std::string::npos)
+      << r.output;
 }
 
 // check: the built and repaired demo map passes (exit 0); the demo's own map does not (exit 1):

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "server/area/bundle.h"
 #include "server/area/topo_builder.h"
@@ -127,6 +129,52 @@ TEST(MapRepair, Area3BuiltAndRepairedMeetsTheTargets) {
   EXPECT_GE(built.ceiling.successes, reference.ceiling.successes - 3);
   ASSERT_GT(built.success_within_ceiling.attempts, 0);
   EXPECT_GE(*built.success_within_ceiling.value(), 0.98);
+}
+
+// The strict repairs (--repair strict and passing) keep no edit whose check finds an edge or room
+// pair failing that passed before: robust moves the stray pair 1 m east, which leaves fewer
+// problems but makes the edge into the moved node fail; strict and passing drop the stretch's edges
+// instead.
+TEST(MapRepair, TheStrictRepairKeepsNoEditThatBreaksWhatPassed) {
+  const Area area = WithStrayStation(Built(testing::TwoOffices()));
+  const MapCheckReport report = CheckMap(area);
+  ASSERT_FALSE(report.problems.empty());
+  auto key = [](const Area& a, const MapProblem& p) {
+    const auto& n = a.topo.nodes;
+    return std::string(ProblemKindName(p.kind)) + " " +
+           (p.kind == ProblemKind::kEdge ? n[p.plan[0]].name + " " + n[p.plan[1]].name
+                                         : n[p.start_node].name + " " + n[p.goal_node].name);
+  };
+  std::set<std::string> before;
+  for (const MapProblem& p : report.problems) before.insert(key(area, p));
+  auto repaired_once = [&](KeepRule keep, std::string* edit) {
+    Area a = area;
+    MapCheckReport r = report;
+    MapRepairOptions o;
+    o.keep = keep;
+    EXPECT_TRUE(RepairProblem(a, report.problems.front(), o, r, edit));
+    std::vector<std::string> made;  // failures the edit made
+    for (const MapProblem& p : CheckMap(a).problems) {
+      if (!before.count(key(a, p))) made.push_back(key(a, p));
+    }
+    return made;
+  };
+  std::string robust_edit;
+  const std::vector<std::string> robust_made = repaired_once(KeepRule::kFewer, &robust_edit);
+  EXPECT_NE(robust_edit.find("moved hallway_1-9r"), std::string::npos) << robust_edit;
+  EXPECT_EQ(robust_made, std::vector<std::string>{"edge hallway_1-1r hallway_1-9r"});
+  for (KeepRule keep : {KeepRule::kNoNewProblem, KeepRule::kNoNewFailure}) {
+    std::string edit;
+    EXPECT_EQ(repaired_once(keep, &edit), std::vector<std::string>{}) << edit;
+    EXPECT_EQ(edit.find("moved"), std::string::npos) << edit;
+    // The whole repair makes the stretch followable too, without moving a node.
+    MapRepairOptions o;
+    o.keep = keep;
+    const MapRepairResult r = RepairMap(area, o);
+    const Area fixed = Repaired(area, r);
+    for (const MapProblem& p : r.after.problems) ADD_FAILURE() << DescribeProblem(fixed, p);
+    for (const std::string& e : r.edits) EXPECT_EQ(e.find("moved"), std::string::npos) << e;
+  }
 }
 
 }  // namespace
