@@ -95,11 +95,9 @@ int BuildTopo(const std::string& yaml, const std::string& graph_out, const std::
   }
   const Area area = LoadArea(yaml, GraphLoad::kSkip);
   const TopoBuildResult built = BuildTopoMap(area, options);
-  RepairSettings how = RepairMode(repair);
-  how.allow_transit = settings.allow_transit;
-  how.threads = settings.threads;
   const nlohmann::json graph =
-      repair == "none" ? built.graph : RepairBuiltGraph(area, built.graph, how);
+      repair == "none" ? built.graph
+                       : RepairBuiltGraph(area, built.graph, WithMode(settings, repair));
   {
     std::ofstream f(graph_out);
     f << graph.dump() << "\n";

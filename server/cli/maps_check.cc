@@ -54,8 +54,7 @@ int RunMapCheck(const CheckFlags& f) {
   return report.ok() ? 0 : 1;
 }
 
-RepairSettings RepairMode(const std::string& mode) {
-  RepairSettings settings;
+RepairSettings WithMode(RepairSettings settings, const std::string& mode) {
   settings.robust = mode != "plain";
   settings.keep = mode == "strict"    ? KeepRule::kNoNewProblem
                   : mode == "passing" ? KeepRule::kNoNewFailure
@@ -65,9 +64,10 @@ RepairSettings RepairMode(const std::string& mode) {
 
 int RunMapRepair(const RepairFlags& f) {
   const Area area = LoadArea(f.yaml);
-  RepairSettings settings = RepairMode(f.mode);
+  RepairSettings settings;
   settings.allow_transit = f.transit;
   settings.threads = f.threads;
+  settings = WithMode(settings, f.mode);
   bool passes = false;
   const nlohmann::json graph = RepairBuiltGraph(area, GraphJsonOf(area.topo), settings, &passes);
   {

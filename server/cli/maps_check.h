@@ -27,9 +27,9 @@ struct RepairSettings {
   int threads = 0;                   // the check's search threads; 0: one per core
 };
 
-// RepairSettings of a --repair mode: robust, strict, passing (robust, with their keep rules) or
-// plain.
-RepairSettings RepairMode(const std::string& mode);
+// `settings` with the check and keep rule of a --repair mode: robust, strict, passing (robust,
+// with their keep rules) or plain.
+RepairSettings WithMode(RepairSettings settings, const std::string& mode);
 
 struct RepairFlags {
   std::string yaml, graph_out, yaml_out;
